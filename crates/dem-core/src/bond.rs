@@ -1,0 +1,195 @@
+//! Linear parallel bond (paper eqs 5-8, PFC's `linearpbond`): incremental normal force, shear
+//! force and bending moment of a cemented patch of radius `Rbar` between two disks, with
+//! tensile and Coulomb-shear failure. Pure functions plus the bond record; the bond list and
+//! break bookkeeping live in the [`World`](crate::World).
+
+use crate::kinematics::{PairForce, PairFrame};
+use crate::params::BondParams;
+use glam::DVec2;
+use serde::{Deserialize, Serialize};
+
+/// One parallel bond between particles `i < j`, with its elastic state.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+pub struct Bond {
+    /// Lower particle index.
+    pub i: u32,
+    /// Higher particle index.
+    pub j: u32,
+    /// Normal force `Fn_bar` (N per thickness), tension positive.
+    pub normal: f64,
+    /// Shear force `Fs_bar` on `j` along the current tangent (N per thickness).
+    pub shear: f64,
+    /// Bending moment `Mb_bar` on `j` (N m per thickness).
+    pub moment: f64,
+    /// True once the bond has failed; a broken bond carries no load.
+    pub broken: bool,
+}
+
+impl Bond {
+    /// A fresh bond with zero force and moment (PFC zeroes them on creation).
+    pub fn new(i: u32, j: u32) -> Bond {
+        let (i, j) = if i < j { (i, j) } else { (j, i) };
+        Bond { i, j, normal: 0.0, shear: 0.0, moment: 0.0, broken: false }
+    }
+}
+
+/// Cross-section properties and stiffnesses of one bond (2D, thickness `t`).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct BondSection {
+    /// Bond radius `Rbar = lambda min(R1, R2)` (m).
+    pub radius: f64,
+    /// Area `Abar = 2 Rbar t` (m^2).
+    pub area: f64,
+    /// Second moment `Ibar = (2/3) Rbar^3 t` (m^4).
+    pub inertia: f64,
+    /// Normal stiffness `kn_bar = Ebar* / (R1 + R2)` (Pa/m).
+    pub kn: f64,
+    /// Shear stiffness `ks_bar = kn_bar / kappabar*` (Pa/m).
+    pub ks: f64,
+}
+
+impl BondSection {
+    /// Section of a bond between disks of radii `ri`, `rj` (deformability method).
+    #[inline]
+    pub fn new(p: &BondParams, ri: f64, rj: f64, thickness: f64) -> BondSection {
+        let radius = p.radius_multiplier * ri.min(rj);
+        let kn = p.emod / (ri + rj);
+        BondSection {
+            radius,
+            area: 2.0 * radius * thickness,
+            inertia: 2.0 / 3.0 * radius * radius * radius * thickness,
+            kn,
+            ks: kn / p.kratio,
+        }
+    }
+}
+
+/// How a bond failed.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Serialize, Deserialize)]
+pub enum BreakMode {
+    /// Peak tensile stress reached `sigma_c`.
+    Tensile,
+    /// Shear stress reached `tau_c = c - sigma_n tan(phi)`.
+    Shear,
+}
+
+/// Peak stresses of a bond (eq 8).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct BondStress {
+    /// Peak normal stress `Fn/A + beta |Mb| Rbar / I` (Pa), tension positive.
+    pub sigma: f64,
+    /// Shear stress `|Fs| / A` (Pa).
+    pub tau: f64,
+    /// Shear strength `c - (Fn/A) tan(phi)` at the current normal stress (Pa).
+    pub tau_strength: f64,
+}
+
+/// Peak stresses of a bond state on a section (eq 8).
+#[inline]
+pub fn bond_stress(p: &BondParams, s: &BondSection, normal: f64, shear: f64, moment: f64) -> BondStress {
+    let sigma_n = normal / s.area;
+    BondStress {
+        sigma: sigma_n + p.moment_factor * moment.abs() * s.radius / s.inertia,
+        tau: shear.abs() / s.area,
+        tau_strength: p.cohesion - sigma_n * p.friction_angle.tan(),
+    }
+}
+
+/// Failure check: tensile first (as PFC), then shear; `None` while intact.
+#[inline]
+pub fn failure(p: &BondParams, stress: &BondStress) -> Option<BreakMode> {
+    if stress.sigma >= p.tensile_strength {
+        Some(BreakMode::Tensile)
+    } else if stress.tau >= stress.tau_strength {
+        Some(BreakMode::Shear)
+    } else {
+        None
+    }
+}
+
+/// Result of one bond update.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct BondUpdate {
+    /// Force and moments on the pair this step (zero if the bond broke).
+    pub force: PairForce,
+    /// New normal force, shear force and moment (the state before zeroing if it broke).
+    pub normal: f64,
+    /// New shear force on `j`.
+    pub shear: f64,
+    /// New bending moment on `j`.
+    pub moment: f64,
+    /// The failure that happened in this update, if any.
+    pub broke: Option<BreakMode>,
+}
+
+/// The bond update (eqs 6-7) for one step, then the failure check (eq 8). Increments:
+/// `dn = v_rel . n dt` (opening positive), `ds = v_rel . t dt`, `dtheta = (w_j - w_i) dt`;
+/// `Fn += kn A dn`, `Fs -= ks A ds`, `Mb -= kn I dtheta`. The force on `j` is
+/// `-Fn n + Fs t` plus the couple `Mb`. Storing `Fs` as the component along the current
+/// tangent rotates it with the pair, which is exact in 2D (objectivity).
+/// A bond that breaks carries no load from this step on.
+#[inline]
+pub fn update_bond(
+    p: &BondParams,
+    s: &BondSection,
+    frame: &PairFrame,
+    state: (f64, f64, f64),
+    relative_velocity: DVec2,
+    relative_omega: f64,
+    dt: f64,
+) -> BondUpdate {
+    let (mut normal, mut shear, mut moment) = state;
+    normal += s.kn * s.area * relative_velocity.dot(frame.normal) * dt;
+    shear -= s.ks * s.area * relative_velocity.dot(frame.tangent) * dt;
+    moment -= s.kn * s.inertia * relative_omega * dt;
+    let broke = failure(p, &bond_stress(p, s, normal, shear, moment));
+    let force = if broke.is_some() {
+        PairForce::default()
+    } else {
+        PairForce::from_components(frame, -normal, shear, moment)
+    };
+    BondUpdate { force, normal, shear, moment, broke }
+}
+
+/// Strain energy of a bond: `Fn^2/(2 kn A) + Fs^2/(2 ks A) + Mb^2/(2 kn I)` (J per thickness).
+#[inline]
+pub fn bond_strain_energy(s: &BondSection, normal: f64, shear: f64, moment: f64) -> f64 {
+    0.5 * normal * normal / (s.kn * s.area)
+        + 0.5 * shear * shear / (s.ks * s.area)
+        + 0.5 * moment * moment / (s.kn * s.inertia)
+}
+
+/// A microcrack: one broken bond, as recorded when it broke.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+pub struct BreakEvent {
+    /// Index of the bond in the world's bond list.
+    pub bond: u32,
+    /// Lower particle index (at the time of breaking).
+    pub i: u32,
+    /// Higher particle index (at the time of breaking).
+    pub j: u32,
+    /// Step counter at the break.
+    pub step: u64,
+    /// Simulated time at the break (s).
+    pub time: f64,
+    /// Crack midpoint: the bond's contact point (m).
+    pub midpoint: DVec2,
+    /// Crack orientation: angle of the crack line (normal to the bond axis) from +x, in
+    /// `(-pi/2, pi/2]` (rad).
+    pub orientation: f64,
+    /// Crack length `2 Rbar` (m).
+    pub length: f64,
+    /// Failure mode.
+    pub mode: BreakMode,
+}
+
+/// Angle of a line with direction `dir`, folded into `(-pi/2, pi/2]`.
+pub fn line_angle(dir: DVec2) -> f64 {
+    let mut a = dir.y.atan2(dir.x);
+    if a > std::f64::consts::FRAC_PI_2 {
+        a -= std::f64::consts::PI;
+    } else if a <= -std::f64::consts::FRAC_PI_2 {
+        a += std::f64::consts::PI;
+    }
+    a
+}

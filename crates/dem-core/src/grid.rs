@@ -1,0 +1,127 @@
+//! Uniform cell hash for neighbour search: particles are binned by a counting sort into
+//! square cells no smaller than the largest interaction range, and each particle looks at
+//! the 3x3 block around its cell. The output is ordered and independent of the thread count.
+
+use crate::par::CHUNK;
+use glam::DVec2;
+use rayon::prelude::*;
+
+/// A uniform grid of square cells over the bounding box of a point set.
+#[derive(Debug, Clone)]
+pub struct CellGrid {
+    origin: DVec2,
+    cell: f64,
+    nx: usize,
+    ny: usize,
+    /// `start[c]..start[c + 1]` indexes `members` for cell `c`.
+    start: Vec<u32>,
+    members: Vec<u32>,
+}
+
+impl CellGrid {
+    /// Bins `pos` into cells of edge at least `min_cell`. The cell count is capped near
+    /// `4 N` (cells grow instead) so that scattered particles cannot exhaust memory.
+    pub fn new(pos: &[DVec2], min_cell: f64) -> CellGrid {
+        let (mut lo, mut hi) = (DVec2::splat(f64::INFINITY), DVec2::splat(f64::NEG_INFINITY));
+        for &p in pos {
+            lo = lo.min(p);
+            hi = hi.max(p);
+        }
+        if pos.is_empty() {
+            lo = DVec2::ZERO;
+            hi = DVec2::ZERO;
+        }
+        let extent = (hi - lo).max(DVec2::splat(0.0));
+        let mut cell = min_cell.max(f64::MIN_POSITIVE);
+        let max_cells = 4 * pos.len() + 16;
+        loop {
+            let nx = (extent.x / cell).floor() as usize + 1;
+            let ny = (extent.y / cell).floor() as usize + 1;
+            if nx.saturating_mul(ny) <= max_cells {
+                break;
+            }
+            cell *= 2.0;
+        }
+        let nx = (extent.x / cell).floor() as usize + 1;
+        let ny = (extent.y / cell).floor() as usize + 1;
+        let cell_of = |p: DVec2| -> usize {
+            let cx = (((p.x - lo.x) / cell) as usize).min(nx - 1);
+            let cy = (((p.y - lo.y) / cell) as usize).min(ny - 1);
+            cy * nx + cx
+        };
+        let mut start = vec![0u32; nx * ny + 1];
+        let cells: Vec<u32> = pos.iter().map(|&p| cell_of(p) as u32).collect();
+        for &c in &cells {
+            start[c as usize + 1] += 1;
+        }
+        for c in 0..nx * ny {
+            start[c + 1] += start[c];
+        }
+        let mut fill = start.clone();
+        let mut members = vec![0u32; pos.len()];
+        for (k, &c) in cells.iter().enumerate() {
+            members[fill[c as usize] as usize] = k as u32;
+            fill[c as usize] += 1;
+        }
+        CellGrid { origin: lo, cell, nx, ny, start, members }
+    }
+
+    /// Cell coordinates of a point (clamped to the grid).
+    fn coords(&self, p: DVec2) -> (usize, usize) {
+        let cx = (((p.x - self.origin.x) / self.cell).max(0.0) as usize).min(self.nx - 1);
+        let cy = (((p.y - self.origin.y) / self.cell).max(0.0) as usize).min(self.ny - 1);
+        (cx, cy)
+    }
+
+    /// Particle indices sorted by cell (row-major), i.e. a locality-preserving order.
+    pub fn cell_order(&self) -> &[u32] {
+        &self.members
+    }
+
+    /// Calls `f(j)` for every particle in the 3x3 block of cells around `p`.
+    #[inline]
+    pub fn for_each_near(&self, p: DVec2, mut f: impl FnMut(u32)) {
+        let (cx, cy) = self.coords(p);
+        for y in cy.saturating_sub(1)..=(cy + 1).min(self.ny - 1) {
+            let row = y * self.nx;
+            for x in cx.saturating_sub(1)..=(cx + 1).min(self.nx - 1) {
+                let c = row + x;
+                for &j in &self.members[self.start[c] as usize..self.start[c + 1] as usize] {
+                    f(j);
+                }
+            }
+        }
+    }
+}
+
+/// All pairs `(i, j)`, `i < j`, whose surface gap `d - R_i - R_j` is below `range`, sorted by
+/// `(i, j)`. Parallel over fixed chunks of particles, so the result is the same for any pool.
+pub fn neighbour_pairs(pos: &[DVec2], radius: &[f64], range: f64) -> Vec<(u32, u32)> {
+    let rmax = radius.iter().copied().fold(0.0, f64::max);
+    let grid = CellGrid::new(pos, 2.0 * rmax + range.max(0.0));
+    let chunks: Vec<Vec<(u32, u32)>> = (0..pos.len())
+        .collect::<Vec<_>>()
+        .par_chunks(CHUNK)
+        .map(|idx| {
+            let mut out = Vec::new();
+            let mut mine: Vec<u32> = Vec::new();
+            for &i in idx {
+                mine.clear();
+                let (pi, ri) = (pos[i], radius[i]);
+                grid.for_each_near(pi, |j| {
+                    let j_us = j as usize;
+                    if j_us > i {
+                        let cut = ri + radius[j_us] + range;
+                        if pi.distance_squared(pos[j_us]) < cut * cut {
+                            mine.push(j);
+                        }
+                    }
+                });
+                mine.sort_unstable();
+                out.extend(mine.iter().map(|&j| (i as u32, j)));
+            }
+            out
+        })
+        .collect();
+    chunks.concat()
+}

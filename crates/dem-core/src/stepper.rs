@@ -1,0 +1,403 @@
+//! The stepper: advances a [`World`] by one step at a time, holding only scratch buffers
+//! (interaction force slots and the per-particle gather adjacency). Stage order: rebuild the
+//! neighbour list if the skin is exceeded -> contact forces -> bond forces and breaks ->
+//! gather per particle -> wall forces -> integrate -> move walls. Each stage is timed.
+
+use crate::bond::{line_angle, update_bond, BondSection, BreakEvent};
+use crate::contact::{ball_ball_stiffness, ball_wall_stiffness, linear_contact, ContactInput};
+use crate::error::{CoreError, Result};
+use crate::integrate::advance;
+use crate::kinematics::{PairForce, PairFrame};
+use crate::par::CHUNK;
+use crate::particles::Fixity;
+use crate::world::World;
+use glam::DVec2;
+use rayon::prelude::*;
+use std::time::{Duration, Instant};
+
+/// Wall-clock time spent in each stage since the stepper was created.
+#[derive(Debug, Clone, Copy, Default, PartialEq)]
+pub struct StageTimes {
+    /// Neighbour-list rebuilds and adjacency construction.
+    pub rebuild: Duration,
+    /// Ball-ball contact forces.
+    pub contacts: Duration,
+    /// Parallel-bond forces and failure.
+    pub bonds: Duration,
+    /// Per-particle gather of interaction forces.
+    pub gather: Duration,
+    /// Ball-wall contacts.
+    pub walls: Duration,
+    /// Integration of the equations of motion.
+    pub integrate: Duration,
+}
+
+/// Scratch state for stepping a [`World`]. Holds nothing that the world's future depends
+/// on: any fresh stepper continues a world bit-identically.
+#[derive(Debug, Default)]
+pub struct Stepper {
+    topology: Option<u64>,
+    /// `adj_start[p]..adj_start[p+1]` indexes `adj`; entries are `slot << 1 | side`
+    /// (side 1: the particle is `j` of the interaction).
+    adj_start: Vec<u32>,
+    adj: Vec<u32>,
+    slots: Vec<PairForce>,
+    times: StageTimes,
+}
+
+/// Per-chunk integration outcome.
+#[derive(Default, Clone, Copy)]
+struct ChunkReport {
+    max_travel: f64,
+    damping_work: f64,
+    fault: Option<(usize, Fault)>,
+}
+
+#[derive(Clone, Copy)]
+enum Fault {
+    NonFinite(&'static str),
+    Runaway(f64, f64),
+}
+
+impl Stepper {
+    /// A stepper with empty scratch buffers; they are sized at the first step.
+    pub fn new() -> Stepper {
+        Stepper::default()
+    }
+
+    /// Time spent per stage so far.
+    pub fn stage_times(&self) -> StageTimes {
+        self.times
+    }
+
+    /// Advances `world` by `n` steps, stopping at the first error.
+    pub fn run(&mut self, world: &mut World, n: u64) -> Result<()> {
+        for _ in 0..n {
+            self.step(world)?;
+        }
+        Ok(())
+    }
+
+    /// Advances `world` by one time step.
+    pub fn step(&mut self, world: &mut World) -> Result<()> {
+        let t0 = Instant::now();
+        if world.needs_rebuild() {
+            world.rebuild()?;
+        }
+        if self.topology != Some(world.verlet.topology) {
+            self.build_adjacency(world);
+            self.topology = Some(world.verlet.topology);
+        }
+        let t1 = Instant::now();
+        self.times.rebuild += t1 - t0;
+        self.contact_forces(world);
+        let t2 = Instant::now();
+        self.times.contacts += t2 - t1;
+        self.bond_forces(world);
+        let t3 = Instant::now();
+        self.times.bonds += t3 - t2;
+        self.gather(world);
+        let t4 = Instant::now();
+        self.times.gather += t4 - t3;
+        wall_forces(world);
+        let t5 = Instant::now();
+        self.times.walls += t5 - t4;
+        let result = integrate(world);
+        self.times.integrate += t5.elapsed();
+        result
+    }
+
+    fn build_adjacency(&mut self, world: &World) {
+        let n = world.particles.len();
+        let np = world.pairs.len();
+        let mut count = vec![0u32; n + 1];
+        let ends = world.pairs.iter().map(|c| (c.i, c.j)).chain(world.bonds.iter().map(|b| (b.i, b.j)));
+        for (i, j) in ends.clone() {
+            count[i as usize + 1] += 1;
+            count[j as usize + 1] += 1;
+        }
+        for k in 0..n {
+            count[k + 1] += count[k];
+        }
+        let mut fill = count.clone();
+        let mut adj = vec![0u32; count[n] as usize];
+        for (slot, (i, j)) in ends.enumerate() {
+            let s = (slot as u32) << 1;
+            adj[fill[i as usize] as usize] = s;
+            fill[i as usize] += 1;
+            adj[fill[j as usize] as usize] = s | 1;
+            fill[j as usize] += 1;
+        }
+        self.adj_start = count;
+        self.adj = adj;
+        self.slots.clear();
+        self.slots.resize(np + world.bonds.len(), PairForce::default());
+    }
+
+    fn contact_forces(&mut self, world: &mut World) {
+        let p = &world.particles;
+        let cp = world.material.contact;
+        let t = world.config.thickness;
+        let dt = world.clock.dt;
+        let np = world.pairs.len();
+        let (slots, _) = self.slots.split_at_mut(np);
+        world.pairs.par_chunks_mut(CHUNK).zip(slots.par_chunks_mut(CHUNK)).for_each(|(pairs, out)| {
+            for (c, slot) in pairs.iter_mut().zip(out.iter_mut()) {
+                let (i, j) = (c.i as usize, c.j as usize);
+                let frame = PairFrame::ball_ball(p.pos[i], p.pos[j], p.radius[i], p.radius[j]);
+                if frame.overlap <= 0.0 {
+                    c.shear = 0.0;
+                    *slot = PairForce::default();
+                    continue;
+                }
+                let k = ball_ball_stiffness(&cp, p.radius[i], p.radius[j], t);
+                let (dn, ds) = dashpots(&cp, k.kn, k.ks, p.mass[i], p.mass[j]);
+                let out = linear_contact(
+                    &frame,
+                    c.shear,
+                    &ContactInput {
+                        stiffness: k,
+                        friction: cp.friction,
+                        relative_velocity: frame
+                            .relative_velocity(p.vel[i], p.vel[j], p.omega[i], p.omega[j]),
+                        dt,
+                        dashpot_normal: dn,
+                        dashpot_shear: ds,
+                    },
+                );
+                c.shear = out.shear;
+                *slot = out.force;
+            }
+        });
+    }
+
+    fn bond_forces(&mut self, world: &mut World) {
+        let p = &world.particles;
+        let bp = world.material.bond;
+        let t = world.config.thickness;
+        let dt = world.clock.dt;
+        let np = world.pairs.len();
+        let slots = &mut self.slots[np..];
+        let breaks: Vec<Vec<(u32, BreakEvent)>> = world
+            .bonds
+            .par_chunks_mut(CHUNK)
+            .zip(slots.par_chunks_mut(CHUNK))
+            .enumerate()
+            .map(|(chunk, (bonds, out))| {
+                let mut events = Vec::new();
+                for (k, (b, slot)) in bonds.iter_mut().zip(out.iter_mut()).enumerate() {
+                    if b.broken {
+                        *slot = PairForce::default();
+                        continue;
+                    }
+                    let (i, j) = (b.i as usize, b.j as usize);
+                    let frame = PairFrame::ball_ball(p.pos[i], p.pos[j], p.radius[i], p.radius[j]);
+                    let s = BondSection::new(&bp, p.radius[i], p.radius[j], t);
+                    let vrel = frame.relative_velocity(p.vel[i], p.vel[j], p.omega[i], p.omega[j]);
+                    let u = update_bond(
+                        &bp,
+                        &s,
+                        &frame,
+                        (b.normal, b.shear, b.moment),
+                        vrel,
+                        p.omega[j] - p.omega[i],
+                        dt,
+                    );
+                    b.normal = u.normal;
+                    b.shear = u.shear;
+                    b.moment = u.moment;
+                    *slot = u.force;
+                    if let Some(mode) = u.broke {
+                        b.broken = true;
+                        let idx = (chunk * CHUNK + k) as u32;
+                        events.push((
+                            idx,
+                            BreakEvent {
+                                bond: idx,
+                                i: b.i,
+                                j: b.j,
+                                step: 0,
+                                time: 0.0,
+                                midpoint: p.pos[i] + frame.arm_i * frame.normal,
+                                orientation: line_angle(frame.tangent),
+                                length: 2.0 * s.radius,
+                                mode,
+                            },
+                        ));
+                    }
+                }
+                events
+            })
+            .collect();
+        let (step, time) = (world.clock.step, world.clock.time);
+        for (_, mut e) in breaks.into_iter().flatten() {
+            e.step = step;
+            e.time = time;
+            world.record_break(e);
+        }
+    }
+
+    fn gather(&mut self, world: &mut World) {
+        let g = world.config.gravity;
+        let p = &mut world.particles;
+        let (adj_start, adj, slots) = (&self.adj_start, &self.adj, &self.slots);
+        let mass = &p.mass;
+        p.force.par_chunks_mut(CHUNK).zip(p.moment.par_chunks_mut(CHUNK)).enumerate().for_each(
+            |(chunk, (force, moment))| {
+                for (k, (f, m)) in force.iter_mut().zip(moment.iter_mut()).enumerate() {
+                    let q = chunk * CHUNK + k;
+                    let mut fsum = g * mass[q];
+                    let mut msum = 0.0;
+                    for &e in &adj[adj_start[q] as usize..adj_start[q + 1] as usize] {
+                        let s = &slots[(e >> 1) as usize];
+                        if e & 1 == 1 {
+                            fsum += s.force_j;
+                            msum += s.moment_j;
+                        } else {
+                            fsum -= s.force_j;
+                            msum += s.moment_i;
+                        }
+                    }
+                    *f = fsum;
+                    *m = msum;
+                }
+            },
+        );
+    }
+}
+
+/// Dashpot coefficients `c = 2 beta sqrt(m_eff k)` of a ball-ball contact.
+#[inline]
+fn dashpots(cp: &crate::params::ContactParams, kn: f64, ks: f64, mi: f64, mj: f64) -> (f64, f64) {
+    if cp.damp_normal == 0.0 && cp.damp_shear == 0.0 {
+        return (0.0, 0.0);
+    }
+    let m = mi * mj / (mi + mj);
+    (2.0 * cp.damp_normal * (m * kn).sqrt(), 2.0 * cp.damp_shear * (m * ks).sqrt())
+}
+
+/// Ball-wall contacts, serially in wall and candidate order (deterministic), added to the
+/// particle forces; each wall's force is the reaction.
+fn wall_forces(world: &mut World) {
+    let cp = world.material.contact;
+    let k = ball_wall_stiffness(&cp, world.config.thickness);
+    let dt = world.clock.dt;
+    let p = &mut world.particles;
+    for (w, wall) in world.walls.iter_mut().enumerate() {
+        let mu = wall.friction.unwrap_or(cp.friction);
+        let fallback = wall.unit_normal();
+        let mut total = DVec2::ZERO;
+        for c in world.wall_contacts[w].iter_mut() {
+            let q = c.particle as usize;
+            let closest = wall.closest_point(p.pos[q]);
+            let frame = PairFrame::ball_wall(closest, p.pos[q], p.radius[q], fallback);
+            if frame.overlap <= 0.0 {
+                c.shear = 0.0;
+                continue;
+            }
+            let (dn, ds) = if cp.damp_normal == 0.0 && cp.damp_shear == 0.0 {
+                (0.0, 0.0)
+            } else {
+                let m = p.mass[q];
+                (2.0 * cp.damp_normal * (m * k.kn).sqrt(), 2.0 * cp.damp_shear * (m * k.ks).sqrt())
+            };
+            let out = linear_contact(
+                &frame,
+                c.shear,
+                &ContactInput {
+                    stiffness: k,
+                    friction: mu,
+                    relative_velocity: frame.relative_velocity(wall.velocity, p.vel[q], 0.0, p.omega[q]),
+                    dt,
+                    dashpot_normal: dn,
+                    dashpot_shear: ds,
+                },
+            );
+            c.shear = out.shear;
+            p.force[q] += out.force.force_j;
+            p.moment[q] += out.force.moment_j;
+            total -= out.force.force_j;
+        }
+        wall.force = total;
+    }
+}
+
+/// Integrates every particle (parallel over fixed chunks), checks for faults, then moves the
+/// walls and advances the clock.
+fn integrate(world: &mut World) -> Result<()> {
+    let dt = world.clock.dt;
+    let damping = world.config.damping;
+    let runaway = world.config.runaway_fraction;
+    let p = &mut world.particles;
+    let (force, moment, mass, inertia, radius, fixity) =
+        (&p.force, &p.moment, &p.mass, &p.inertia, &p.radius, &p.fixity);
+    let reports: Vec<ChunkReport> = p
+        .pos
+        .par_chunks_mut(CHUNK)
+        .zip(p.vel.par_chunks_mut(CHUNK))
+        .zip(p.angle.par_chunks_mut(CHUNK).zip(p.omega.par_chunks_mut(CHUNK)))
+        .enumerate()
+        .map(|(chunk, ((pos, vel), (angle, omega)))| {
+            let mut r = ChunkReport::default();
+            for k in 0..pos.len() {
+                let q = chunk * CHUNK + k;
+                let (f, m, fx) = (force[q], moment[q], fixity[q]);
+                let v0 = vel[k];
+                let w0 = omega[k];
+                let (vx, fdx) = advance(&damping, f.x, v0.x, mass[q], dt, fx.contains(Fixity::X));
+                let (vy, fdy) = advance(&damping, f.y, v0.y, mass[q], dt, fx.contains(Fixity::Y));
+                let (w, md) = advance(&damping, m, w0, inertia[q], dt, fx.contains(Fixity::ROTATION));
+                let v = DVec2::new(vx, vy);
+                let step = v * dt;
+                pos[k] += step;
+                vel[k] = v;
+                angle[k] += w * dt;
+                omega[k] = w;
+                // Work of the damping forces over the step, with mid-step velocities.
+                r.damping_work -=
+                    (fdx * 0.5 * (v0.x + vx) + fdy * 0.5 * (v0.y + vy) + md * 0.5 * (w0 + w)) * dt;
+                let travel = step.length();
+                r.max_travel = r.max_travel.max(travel);
+                if r.fault.is_none() {
+                    if !(f.is_finite() && m.is_finite()) {
+                        r.fault = Some((q, Fault::NonFinite("force")));
+                    } else if !(pos[k].is_finite() && v.is_finite() && w.is_finite()) {
+                        r.fault = Some((q, Fault::NonFinite("position or velocity")));
+                    } else if travel > runaway * radius[q] {
+                        r.fault = Some((q, Fault::Runaway(travel, runaway * radius[q])));
+                    }
+                }
+            }
+            r
+        })
+        .collect();
+    let step = world.clock.step;
+    let mut max_travel: f64 = 0.0;
+    for r in &reports {
+        if let Some((particle, fault)) = r.fault {
+            return Err(match fault {
+                Fault::NonFinite(quantity) => CoreError::NonFinite { step, particle, quantity },
+                Fault::Runaway(displacement, limit) => {
+                    CoreError::Runaway { step, particle, displacement, limit, fraction: runaway }
+                }
+            });
+        }
+        max_travel = max_travel.max(r.max_travel);
+        world.damping_dissipated += r.damping_work;
+    }
+    let mut wall_travel: f64 = 0.0;
+    for wall in &mut world.walls {
+        let d = wall.velocity * dt;
+        wall.p0 += d;
+        wall.p1 += d;
+        wall.displacement += d;
+        // Work on the particles = -(force on wall) . displacement.
+        wall.work -= wall.force.dot(d);
+        wall_travel = wall_travel.max(d.length());
+    }
+    world.verlet.particle_travel += max_travel;
+    world.verlet.wall_travel += wall_travel;
+    world.clock.step += 1;
+    world.clock.time += dt;
+    Ok(())
+}

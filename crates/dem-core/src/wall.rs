@@ -1,0 +1,96 @@
+//! Rigid walls: line segments moving with a prescribed velocity. Each wall reports the force
+//! the particles exert on it and its displacement. Ball-wall contacts use the linear law with
+//! the deformability stiffness `kn = 2 t E*`.
+
+use crate::error::{non_negative, CoreError, Result};
+use glam::DVec2;
+use serde::{Deserialize, Serialize};
+
+/// A rigid segment wall from `p0` to `p1`.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct Wall {
+    /// First end point (m).
+    pub p0: DVec2,
+    /// Second end point (m).
+    pub p1: DVec2,
+    /// Prescribed translational velocity (m/s).
+    pub velocity: DVec2,
+    /// Friction coefficient of ball-wall contacts; `None` uses the material's.
+    pub friction: Option<f64>,
+    /// Force exerted by the particles on the wall in the last step (N per thickness).
+    pub force: DVec2,
+    /// Total displacement since creation (m).
+    pub displacement: DVec2,
+    /// Work done by the wall on the particles so far (J per thickness).
+    pub work: f64,
+}
+
+impl Wall {
+    /// A wall segment at rest; errors if the end points coincide or are not finite.
+    pub fn segment(p0: DVec2, p1: DVec2) -> Result<Wall> {
+        for v in [p0.x, p0.y, p1.x, p1.y] {
+            if !v.is_finite() {
+                return Err(CoreError::InvalidParameter {
+                    field: "wall.endpoint",
+                    value: v,
+                    allowed: "finite coordinates",
+                });
+            }
+        }
+        let len = (p1 - p0).length();
+        if len <= 0.0 {
+            return Err(CoreError::InvalidParameter { field: "wall.length", value: len, allowed: "> 0" });
+        }
+        Ok(Wall {
+            p0,
+            p1,
+            velocity: DVec2::ZERO,
+            friction: None,
+            force: DVec2::ZERO,
+            displacement: DVec2::ZERO,
+            work: 0.0,
+        })
+    }
+
+    /// Sets a friction coefficient for this wall's contacts (builder style).
+    pub fn with_friction(mut self, friction: f64) -> Result<Wall> {
+        non_negative("wall.friction", friction)?;
+        self.friction = Some(friction);
+        Ok(self)
+    }
+
+    /// Sets the prescribed velocity (builder style).
+    pub fn with_velocity(mut self, velocity: DVec2) -> Wall {
+        self.velocity = velocity;
+        self
+    }
+
+    /// Closest point of the segment to `x`.
+    #[inline]
+    pub fn closest_point(&self, x: DVec2) -> DVec2 {
+        let e = self.p1 - self.p0;
+        let s = ((x - self.p0).dot(e) / e.length_squared()).clamp(0.0, 1.0);
+        self.p0 + s * e
+    }
+
+    /// Unit normal of the segment, `perp(p1 - p0)` normalised (left side of `p0 -> p1`).
+    #[inline]
+    pub fn unit_normal(&self) -> DVec2 {
+        crate::kinematics::perp((self.p1 - self.p0).normalize())
+    }
+
+    /// Distance from `x` to the segment.
+    #[inline]
+    pub fn distance(&self, x: DVec2) -> f64 {
+        (x - self.closest_point(x)).length()
+    }
+}
+
+/// Persistent state of a potential ball-wall contact (kept in the wall's candidate list).
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+pub struct WallContact {
+    /// Particle index.
+    pub particle: u32,
+    /// Linear shear force on the particle along the current tangent (N per thickness).
+    pub shear: f64,
+}

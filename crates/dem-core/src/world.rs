@@ -1,0 +1,745 @@
+//! The complete, serialisable simulation state: material, configuration, particles, bonds,
+//! neighbour pairs with contact history, walls, crack log, clock and energy ledger.
+//! A [`World`] reloaded from its JSON continues bit-identically under a new
+//! [`Stepper`](crate::Stepper).
+
+use crate::bond::{bond_strain_energy, Bond, BondSection, BreakEvent, BreakMode};
+use crate::contact::{ball_ball_stiffness, ball_wall_stiffness, contact_strain_energy};
+use crate::error::{in_range, non_negative, positive, CoreError, Result};
+use crate::grid::{neighbour_pairs, CellGrid};
+use crate::kinematics::PairFrame;
+use crate::pairs::{self, Pair};
+use crate::par::ordered_sum;
+use crate::params::{DampingParams, Material};
+use crate::particles::{Fixity, Particles};
+use crate::timestep::{StiffnessSum, TimeStep};
+use crate::wall::{Wall, WallContact};
+use glam::DVec2;
+use serde::{Deserialize, Serialize};
+use std::path::Path;
+
+/// Settings of the stepping scheme (not of the material).
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct WorldConfig {
+    /// Out-of-plane thickness `t` (m); PFC2D uses 1 m.
+    pub thickness: f64,
+    /// Damping of the equations of motion.
+    pub damping: DampingParams,
+    /// Time-step choice.
+    pub timestep: TimeStep,
+    /// Verlet skin as a fraction of the smallest radius (-), in `(0, 2]`.
+    pub skin_fraction: f64,
+    /// Body-force acceleration (m/s^2), zero by default.
+    pub gravity: DVec2,
+    /// Runaway limit: a particle moving more than this fraction of its radius in one step
+    /// stops the run with [`CoreError::Runaway`], in `(0, 1]`.
+    pub runaway_fraction: f64,
+}
+
+impl Default for WorldConfig {
+    fn default() -> Self {
+        WorldConfig {
+            thickness: 1.0,
+            damping: DampingParams::QUASI_STATIC,
+            timestep: TimeStep::default(),
+            skin_fraction: 0.2,
+            gravity: DVec2::ZERO,
+            runaway_fraction: 0.5,
+        }
+    }
+}
+
+impl WorldConfig {
+    /// Checks every field; the error names the field, value and allowed range.
+    pub fn validate(&self) -> Result<()> {
+        positive("config.thickness", self.thickness)?;
+        self.damping.validate()?;
+        match self.timestep {
+            TimeStep::Auto { safety } => {
+                in_range("config.timestep.safety", safety, f64::MIN_POSITIVE, 1.0, "in (0, 1]")?;
+            }
+            TimeStep::Fixed(dt) => {
+                positive("config.timestep.fixed", dt)?;
+            }
+        }
+        in_range("config.skin_fraction", self.skin_fraction, f64::MIN_POSITIVE, 2.0, "in (0, 2]")?;
+        for g in [self.gravity.x, self.gravity.y] {
+            if !g.is_finite() {
+                return Err(CoreError::InvalidParameter {
+                    field: "config.gravity",
+                    value: g,
+                    allowed: "finite",
+                });
+            }
+        }
+        in_range("config.runaway_fraction", self.runaway_fraction, f64::MIN_POSITIVE, 1.0, "in (0, 1]")?;
+        Ok(())
+    }
+}
+
+/// Energy terms of the world (J per thickness).
+#[derive(Debug, Clone, Copy, Default, PartialEq, Serialize, Deserialize)]
+pub struct Energies {
+    /// Translational plus rotational kinetic energy (half-step velocities).
+    pub kinetic: f64,
+    /// Strain energy of intact bonds.
+    pub bond_strain: f64,
+    /// Strain energy of ball-ball and ball-wall contacts.
+    pub contact_strain: f64,
+    /// Energy dissipated by local and viscous damping so far.
+    pub damping_dissipated: f64,
+    /// Work done by walls on the particles so far.
+    pub wall_work: f64,
+}
+
+/// Counters and clock of a world.
+#[derive(Debug, Clone, Copy, Default, PartialEq, Serialize, Deserialize)]
+pub struct Clock {
+    /// Steps taken.
+    pub step: u64,
+    /// Simulated time (s).
+    pub time: f64,
+    /// Current time step (s); 0 until the first step.
+    pub dt: f64,
+}
+
+/// Verlet-list bookkeeping: displacement bounds since the last rebuild.
+#[derive(Debug, Clone, Copy, Default, PartialEq, Serialize, Deserialize)]
+pub(crate) struct Verlet {
+    /// Skin of the current list (m).
+    pub skin: f64,
+    /// Upper bound of any particle's displacement since the last rebuild (m).
+    pub particle_travel: f64,
+    /// Largest wall displacement since the last rebuild (m).
+    pub wall_travel: f64,
+    /// The list is stale (structure changed) and must be rebuilt before the next step.
+    pub stale: bool,
+    /// Incremented whenever pairs, bonds or particle indices change.
+    pub topology: u64,
+    /// Critical step of the current list (s).
+    pub critical_dt: f64,
+}
+
+/// The whole state of a simulation. Build it with [`World::new`], add particles, walls and
+/// bonds, then advance it with a [`Stepper`](crate::Stepper).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct World {
+    pub(crate) material: Material,
+    pub(crate) config: WorldConfig,
+    pub(crate) particles: Particles,
+    pub(crate) bonds: Vec<Bond>,
+    pub(crate) pairs: Vec<Pair>,
+    pub(crate) walls: Vec<Wall>,
+    pub(crate) wall_contacts: Vec<Vec<WallContact>>,
+    pub(crate) cracks: Vec<BreakEvent>,
+    pub(crate) clock: Clock,
+    pub(crate) verlet: Verlet,
+    pub(crate) damping_dissipated: f64,
+    pub(crate) broken_tensile: u64,
+    pub(crate) broken_shear: u64,
+}
+
+impl World {
+    /// An empty world; both the material and the configuration are validated.
+    pub fn new(material: Material, config: WorldConfig) -> Result<World> {
+        material.validate()?;
+        config.validate()?;
+        Ok(World {
+            material,
+            config,
+            particles: Particles::default(),
+            bonds: Vec::new(),
+            pairs: Vec::new(),
+            walls: Vec::new(),
+            wall_contacts: Vec::new(),
+            cracks: Vec::new(),
+            clock: Clock::default(),
+            verlet: Verlet { stale: true, ..Verlet::default() },
+            damping_dissipated: 0.0,
+            broken_tensile: 0,
+            broken_shear: 0,
+        })
+    }
+
+    /// Adds a disk of `radius` at `pos` with the material's density; returns its index.
+    pub fn add_particle(&mut self, pos: DVec2, radius: f64) -> Result<u32> {
+        let k = self.particles.push(pos, radius, self.material.density, self.config.thickness)?;
+        self.mark_stale();
+        Ok(k as u32)
+    }
+
+    /// Adds a wall; returns its index.
+    pub fn add_wall(&mut self, wall: Wall) -> usize {
+        self.walls.push(wall);
+        self.wall_contacts.push(Vec::new());
+        self.mark_stale();
+        self.walls.len() - 1
+    }
+
+    /// Removes every wall (e.g. releasing a specimen from its vessel).
+    pub fn clear_walls(&mut self) {
+        self.walls.clear();
+        self.wall_contacts.clear();
+        self.mark_stale();
+    }
+
+    /// The material.
+    pub fn material(&self) -> &Material {
+        &self.material
+    }
+    /// The stepping configuration.
+    pub fn config(&self) -> &WorldConfig {
+        &self.config
+    }
+    /// Replaces the stepping configuration (validated), e.g. to change damping between stages.
+    pub fn set_config(&mut self, config: WorldConfig) -> Result<()> {
+        config.validate()?;
+        self.config = config;
+        self.mark_stale();
+        Ok(())
+    }
+    /// Replaces the material (validated); masses are recomputed from the new density.
+    pub fn set_material(&mut self, material: Material) -> Result<()> {
+        material.validate()?;
+        self.material = material;
+        for k in 0..self.particles.len() {
+            let r = self.particles.radius[k];
+            self.set_mass_from_radius(k, r);
+        }
+        self.mark_stale();
+        Ok(())
+    }
+    /// The particles.
+    pub fn particles(&self) -> &Particles {
+        &self.particles
+    }
+    /// All bonds, intact and broken, sorted by `(i, j)`.
+    pub fn bonds(&self) -> &[Bond] {
+        &self.bonds
+    }
+    /// Neighbour pairs of the current Verlet list (contacts and near-contacts).
+    pub fn pairs(&self) -> &[Pair] {
+        &self.pairs
+    }
+    /// The walls.
+    pub fn walls(&self) -> &[Wall] {
+        &self.walls
+    }
+    /// Every bond break so far, in the order they happened.
+    pub fn cracks(&self) -> &[BreakEvent] {
+        &self.cracks
+    }
+    /// Steps, time and current time step.
+    pub fn clock(&self) -> Clock {
+        self.clock
+    }
+    /// Number of bonds broken in tension and in shear so far.
+    pub fn broken_counts(&self) -> (u64, u64) {
+        (self.broken_tensile, self.broken_shear)
+    }
+    /// Number of intact bonds.
+    pub fn intact_bonds(&self) -> usize {
+        self.bonds.iter().filter(|b| !b.broken).count()
+    }
+    /// Number of ball-ball contacts with positive overlap.
+    pub fn contact_count(&self) -> usize {
+        let p = &self.particles;
+        self.pairs
+            .iter()
+            .filter(|c| {
+                let (i, j) = (c.i as usize, c.j as usize);
+                p.pos[i].distance(p.pos[j]) < p.radius[i] + p.radius[j]
+            })
+            .count()
+    }
+
+    fn check_particle(&self, k: usize) -> Result<()> {
+        if k < self.particles.len() {
+            Ok(())
+        } else {
+            Err(CoreError::IndexOutOfRange { what: "particle", index: k, len: self.particles.len() })
+        }
+    }
+
+    fn check_wall(&self, k: usize) -> Result<()> {
+        if k < self.walls.len() {
+            Ok(())
+        } else {
+            Err(CoreError::IndexOutOfRange { what: "wall", index: k, len: self.walls.len() })
+        }
+    }
+
+    fn mark_stale(&mut self) {
+        self.verlet.stale = true;
+    }
+
+    fn set_mass_from_radius(&mut self, k: usize, r: f64) {
+        let m = self.material.density * std::f64::consts::PI * r * r * self.config.thickness;
+        self.particles.radius[k] = r;
+        self.particles.mass[k] = m;
+        self.particles.inertia[k] = 0.5 * m * r * r;
+    }
+
+    /// Sets the (half-step) velocity of particle `k` (m/s).
+    pub fn set_velocity(&mut self, k: usize, v: DVec2) -> Result<()> {
+        self.check_particle(k)?;
+        if !(v.x.is_finite() && v.y.is_finite()) {
+            return Err(CoreError::InvalidParameter {
+                field: "particle.velocity",
+                value: v.x + v.y,
+                allowed: "finite",
+            });
+        }
+        self.particles.vel[k] = v;
+        Ok(())
+    }
+
+    /// Sets the angular velocity of particle `k` (rad/s).
+    pub fn set_omega(&mut self, k: usize, w: f64) -> Result<()> {
+        self.check_particle(k)?;
+        if !w.is_finite() {
+            return Err(CoreError::InvalidParameter { field: "particle.omega", value: w, allowed: "finite" });
+        }
+        self.particles.omega[k] = w;
+        Ok(())
+    }
+
+    /// Moves particle `k` to `pos` (m); the neighbour list is rebuilt before the next step.
+    pub fn set_position(&mut self, k: usize, pos: DVec2) -> Result<()> {
+        self.check_particle(k)?;
+        if !(pos.x.is_finite() && pos.y.is_finite()) {
+            return Err(CoreError::InvalidParameter {
+                field: "particle.position",
+                value: pos.x + pos.y,
+                allowed: "finite",
+            });
+        }
+        self.particles.pos[k] = pos;
+        self.mark_stale();
+        Ok(())
+    }
+
+    /// Sets the fixity flags of particle `k`.
+    pub fn set_fixity(&mut self, k: usize, f: Fixity) -> Result<()> {
+        self.check_particle(k)?;
+        self.particles.fixity[k] = f;
+        Ok(())
+    }
+
+    /// Sets the radius of particle `k` (m); mass and inertia follow.
+    pub fn set_radius(&mut self, k: usize, r: f64) -> Result<()> {
+        self.check_particle(k)?;
+        positive("particle.radius", r)?;
+        self.set_mass_from_radius(k, r);
+        self.mark_stale();
+        Ok(())
+    }
+
+    /// Multiplies every radius by `factor` (radius expansion); mass and inertia follow.
+    pub fn scale_radii(&mut self, factor: f64) -> Result<()> {
+        positive("scale_radii.factor", factor)?;
+        for k in 0..self.particles.len() {
+            let r = self.particles.radius[k] * factor;
+            self.set_mass_from_radius(k, r);
+        }
+        self.mark_stale();
+        Ok(())
+    }
+
+    /// Sets the prescribed velocity of wall `k` (m/s).
+    pub fn set_wall_velocity(&mut self, k: usize, v: DVec2) -> Result<()> {
+        self.check_wall(k)?;
+        if !(v.x.is_finite() && v.y.is_finite()) {
+            return Err(CoreError::InvalidParameter {
+                field: "wall.velocity",
+                value: v.x + v.y,
+                allowed: "finite",
+            });
+        }
+        self.walls[k].velocity = v;
+        Ok(())
+    }
+
+    /// Moves wall `k` by `offset` (m) instantly; the neighbour list is rebuilt.
+    pub fn translate_wall(&mut self, k: usize, offset: DVec2) -> Result<()> {
+        self.check_wall(k)?;
+        let w = &mut self.walls[k];
+        w.p0 += offset;
+        w.p1 += offset;
+        w.displacement += offset;
+        self.mark_stale();
+        Ok(())
+    }
+
+    /// Sets every velocity and angular velocity to zero.
+    pub fn zero_velocities(&mut self) {
+        self.particles.vel.iter_mut().for_each(|v| *v = DVec2::ZERO);
+        self.particles.omega.iter_mut().for_each(|w| *w = 0.0);
+    }
+
+    /// Installs a parallel bond between every not yet bonded pair whose surface gap is at most
+    /// the material's `bond_gap` (overlapping pairs included). Returns how many were added.
+    pub fn install_bonds(&mut self) -> usize {
+        let g = self.material.bond_gap;
+        let p = &self.particles;
+        // Strictly closer than g + a hair, so that gap == g is included.
+        let keys = neighbour_pairs(&p.pos, &p.radius, g * (1.0 + 1e-12) + f64::MIN_POSITIVE);
+        let old = std::mem::take(&mut self.bonds);
+        let mut merged = Vec::with_capacity(old.len() + keys.len());
+        let (mut a, mut b) = (0, 0);
+        let mut added = 0;
+        while a < old.len() || b < keys.len() {
+            let ka = old.get(a).map(|x| (x.i, x.j));
+            let kb = keys.get(b).copied();
+            match (ka, kb) {
+                (Some(x), Some(y)) if x == y => {
+                    merged.push(old[a]);
+                    a += 1;
+                    b += 1;
+                }
+                (Some(x), Some(y)) if x < y => {
+                    merged.push(old[a]);
+                    a += 1;
+                }
+                (Some(_), None) => {
+                    merged.push(old[a]);
+                    a += 1;
+                }
+                (_, Some(y)) => {
+                    merged.push(Bond::new(y.0, y.1));
+                    added += 1;
+                    b += 1;
+                }
+                (None, None) => unreachable!(),
+            }
+        }
+        self.bonds = merged;
+        self.verlet.topology += 1;
+        added
+    }
+
+    /// Adds one bond between particles `i` and `j` (any gap). Errors for a self bond or a
+    /// missing particle; bonding an already bonded pair is a no-op returning `false`.
+    pub fn add_bond(&mut self, i: usize, j: usize) -> Result<bool> {
+        self.check_particle(i)?;
+        self.check_particle(j)?;
+        if i == j {
+            return Err(CoreError::SelfBond(i));
+        }
+        let b = Bond::new(i as u32, j as u32);
+        match self.bonds.binary_search_by(|x| (x.i, x.j).cmp(&(b.i, b.j))) {
+            Ok(_) => Ok(false),
+            Err(pos) => {
+                self.bonds.insert(pos, b);
+                self.verlet.topology += 1;
+                Ok(true)
+            }
+        }
+    }
+
+    /// Removes every particle with `remove[k] == true`, with its bonds, contacts and wall
+    /// contacts; survivors keep their order. Returns the new index of each old particle.
+    /// The crack log keeps the indices valid at the time of each break.
+    pub fn remove_particles(&mut self, remove: &[bool]) -> Result<Vec<Option<u32>>> {
+        if remove.len() != self.particles.len() {
+            return Err(CoreError::IndexOutOfRange {
+                what: "removal mask",
+                index: remove.len(),
+                len: self.particles.len(),
+            });
+        }
+        let mut map = vec![None; remove.len()];
+        let mut next = 0u32;
+        for (k, &r) in remove.iter().enumerate() {
+            if !r {
+                map[k] = Some(next);
+                next += 1;
+            }
+        }
+        let keep: Vec<bool> = remove.iter().map(|r| !r).collect();
+        self.particles.retain(&keep);
+        let remap = |i: u32, j: u32| -> Option<(u32, u32)> { Some((map[i as usize]?, map[j as usize]?)) };
+        self.bonds =
+            self.bonds.iter().filter_map(|b| remap(b.i, b.j).map(|(i, j)| Bond { i, j, ..*b })).collect();
+        self.pairs =
+            self.pairs.iter().filter_map(|c| remap(c.i, c.j).map(|(i, j)| Pair { i, j, ..*c })).collect();
+        for list in &mut self.wall_contacts {
+            *list = list
+                .iter()
+                .filter_map(|c| map[c.particle as usize].map(|p| WallContact { particle: p, ..*c }))
+                .collect();
+        }
+        self.mark_stale();
+        self.verlet.topology += 1;
+        Ok(map)
+    }
+
+    /// Renumbers the particles in cell order of a uniform grid (better memory locality for
+    /// stepping). Bonds, pairs and wall contacts follow. Returns `order`, where new index `k`
+    /// is old particle `order[k]`.
+    pub fn sort_by_cell(&mut self) -> Vec<u32> {
+        let rmax = self.particles.max_radius();
+        let order = CellGrid::new(&self.particles.pos, 2.0 * rmax).cell_order().to_vec();
+        let mut inverse = vec![0u32; order.len()];
+        for (new, &old) in order.iter().enumerate() {
+            inverse[old as usize] = new as u32;
+        }
+        self.particles.permute(&order);
+        let fix = |i: u32, j: u32| {
+            let (a, b) = (inverse[i as usize], inverse[j as usize]);
+            if a < b {
+                (a, b, false)
+            } else {
+                (b, a, true)
+            }
+        };
+        for b in &mut self.bonds {
+            let (i, j, swapped) = fix(b.i, b.j);
+            *b = Bond { i, j, ..*b };
+            if swapped {
+                // n and t both flip, so the shear component keeps its sign; the couple on the
+                // new j is the old couple on i.
+                b.moment = -b.moment;
+            }
+        }
+        self.bonds.sort_by_key(|b| (b.i, b.j));
+        for c in &mut self.pairs {
+            let (i, j, _) = fix(c.i, c.j);
+            *c = Pair { i, j, ..*c };
+        }
+        self.pairs.sort_by_key(|c| (c.i, c.j));
+        for list in &mut self.wall_contacts {
+            for c in list.iter_mut() {
+                c.particle = inverse[c.particle as usize];
+            }
+            list.sort_by_key(|c| c.particle);
+        }
+        self.mark_stale();
+        self.verlet.topology += 1;
+        order
+    }
+
+    /// True if the neighbour list must be rebuilt before the next step.
+    pub(crate) fn needs_rebuild(&self) -> bool {
+        let v = &self.verlet;
+        v.stale || 2.0 * v.particle_travel >= v.skin || v.particle_travel + v.wall_travel >= v.skin
+    }
+
+    /// Rebuilds the neighbour pairs (keeping shear history), the wall candidate lists and the
+    /// critical time step; sets `dt` by the [`TimeStep`] rule.
+    pub(crate) fn rebuild(&mut self) -> Result<()> {
+        if self.particles.is_empty() {
+            return Err(CoreError::Empty);
+        }
+        let p = &self.particles;
+        let skin = self.config.skin_fraction * p.min_radius();
+        let keys = neighbour_pairs(&p.pos, &p.radius, skin);
+        self.pairs = pairs::merge(&self.pairs, &keys);
+        for (w, wall) in self.walls.iter().enumerate() {
+            let old = std::mem::take(&mut self.wall_contacts[w]);
+            let mut k = 0;
+            let mut list = Vec::new();
+            for q in 0..p.len() {
+                if wall.distance(p.pos[q]) < p.radius[q] + skin {
+                    while k < old.len() && (old[k].particle as usize) < q {
+                        k += 1;
+                    }
+                    let shear =
+                        if k < old.len() && old[k].particle as usize == q { old[k].shear } else { 0.0 };
+                    list.push(WallContact { particle: q as u32, shear });
+                }
+            }
+            self.wall_contacts[w] = list;
+        }
+        self.verlet.skin = skin;
+        self.verlet.particle_travel = 0.0;
+        self.verlet.wall_travel = 0.0;
+        self.verlet.stale = false;
+        self.verlet.topology += 1;
+        self.verlet.critical_dt = self.critical_timestep();
+        self.clock.dt = match self.config.timestep {
+            TimeStep::Auto { safety } => safety * self.verlet.critical_dt,
+            TimeStep::Fixed(dt) => {
+                if dt > self.verlet.critical_dt {
+                    return Err(CoreError::TimeStepTooLarge {
+                        dt,
+                        critical: self.verlet.critical_dt,
+                        step: self.clock.step,
+                    });
+                }
+                dt
+            }
+        };
+        Ok(())
+    }
+
+    /// PFC's critical time-step estimate for the current neighbour list, bonds and walls
+    /// (see [`crate::timestep`]). Each particle counts at least one ball-ball contact with
+    /// a twin, so free particles get a sensible value too.
+    pub fn critical_timestep(&self) -> f64 {
+        let p = &self.particles;
+        let t = self.config.thickness;
+        let mut sums = vec![StiffnessSum::default(); p.len()];
+        let cp = &self.material.contact;
+        for c in &self.pairs {
+            let (i, j) = (c.i as usize, c.j as usize);
+            let k = ball_ball_stiffness(cp, p.radius[i], p.radius[j], t);
+            sums[i].add(k.kn, k.ks, p.radius[i], 0.0);
+            sums[j].add(k.kn, k.ks, p.radius[j], 0.0);
+        }
+        for b in self.bonds.iter().filter(|b| !b.broken) {
+            let (i, j) = (b.i as usize, b.j as usize);
+            let s = BondSection::new(&self.material.bond, p.radius[i], p.radius[j], t);
+            let (kn, ks, kr) = (s.kn * s.area, s.ks * s.area, s.kn * s.inertia);
+            sums[i].add(kn, ks, p.radius[i], kr);
+            sums[j].add(kn, ks, p.radius[j], kr);
+        }
+        let kw = ball_wall_stiffness(cp, t);
+        for list in &self.wall_contacts {
+            for c in list {
+                let q = c.particle as usize;
+                sums[q].add(kw.kn, kw.ks, p.radius[q], 0.0);
+            }
+        }
+        let mut dt = f64::INFINITY;
+        for q in 0..p.len() {
+            let own = ball_ball_stiffness(cp, p.radius[q], p.radius[q], t);
+            let mut s = sums[q];
+            s.translation = s.translation.max(own.kn + own.ks);
+            s.rotation = s.rotation.max(own.ks * p.radius[q] * p.radius[q]);
+            dt = dt.min(s.critical(p.mass[q], p.inertia[q]));
+        }
+        dt
+    }
+
+    /// Current energies. Strain energies are evaluated from the stored forces and overlaps.
+    pub fn energies(&self) -> Energies {
+        let p = &self.particles;
+        let t = self.config.thickness;
+        let kinetic = ordered_sum(p.len(), |k| {
+            0.5 * p.mass[k] * p.vel[k].length_squared() + 0.5 * p.inertia[k] * p.omega[k] * p.omega[k]
+        });
+        let bp = &self.material.bond;
+        let bond_strain = ordered_sum(self.bonds.len(), |k| {
+            let b = &self.bonds[k];
+            if b.broken {
+                return 0.0;
+            }
+            let s = BondSection::new(bp, p.radius[b.i as usize], p.radius[b.j as usize], t);
+            bond_strain_energy(&s, b.normal, b.shear, b.moment)
+        });
+        let cp = &self.material.contact;
+        let mut contact_strain = ordered_sum(self.pairs.len(), |k| {
+            let c = &self.pairs[k];
+            let (i, j) = (c.i as usize, c.j as usize);
+            let f = PairFrame::ball_ball(p.pos[i], p.pos[j], p.radius[i], p.radius[j]);
+            if f.overlap <= 0.0 {
+                return 0.0;
+            }
+            let k = ball_ball_stiffness(cp, p.radius[i], p.radius[j], t);
+            contact_strain_energy(k, k.kn * f.overlap, c.shear)
+        });
+        let kw = ball_wall_stiffness(cp, t);
+        for (w, list) in self.wall_contacts.iter().enumerate() {
+            for c in list {
+                let q = c.particle as usize;
+                let overlap = p.radius[q] - self.walls[w].distance(p.pos[q]);
+                if overlap > 0.0 {
+                    contact_strain += contact_strain_energy(kw, kw.kn * overlap, c.shear);
+                }
+            }
+        }
+        Energies {
+            kinetic,
+            bond_strain,
+            contact_strain,
+            damping_dissipated: self.damping_dissipated,
+            wall_work: self.walls.iter().map(|w| w.work).sum(),
+        }
+    }
+
+    /// Records a bond break (called by the stepper in bond order).
+    pub(crate) fn record_break(&mut self, event: BreakEvent) {
+        match event.mode {
+            BreakMode::Tensile => self.broken_tensile += 1,
+            BreakMode::Shear => self.broken_shear += 1,
+        }
+        self.cracks.push(event);
+    }
+
+    /// Serialises the whole state to JSON (every `f64` round-trips exactly).
+    pub fn to_json(&self) -> Result<String> {
+        serde_json::to_string(self).map_err(|e| CoreError::Checkpoint(e.to_string()))
+    }
+
+    /// Reads a state written by [`World::to_json`], validating material and configuration.
+    pub fn from_json(text: &str) -> Result<World> {
+        let w: World = serde_json::from_str(text).map_err(|e| CoreError::Checkpoint(e.to_string()))?;
+        w.material.validate()?;
+        w.config.validate()?;
+        w.check_consistency()?;
+        Ok(w)
+    }
+
+    /// Writes the JSON state atomically: to `path.tmp`, then renamed over `path`.
+    pub fn save(&self, path: &Path) -> Result<()> {
+        let text = self.to_json()?;
+        let tmp = path.with_extension("tmp");
+        let io = |e: std::io::Error| CoreError::Checkpoint(format!("{}: {e}", path.display()));
+        std::fs::write(&tmp, text).map_err(io)?;
+        std::fs::rename(&tmp, path).map_err(io)
+    }
+
+    /// Loads a state saved by [`World::save`]; the error names the file and the problem.
+    pub fn load(path: &Path) -> Result<World> {
+        let text = std::fs::read_to_string(path)
+            .map_err(|e| CoreError::Checkpoint(format!("{}: {e}", path.display())))?;
+        World::from_json(&text).map_err(|e| CoreError::Checkpoint(format!("{}: {e}", path.display())))
+    }
+
+    /// Checks array lengths and indices of a deserialised state.
+    fn check_consistency(&self) -> Result<()> {
+        let p = &self.particles;
+        let n = p.pos.len();
+        let lens = [
+            p.vel.len(),
+            p.angle.len(),
+            p.omega.len(),
+            p.radius.len(),
+            p.mass.len(),
+            p.inertia.len(),
+            p.force.len(),
+            p.moment.len(),
+            p.fixity.len(),
+        ];
+        if lens.iter().any(|&l| l != n) {
+            return Err(CoreError::Checkpoint("particle arrays have different lengths".into()));
+        }
+        let bad = |i: u32, j: u32| i >= j || j as usize >= n;
+        if let Some(b) = self.bonds.iter().find(|b| bad(b.i, b.j)) {
+            return Err(CoreError::IndexOutOfRange { what: "bond particle", index: b.j as usize, len: n });
+        }
+        if let Some(c) = self.pairs.iter().find(|c| bad(c.i, c.j)) {
+            return Err(CoreError::IndexOutOfRange { what: "pair particle", index: c.j as usize, len: n });
+        }
+        if self.wall_contacts.len() != self.walls.len() {
+            return Err(CoreError::Checkpoint("wall contact lists do not match walls".into()));
+        }
+        for list in &self.wall_contacts {
+            if let Some(c) = list.iter().find(|c| c.particle as usize >= n) {
+                return Err(CoreError::IndexOutOfRange {
+                    what: "wall contact particle",
+                    index: c.particle as usize,
+                    len: n,
+                });
+            }
+        }
+        for k in 0..n {
+            positive("particle.radius", p.radius[k])?;
+            positive("particle.mass", p.mass[k])?;
+        }
+        non_negative("clock.dt", self.clock.dt)?;
+        Ok(())
+    }
+}

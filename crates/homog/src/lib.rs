@@ -1,0 +1,3 @@
+//! # homog
+//!
+//! Effective elastic moduli of porous solids (to be filled by the `[defects]` issue).

@@ -1,0 +1,2 @@
+//! `cargo xtask`: studies, benchmarks and single runs.
+fn main() {}
