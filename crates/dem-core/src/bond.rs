@@ -84,21 +84,38 @@ pub struct BondStress {
     pub tau_strength: f64,
 }
 
+/// The bond law prepared for stepping: [`BondParams`] with derived constants hoisted.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct BondLaw {
+    /// The parameters it was built from.
+    pub params: BondParams,
+    /// `tan(phi)`.
+    pub tan_phi: f64,
+}
+
+impl BondLaw {
+    /// Prepares `params` (assumed validated).
+    pub fn new(params: BondParams) -> BondLaw {
+        BondLaw { params, tan_phi: params.friction_angle.tan() }
+    }
+}
+
 /// Peak stresses of a bond state on a section (eq 8).
 #[inline]
-pub fn bond_stress(p: &BondParams, s: &BondSection, normal: f64, shear: f64, moment: f64) -> BondStress {
-    let sigma_n = normal / s.area;
+pub fn bond_stress(law: &BondLaw, s: &BondSection, normal: f64, shear: f64, moment: f64) -> BondStress {
+    let inv_area = 1.0 / s.area;
+    let sigma_n = normal * inv_area;
     BondStress {
-        sigma: sigma_n + p.moment_factor * moment.abs() * s.radius / s.inertia,
-        tau: shear.abs() / s.area,
-        tau_strength: p.cohesion - sigma_n * p.friction_angle.tan(),
+        sigma: sigma_n + law.params.moment_factor * moment.abs() * s.radius / s.inertia,
+        tau: shear.abs() * inv_area,
+        tau_strength: law.params.cohesion - sigma_n * law.tan_phi,
     }
 }
 
 /// Failure check: tensile first (as PFC), then shear; `None` while intact.
 #[inline]
-pub fn failure(p: &BondParams, stress: &BondStress) -> Option<BreakMode> {
-    if stress.sigma >= p.tensile_strength {
+pub fn failure(law: &BondLaw, stress: &BondStress) -> Option<BreakMode> {
+    if stress.sigma >= law.params.tensile_strength {
         Some(BreakMode::Tensile)
     } else if stress.tau >= stress.tau_strength {
         Some(BreakMode::Shear)
@@ -130,7 +147,7 @@ pub struct BondUpdate {
 /// A bond that breaks carries no load from this step on.
 #[inline]
 pub fn update_bond(
-    p: &BondParams,
+    law: &BondLaw,
     s: &BondSection,
     frame: &PairFrame,
     state: (f64, f64, f64),
@@ -142,7 +159,7 @@ pub fn update_bond(
     normal += s.kn * s.area * relative_velocity.dot(frame.normal) * dt;
     shear -= s.ks * s.area * relative_velocity.dot(frame.tangent) * dt;
     moment -= s.kn * s.inertia * relative_omega * dt;
-    let broke = failure(p, &bond_stress(p, s, normal, shear, moment));
+    let broke = failure(law, &bond_stress(law, s, normal, shear, moment));
     let force = if broke.is_some() {
         PairForce::default()
     } else {

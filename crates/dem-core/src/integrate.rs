@@ -16,21 +16,22 @@ pub fn local_damping(alpha: f64, force: f64, velocity: f64) -> f64 {
 }
 
 /// One degree of freedom's update. Returns `(new velocity, damping force used)`.
-/// `inertia` is the mass or the moment of inertia, `fixed` keeps the velocity as it is.
+/// `inertia` is the mass or the moment of inertia, `dt_over_inertia` is `dt / inertia`
+/// (passed in so that callers share the division), `fixed` keeps the velocity as it is.
 #[inline]
 pub fn advance(
     damping: &DampingParams,
     force: f64,
     velocity: f64,
     inertia: f64,
-    dt: f64,
+    dt_over_inertia: f64,
     fixed: bool,
 ) -> (f64, f64) {
     if fixed {
         return (velocity, 0.0);
     }
     let fd = local_damping(damping.local, force, velocity) - damping.viscous * inertia * velocity;
-    (velocity + (force + fd) * dt / inertia, fd)
+    (velocity + (force + fd) * dt_over_inertia, fd)
 }
 
 #[cfg(test)]
@@ -46,9 +47,9 @@ mod tests {
 
     #[test]
     fn undamped_free_body_moves_by_force_over_mass() {
-        let (v, fd) = advance(&DampingParams::NONE, 2.0, 1.0, 4.0, 0.5, false);
+        let (v, fd) = advance(&DampingParams::NONE, 2.0, 1.0, 4.0, 0.5 / 4.0, false);
         assert_eq!((v, fd), (1.25, 0.0));
-        let (v, _) = advance(&DampingParams::NONE, 2.0, 1.0, 4.0, 0.5, true);
+        let (v, _) = advance(&DampingParams::NONE, 2.0, 1.0, 4.0, 0.5 / 4.0, true);
         assert_eq!(v, 1.0);
     }
 }

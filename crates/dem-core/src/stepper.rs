@@ -3,7 +3,7 @@
 //! neighbour list if the skin is exceeded -> contact forces -> bond forces and breaks ->
 //! gather per particle -> wall forces -> integrate -> move walls. Each stage is timed.
 
-use crate::bond::{line_angle, update_bond, BondSection, BreakEvent};
+use crate::bond::{line_angle, update_bond, BondLaw, BondSection, BreakEvent};
 use crate::contact::{ball_ball_stiffness, ball_wall_stiffness, linear_contact, ContactInput};
 use crate::error::{CoreError, Result};
 use crate::integrate::advance;
@@ -174,6 +174,7 @@ impl Stepper {
     fn bond_forces(&mut self, world: &mut World) {
         let p = &world.particles;
         let bp = world.material.bond;
+        let law = BondLaw::new(bp);
         let t = world.config.thickness;
         let dt = world.clock.dt;
         let np = world.pairs.len();
@@ -195,7 +196,7 @@ impl Stepper {
                     let s = BondSection::new(&bp, p.radius[i], p.radius[j], t);
                     let vrel = frame.relative_velocity(p.vel[i], p.vel[j], p.omega[i], p.omega[j]);
                     let u = update_bond(
-                        &bp,
+                        &law,
                         &s,
                         &frame,
                         (b.normal, b.shear, b.moment),
@@ -344,9 +345,11 @@ fn integrate(world: &mut World) -> Result<()> {
                 let (f, m, fx) = (force[q], moment[q], fixity[q]);
                 let v0 = vel[k];
                 let w0 = omega[k];
-                let (vx, fdx) = advance(&damping, f.x, v0.x, mass[q], dt, fx.contains(Fixity::X));
-                let (vy, fdy) = advance(&damping, f.y, v0.y, mass[q], dt, fx.contains(Fixity::Y));
-                let (w, md) = advance(&damping, m, w0, inertia[q], dt, fx.contains(Fixity::ROTATION));
+                let dt_m = dt / mass[q];
+                let (vx, fdx) = advance(&damping, f.x, v0.x, mass[q], dt_m, fx.contains(Fixity::X));
+                let (vy, fdy) = advance(&damping, f.y, v0.y, mass[q], dt_m, fx.contains(Fixity::Y));
+                let dt_i = dt / inertia[q];
+                let (w, md) = advance(&damping, m, w0, inertia[q], dt_i, fx.contains(Fixity::ROTATION));
                 let v = DVec2::new(vx, vy);
                 let step = v * dt;
                 pos[k] += step;

@@ -1,0 +1,177 @@
+//! Every error kind of dem-core, provoked once: the error names the field (or step and
+//! particle), the value and the allowed range.
+
+use dem_core::{CoreError, DVec2, DampingParams, Material, Stepper, TimeStep, Wall, World, WorldConfig};
+
+fn field_of(e: CoreError) -> &'static str {
+    match e {
+        CoreError::InvalidParameter { field, .. } => field,
+        other => panic!("expected InvalidParameter, got {other:?}"),
+    }
+}
+
+fn world() -> World {
+    World::new(Material::table2(), WorldConfig::default()).unwrap()
+}
+
+#[test]
+fn invalid_material_fields_are_named() {
+    type Spoil = Box<dyn Fn(&mut Material)>;
+    let cases: Vec<(&str, Spoil)> = vec![
+        ("material.density", Box::new(|m| m.density = 0.0)),
+        ("contact.emod", Box::new(|m| m.contact.emod = -1.0)),
+        ("contact.kratio", Box::new(|m| m.contact.kratio = 0.0)),
+        ("contact.friction", Box::new(|m| m.contact.friction = f64::NAN)),
+        ("contact.damp_normal", Box::new(|m| m.contact.damp_normal = 1.5)),
+        ("bond.kratio", Box::new(|m| m.bond.kratio = -2.0)),
+        ("bond.tensile_strength", Box::new(|m| m.bond.tensile_strength = -1.0)),
+        ("bond.cohesion", Box::new(|m| m.bond.cohesion = f64::INFINITY)),
+        ("bond.friction_angle", Box::new(|m| m.bond.friction_angle = 2.0)),
+        ("bond.radius_multiplier", Box::new(|m| m.bond.radius_multiplier = 0.0)),
+        ("bond.moment_factor", Box::new(|m| m.bond.moment_factor = 1.1)),
+        ("material.bond_gap", Box::new(|m| m.bond_gap = -1e-9)),
+    ];
+    for (field, spoil) in cases {
+        let mut m = Material::table2();
+        spoil(&mut m);
+        let e = World::new(m, WorldConfig::default()).unwrap_err();
+        let text = e.to_string();
+        assert_eq!(field_of(e), field);
+        assert!(text.contains(field) && text.contains("allowed"), "{text}");
+    }
+}
+
+#[test]
+fn invalid_config_fields_are_named() {
+    let cases: Vec<(&str, WorldConfig)> = vec![
+        ("config.thickness", WorldConfig { thickness: 0.0, ..Default::default() }),
+        (
+            "damping.local",
+            WorldConfig { damping: DampingParams { local: 1.0, viscous: 0.0 }, ..Default::default() },
+        ),
+        (
+            "damping.viscous",
+            WorldConfig { damping: DampingParams { local: 0.0, viscous: -1.0 }, ..Default::default() },
+        ),
+        ("config.timestep.fixed", WorldConfig { timestep: TimeStep::Fixed(0.0), ..Default::default() }),
+        (
+            "config.timestep.safety",
+            WorldConfig { timestep: TimeStep::Auto { safety: 1.5 }, ..Default::default() },
+        ),
+        ("config.skin_fraction", WorldConfig { skin_fraction: 0.0, ..Default::default() }),
+        ("config.gravity", WorldConfig { gravity: DVec2::new(f64::NAN, 0.0), ..Default::default() }),
+        ("config.runaway_fraction", WorldConfig { runaway_fraction: 0.0, ..Default::default() }),
+    ];
+    for (field, cfg) in cases {
+        assert_eq!(field_of(World::new(Material::table2(), cfg).unwrap_err()), field);
+    }
+}
+
+#[test]
+fn invalid_particles_and_walls_are_refused() {
+    let mut w = world();
+    assert_eq!(field_of(w.add_particle(DVec2::ZERO, -1e-6).unwrap_err()), "particle.radius");
+    assert_eq!(field_of(w.add_particle(DVec2::ZERO, f64::NAN).unwrap_err()), "particle.radius");
+    assert_eq!(field_of(w.add_particle(DVec2::new(f64::NAN, 0.0), 1e-6).unwrap_err()), "particle.position");
+    assert_eq!(field_of(Wall::segment(DVec2::ZERO, DVec2::ZERO).unwrap_err()), "wall.length");
+    assert_eq!(
+        field_of(Wall::segment(DVec2::ZERO, DVec2::new(f64::INFINITY, 0.0)).unwrap_err()),
+        "wall.endpoint"
+    );
+    assert_eq!(field_of(w.scale_radii(0.0).unwrap_err()), "scale_radii.factor");
+}
+
+#[test]
+fn out_of_range_indices_and_self_bonds() {
+    let mut w = world();
+    w.add_particle(DVec2::ZERO, 5e-6).unwrap();
+    assert_eq!(
+        w.set_velocity(3, DVec2::ZERO).unwrap_err(),
+        CoreError::IndexOutOfRange { what: "particle", index: 3, len: 1 }
+    );
+    assert_eq!(
+        w.set_wall_velocity(0, DVec2::ZERO).unwrap_err(),
+        CoreError::IndexOutOfRange { what: "wall", index: 0, len: 0 }
+    );
+    assert_eq!(w.add_bond(0, 0).unwrap_err(), CoreError::SelfBond(0));
+    assert!(matches!(w.remove_particles(&[true, false]), Err(CoreError::IndexOutOfRange { .. })));
+}
+
+#[test]
+fn stepping_an_empty_world_is_an_error() {
+    assert_eq!(Stepper::new().step(&mut world()).unwrap_err(), CoreError::Empty);
+}
+
+#[test]
+fn a_time_step_above_critical_is_refused() {
+    let cfg = WorldConfig { timestep: TimeStep::Fixed(1e-6), ..Default::default() };
+    let mut w = World::new(Material::table2(), cfg).unwrap();
+    w.add_particle(DVec2::ZERO, 5e-6).unwrap();
+    w.add_particle(DVec2::new(1e-5, 0.0), 5e-6).unwrap();
+    match Stepper::new().step(&mut w).unwrap_err() {
+        CoreError::TimeStepTooLarge { dt, critical, step } => {
+            assert_eq!((dt, step), (1e-6, 0));
+            assert!(critical < 1e-9);
+        }
+        e => panic!("unexpected {e:?}"),
+    }
+}
+
+#[test]
+fn nan_velocity_stops_the_run_naming_step_and_particle() {
+    // set_velocity refuses NaN, so poison the state the way a corrupted checkpoint would.
+    let mut w = world();
+    for k in 0..4 {
+        w.add_particle(DVec2::new(k as f64 * 1e-5, 0.0), 5e-6).unwrap();
+    }
+    w.install_bonds();
+    let mut st = Stepper::new();
+    st.run(&mut w, 5).unwrap();
+    let json = w.to_json().unwrap();
+    let mut v: serde_json::Value = serde_json::from_str(&json).unwrap();
+    v["particles"]["vel"][2] = serde_json::json!([1e308, 1e308]);
+    let mut w = World::from_json(&v.to_string()).unwrap();
+    let mut st = Stepper::new();
+    let e = (0..10).find_map(|_| st.step(&mut w).err()).expect("the fault must be caught");
+    match e {
+        CoreError::NonFinite { step, particle, .. } | CoreError::Runaway { step, particle, .. } => {
+            assert_eq!(step, 5);
+            assert_eq!(particle, 2);
+        }
+        e => panic!("unexpected {e:?}"),
+    }
+}
+
+#[test]
+fn runaway_particle_is_caught_at_its_step() {
+    let mut w = world();
+    w.add_particle(DVec2::ZERO, 5e-6).unwrap();
+    w.add_particle(DVec2::new(2e-5, 0.0), 5e-6).unwrap();
+    let mut st = Stepper::new();
+    st.run(&mut w, 3).unwrap();
+    // 1e5 m/s moves ~3e-5 m in a step of ~3e-10 s: far beyond half a radius.
+    w.set_velocity(1, DVec2::new(1e5, 0.0)).unwrap();
+    match st.step(&mut w).unwrap_err() {
+        CoreError::Runaway { step, particle, displacement, limit, .. } => {
+            assert_eq!((step, particle), (3, 1));
+            assert!(displacement > limit);
+        }
+        e => panic!("unexpected {e:?}"),
+    }
+}
+
+#[test]
+fn truncated_or_inconsistent_checkpoints_are_refused() {
+    let mut w = world();
+    w.add_particle(DVec2::ZERO, 5e-6).unwrap();
+    w.add_particle(DVec2::new(1e-5, 0.0), 5e-6).unwrap();
+    w.install_bonds();
+    let json = w.to_json().unwrap();
+    assert!(matches!(World::from_json(&json[..json.len() / 2]), Err(CoreError::Checkpoint(_))));
+    let mut v: serde_json::Value = serde_json::from_str(&json).unwrap();
+    v["bonds"][0]["j"] = serde_json::json!(7);
+    assert!(matches!(World::from_json(&v.to_string()), Err(CoreError::IndexOutOfRange { .. })));
+    let missing = std::path::Path::new("/nonexistent/dir/state.json");
+    let e = World::load(missing).unwrap_err().to_string();
+    assert!(e.contains("/nonexistent/dir/state.json"), "{e}");
+}
