@@ -54,13 +54,8 @@ impl BondSection {
     pub fn new(p: &BondParams, ri: f64, rj: f64, thickness: f64) -> BondSection {
         let radius = p.radius_multiplier * ri.min(rj);
         let kn = p.emod / (ri + rj);
-        BondSection {
-            radius,
-            area: 2.0 * radius * thickness,
-            inertia: 2.0 / 3.0 * radius * radius * radius * thickness,
-            kn,
-            ks: kn / p.kratio,
-        }
+        let area = 2.0 * radius * thickness;
+        BondSection { radius, area, inertia: area * radius * radius / 3.0, kn, ks: kn / p.kratio }
     }
 }
 
@@ -112,12 +107,15 @@ pub fn bond_stress(law: &BondLaw, s: &BondSection, normal: f64, shear: f64, mome
     }
 }
 
-/// Failure check: tensile first (as PFC), then shear; `None` while intact.
+/// Failure check of eq 8: tensile first (as PFC), then shear; `None` while intact.
+/// Evaluated without divisions: `sigma >= sigma_c` is `Fn R + 3 beta |Mb| >= sigma_c A R`
+/// (since `A R / I = 3 / R`), and `tau >= tau_c` is `|Fs| >= c A - Fn tan(phi)`.
 #[inline]
-pub fn failure(law: &BondLaw, stress: &BondStress) -> Option<BreakMode> {
-    if stress.sigma >= law.params.tensile_strength {
+pub fn failure(law: &BondLaw, s: &BondSection, normal: f64, shear: f64, moment: f64) -> Option<BreakMode> {
+    let p = &law.params;
+    if normal * s.radius + 3.0 * p.moment_factor * moment.abs() >= p.tensile_strength * s.area * s.radius {
         Some(BreakMode::Tensile)
-    } else if stress.tau >= stress.tau_strength {
+    } else if shear.abs() >= p.cohesion * s.area - normal * law.tan_phi {
         Some(BreakMode::Shear)
     } else {
         None
@@ -159,7 +157,7 @@ pub fn update_bond(
     normal += s.kn * s.area * relative_velocity.dot(frame.normal) * dt;
     shear -= s.ks * s.area * relative_velocity.dot(frame.tangent) * dt;
     moment -= s.kn * s.inertia * relative_omega * dt;
-    let broke = failure(law, &bond_stress(law, s, normal, shear, moment));
+    let broke = failure(law, s, normal, shear, moment);
     let force = if broke.is_some() {
         PairForce::default()
     } else {

@@ -1,13 +1,14 @@
 //! The stepper: advances a [`World`] by one step at a time, holding only scratch buffers
 //! (interaction force slots and the per-particle gather adjacency). Stage order: rebuild the
-//! neighbour list if the skin is exceeded -> contact forces -> bond forces and breaks ->
+//! neighbour list if the skin is exceeded -> contact and bond forces, bond breaks ->
 //! gather per particle -> wall forces -> integrate -> move walls. Each stage is timed.
 
-use crate::bond::{line_angle, update_bond, BondLaw, BondSection, BreakEvent};
+use crate::bond::{line_angle, update_bond, Bond, BondLaw, BondSection, BreakEvent};
 use crate::contact::{ball_ball_stiffness, ball_wall_stiffness, linear_contact, ContactInput};
 use crate::error::{CoreError, Result};
 use crate::integrate::advance;
 use crate::kinematics::{PairForce, PairFrame};
+use crate::pairs::NO_BOND;
 use crate::par::CHUNK;
 use crate::particles::Fixity;
 use crate::world::World;
@@ -20,10 +21,8 @@ use std::time::{Duration, Instant};
 pub struct StageTimes {
     /// Neighbour-list rebuilds and adjacency construction.
     pub rebuild: Duration,
-    /// Ball-ball contact forces.
-    pub contacts: Duration,
-    /// Parallel-bond forces and failure.
-    pub bonds: Duration,
+    /// Ball-ball contact and parallel-bond forces, bond failure.
+    pub interactions: Duration,
     /// Per-particle gather of interaction forces.
     pub gather: Duration,
     /// Ball-wall contacts.
@@ -42,6 +41,10 @@ pub struct Stepper {
     adj_start: Vec<u32>,
     adj: Vec<u32>,
     slots: Vec<PairForce>,
+    /// Chunk `c` of the pair list owns `bonds[bond_split[c]..bond_split[c + 1]]`.
+    bond_split: Vec<u32>,
+    inv_mass: Vec<f64>,
+    inv_inertia: Vec<f64>,
     times: StageTimes,
 }
 
@@ -90,148 +93,152 @@ impl Stepper {
         }
         let t1 = Instant::now();
         self.times.rebuild += t1 - t0;
-        self.contact_forces(world);
-        let t2 = Instant::now();
-        self.times.contacts += t2 - t1;
-        self.bond_forces(world);
+        self.interactions(world);
         let t3 = Instant::now();
-        self.times.bonds += t3 - t2;
+        self.times.interactions += t3 - t1;
         self.gather(world);
         let t4 = Instant::now();
         self.times.gather += t4 - t3;
         wall_forces(world);
         let t5 = Instant::now();
         self.times.walls += t5 - t4;
-        let result = integrate(world);
+        let result = integrate(world, &self.inv_mass, &self.inv_inertia);
         self.times.integrate += t5.elapsed();
         result
     }
 
     fn build_adjacency(&mut self, world: &World) {
         let n = world.particles.len();
-        let np = world.pairs.len();
         let mut count = vec![0u32; n + 1];
-        let ends = world.pairs.iter().map(|c| (c.i, c.j)).chain(world.bonds.iter().map(|b| (b.i, b.j)));
-        for (i, j) in ends.clone() {
-            count[i as usize + 1] += 1;
-            count[j as usize + 1] += 1;
+        for c in &world.pairs {
+            count[c.i as usize + 1] += 1;
+            count[c.j as usize + 1] += 1;
         }
         for k in 0..n {
             count[k + 1] += count[k];
         }
         let mut fill = count.clone();
         let mut adj = vec![0u32; count[n] as usize];
-        for (slot, (i, j)) in ends.enumerate() {
+        for (slot, c) in world.pairs.iter().enumerate() {
             let s = (slot as u32) << 1;
-            adj[fill[i as usize] as usize] = s;
-            fill[i as usize] += 1;
-            adj[fill[j as usize] as usize] = s | 1;
-            fill[j as usize] += 1;
+            adj[fill[c.i as usize] as usize] = s;
+            fill[c.i as usize] += 1;
+            adj[fill[c.j as usize] as usize] = s | 1;
+            fill[c.j as usize] += 1;
         }
         self.adj_start = count;
         self.adj = adj;
         self.slots.clear();
-        self.slots.resize(np + world.bonds.len(), PairForce::default());
+        self.slots.resize(world.pairs.len(), PairForce::default());
+        // Bond ranges per pair chunk: bond indices increase along the sorted pair list, so
+        // chunk c owns bonds[bond_split[c]..bond_split[c + 1]].
+        let nchunks = world.pairs.len().div_ceil(CHUNK);
+        let mut split = vec![world.bonds.len() as u32; nchunks + 1];
+        for c in (0..nchunks).rev() {
+            let first = world.pairs[c * CHUNK..((c + 1) * CHUNK).min(world.pairs.len())]
+                .iter()
+                .find(|p| p.bond != NO_BOND)
+                .map(|p| p.bond);
+            split[c] = first.unwrap_or(split[c + 1]);
+        }
+        if let Some(s0) = split.first_mut() {
+            *s0 = 0;
+        }
+        self.bond_split = split;
+        self.inv_mass = world.particles.mass.iter().map(|m| 1.0 / m).collect();
+        self.inv_inertia = world.particles.inertia.iter().map(|i| 1.0 / i).collect();
     }
 
-    fn contact_forces(&mut self, world: &mut World) {
+    /// Contact and bond forces of every pair, in parallel over fixed chunks of pairs; each
+    /// chunk owns the contiguous range of bonds its pairs refer to. Breaks are recorded in
+    /// pair order (which is bond order).
+    fn interactions(&mut self, world: &mut World) {
         let p = &world.particles;
+        let (pos, vel, omega, radius, mass) =
+            (&p.pos[..], &p.vel[..], &p.omega[..], &p.radius[..], &p.mass[..]);
         let cp = world.material.contact;
+        let law = BondLaw::new(world.material.bond);
         let t = world.config.thickness;
         let dt = world.clock.dt;
-        let np = world.pairs.len();
-        let (slots, _) = self.slots.split_at_mut(np);
-        world.pairs.par_chunks_mut(CHUNK).zip(slots.par_chunks_mut(CHUNK)).for_each(|(pairs, out)| {
-            for (c, slot) in pairs.iter_mut().zip(out.iter_mut()) {
-                let (i, j) = (c.i as usize, c.j as usize);
-                let frame = PairFrame::ball_ball(p.pos[i], p.pos[j], p.radius[i], p.radius[j]);
-                if frame.overlap <= 0.0 {
-                    c.shear = 0.0;
-                    *slot = PairForce::default();
-                    continue;
-                }
-                let k = ball_ball_stiffness(&cp, p.radius[i], p.radius[j], t);
-                let (dn, ds) = dashpots(&cp, k.kn, k.ks, p.mass[i], p.mass[j]);
-                let out = linear_contact(
-                    &frame,
-                    c.shear,
-                    &ContactInput {
-                        stiffness: k,
-                        friction: cp.friction,
-                        relative_velocity: frame
-                            .relative_velocity(p.vel[i], p.vel[j], p.omega[i], p.omega[j]),
-                        dt,
-                        dashpot_normal: dn,
-                        dashpot_shear: ds,
-                    },
-                );
-                c.shear = out.shear;
-                *slot = out.force;
-            }
-        });
-    }
-
-    fn bond_forces(&mut self, world: &mut World) {
-        let p = &world.particles;
-        let bp = world.material.bond;
-        let law = BondLaw::new(bp);
-        let t = world.config.thickness;
-        let dt = world.clock.dt;
-        let np = world.pairs.len();
-        let slots = &mut self.slots[np..];
-        let breaks: Vec<Vec<(u32, BreakEvent)>> = world
-            .bonds
+        let mut bond_chunks: Vec<(u32, &mut [Bond])> = Vec::with_capacity(self.bond_split.len());
+        let mut rest: &mut [Bond] = &mut world.bonds;
+        for c in 0..self.bond_split.len().saturating_sub(1) {
+            let (lo, hi) = (self.bond_split[c], self.bond_split[c + 1]);
+            let (head, tail) = std::mem::take(&mut rest).split_at_mut((hi - lo) as usize);
+            bond_chunks.push((lo, head));
+            rest = tail;
+        }
+        let breaks: Vec<Vec<BreakEvent>> = world
+            .pairs
             .par_chunks_mut(CHUNK)
-            .zip(slots.par_chunks_mut(CHUNK))
-            .enumerate()
-            .map(|(chunk, (bonds, out))| {
+            .zip(self.slots.par_chunks_mut(CHUNK))
+            .zip(bond_chunks.into_par_iter())
+            .map(|((pairs, out), (bond_base, bonds))| {
                 let mut events = Vec::new();
-                for (k, (b, slot)) in bonds.iter_mut().zip(out.iter_mut()).enumerate() {
-                    if b.broken {
+                for (c, slot) in pairs.iter_mut().zip(out.iter_mut()) {
+                    let (i, j) = (c.i as usize, c.j as usize);
+                    let (ri, rj) = (radius[i], radius[j]);
+                    let (xi, xj) = (pos[i], pos[j]);
+                    let reach = ri + rj;
+                    if c.bond == NO_BOND && xi.distance_squared(xj) >= reach * reach {
+                        c.shear = 0.0;
                         *slot = PairForce::default();
                         continue;
                     }
-                    let (i, j) = (b.i as usize, b.j as usize);
-                    let frame = PairFrame::ball_ball(p.pos[i], p.pos[j], p.radius[i], p.radius[j]);
-                    let s = BondSection::new(&bp, p.radius[i], p.radius[j], t);
-                    let vrel = frame.relative_velocity(p.vel[i], p.vel[j], p.omega[i], p.omega[j]);
-                    let u = update_bond(
-                        &law,
-                        &s,
-                        &frame,
-                        (b.normal, b.shear, b.moment),
-                        vrel,
-                        p.omega[j] - p.omega[i],
-                        dt,
-                    );
-                    b.normal = u.normal;
-                    b.shear = u.shear;
-                    b.moment = u.moment;
-                    *slot = u.force;
-                    if let Some(mode) = u.broke {
-                        b.broken = true;
-                        let idx = (chunk * CHUNK + k) as u32;
-                        events.push((
-                            idx,
-                            BreakEvent {
-                                bond: idx,
+                    let frame = PairFrame::ball_ball(xi, xj, ri, rj);
+                    let vrel = frame.relative_velocity(vel[i], vel[j], omega[i], omega[j]);
+                    let mut force = PairForce::default();
+                    if frame.overlap > 0.0 {
+                        let k = ball_ball_stiffness(&cp, ri, rj, t);
+                        let (dn, ds) = dashpots(&cp, k.kn, k.ks, mass[i], mass[j]);
+                        let inp = ContactInput {
+                            stiffness: k,
+                            friction: cp.friction,
+                            relative_velocity: vrel,
+                            dt,
+                            dashpot_normal: dn,
+                            dashpot_shear: ds,
+                        };
+                        let out = linear_contact(&frame, c.shear, &inp);
+                        c.shear = out.shear;
+                        force = out.force;
+                    } else {
+                        c.shear = 0.0;
+                    }
+                    if c.bond != NO_BOND {
+                        let b = &mut bonds[(c.bond - bond_base) as usize];
+                        let s = BondSection::new(&law.params, ri, rj, t);
+                        let state = (b.normal, b.shear, b.moment);
+                        let u = update_bond(&law, &s, &frame, state, vrel, omega[j] - omega[i], dt);
+                        b.normal = u.normal;
+                        b.shear = u.shear;
+                        b.moment = u.moment;
+                        force.force_j += u.force.force_j;
+                        force.moment_i += u.force.moment_i;
+                        force.moment_j += u.force.moment_j;
+                        if let Some(mode) = u.broke {
+                            b.broken = true;
+                            events.push(BreakEvent {
+                                bond: c.bond,
                                 i: b.i,
                                 j: b.j,
                                 step: 0,
                                 time: 0.0,
-                                midpoint: p.pos[i] + frame.arm_i * frame.normal,
+                                midpoint: xi + frame.arm_i * frame.normal,
                                 orientation: line_angle(frame.tangent),
                                 length: 2.0 * s.radius,
                                 mode,
-                            },
-                        ));
+                            });
+                            c.bond = NO_BOND;
+                        }
                     }
+                    *slot = force;
                 }
                 events
             })
             .collect();
         let (step, time) = (world.clock.step, world.clock.time);
-        for (_, mut e) in breaks.into_iter().flatten() {
+        for mut e in breaks.into_iter().flatten() {
             e.step = step;
             e.time = time;
             world.record_break(e);
@@ -324,14 +331,14 @@ fn wall_forces(world: &mut World) {
 }
 
 /// Integrates every particle (parallel over fixed chunks), checks for faults, then moves the
-/// walls and advances the clock.
-fn integrate(world: &mut World) -> Result<()> {
+/// walls and advances the clock. `inv_mass` and `inv_inertia` are `1/m` and `1/I`.
+fn integrate(world: &mut World, inv_mass: &[f64], inv_inertia: &[f64]) -> Result<()> {
     let dt = world.clock.dt;
     let damping = world.config.damping;
     let runaway = world.config.runaway_fraction;
     let p = &mut world.particles;
     let (force, moment, mass, inertia, radius, fixity) =
-        (&p.force, &p.moment, &p.mass, &p.inertia, &p.radius, &p.fixity);
+        (&p.force[..], &p.moment[..], &p.mass[..], &p.inertia[..], &p.radius[..], &p.fixity[..]);
     let reports: Vec<ChunkReport> = p
         .pos
         .par_chunks_mut(CHUNK)
@@ -340,15 +347,17 @@ fn integrate(world: &mut World) -> Result<()> {
         .enumerate()
         .map(|(chunk, ((pos, vel), (angle, omega)))| {
             let mut r = ChunkReport::default();
+            let mut max_travel2: f64 = 0.0;
+            let base = chunk * CHUNK;
             for k in 0..pos.len() {
-                let q = chunk * CHUNK + k;
+                let q = base + k;
                 let (f, m, fx) = (force[q], moment[q], fixity[q]);
                 let v0 = vel[k];
                 let w0 = omega[k];
-                let dt_m = dt / mass[q];
+                let dt_m = dt * inv_mass[q];
                 let (vx, fdx) = advance(&damping, f.x, v0.x, mass[q], dt_m, fx.contains(Fixity::X));
                 let (vy, fdy) = advance(&damping, f.y, v0.y, mass[q], dt_m, fx.contains(Fixity::Y));
-                let dt_i = dt / inertia[q];
+                let dt_i = dt * inv_inertia[q];
                 let (w, md) = advance(&damping, m, w0, inertia[q], dt_i, fx.contains(Fixity::ROTATION));
                 let v = DVec2::new(vx, vy);
                 let step = v * dt;
@@ -359,18 +368,25 @@ fn integrate(world: &mut World) -> Result<()> {
                 // Work of the damping forces over the step, with mid-step velocities.
                 r.damping_work -=
                     (fdx * 0.5 * (v0.x + vx) + fdy * 0.5 * (v0.y + vy) + md * 0.5 * (w0 + w)) * dt;
-                let travel = step.length();
-                r.max_travel = r.max_travel.max(travel);
-                if r.fault.is_none() {
-                    if !(f.is_finite() && m.is_finite()) {
-                        r.fault = Some((q, Fault::NonFinite("force")));
-                    } else if !(pos[k].is_finite() && v.is_finite() && w.is_finite()) {
-                        r.fault = Some((q, Fault::NonFinite("position or velocity")));
-                    } else if travel > runaway * radius[q] {
-                        r.fault = Some((q, Fault::Runaway(travel, runaway * radius[q])));
-                    }
+                let travel2 = step.length_squared();
+                max_travel2 = max_travel2.max(travel2);
+                // One sum catches any NaN or infinity among these (inf - inf is NaN too).
+                let probe = f.x + f.y + m + pos[k].x + pos[k].y + vx + vy + w;
+                let limit = runaway * radius[q];
+                if r.fault.is_none() && (!probe.is_finite() || travel2 > limit * limit) {
+                    r.fault = Some((
+                        q,
+                        if !(f.is_finite() && m.is_finite()) {
+                            Fault::NonFinite("force")
+                        } else if !(pos[k].is_finite() && v.is_finite() && w.is_finite()) {
+                            Fault::NonFinite("position or velocity")
+                        } else {
+                            Fault::Runaway(travel2.sqrt(), limit)
+                        },
+                    ));
                 }
             }
+            r.max_travel = max_travel2.sqrt();
             r
         })
         .collect();

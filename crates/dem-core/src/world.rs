@@ -218,7 +218,7 @@ impl World {
     pub fn bonds(&self) -> &[Bond] {
         &self.bonds
     }
-    /// Neighbour pairs of the current Verlet list (contacts and near-contacts).
+    /// Interaction pairs of the current Verlet list: contacts, near-contacts and intact bonds.
     pub fn pairs(&self) -> &[Pair] {
         &self.pairs
     }
@@ -415,7 +415,7 @@ impl World {
             }
         }
         self.bonds = merged;
-        self.verlet.topology += 1;
+        self.mark_stale();
         added
     }
 
@@ -432,7 +432,7 @@ impl World {
             Ok(_) => Ok(false),
             Err(pos) => {
                 self.bonds.insert(pos, b);
-                self.verlet.topology += 1;
+                self.mark_stale();
                 Ok(true)
             }
         }
@@ -534,8 +534,11 @@ impl World {
         }
         let p = &self.particles;
         let skin = self.config.skin_fraction * p.min_radius();
-        let keys = neighbour_pairs(&p.pos, &p.radius, skin);
-        self.pairs = pairs::merge(&self.pairs, &keys);
+        let near = neighbour_pairs(&p.pos, &p.radius, skin);
+        let bonded: Vec<(u32, u32)> = self.bonds.iter().filter(|b| !b.broken).map(|b| (b.i, b.j)).collect();
+        let keys = pairs::union(&near, &bonded);
+        let links: Vec<(u32, u32, bool)> = self.bonds.iter().map(|b| (b.i, b.j, !b.broken)).collect();
+        self.pairs = pairs::merge(&self.pairs, &keys, &links);
         for (w, wall) in self.walls.iter().enumerate() {
             let old = std::mem::take(&mut self.wall_contacts[w]);
             let mut k = 0;

@@ -2,6 +2,21 @@
 //! and failure exactly at strength.
 
 use dem_core::bond::{bond_stress, failure, update_bond, BondLaw, BondSection, BreakMode};
+
+/// Failure of a state, cross-checked against the stresses of eq 8 computed directly.
+fn fails(law: &BondLaw, s: &BondSection, normal: f64, shear: f64, moment: f64) -> Option<BreakMode> {
+    let st = bond_stress(law, s, normal, shear, moment);
+    let direct = if st.sigma >= law.params.tensile_strength {
+        Some(BreakMode::Tensile)
+    } else if st.tau >= st.tau_strength {
+        Some(BreakMode::Shear)
+    } else {
+        None
+    };
+    let fast = failure(law, s, normal, shear, moment);
+    assert_eq!(fast, direct, "division-free check disagrees with eq 8 stresses");
+    fast
+}
 use dem_core::kinematics::{perp, PairFrame};
 use dem_core::{BondParams, DVec2, Material};
 use proptest::prelude::*;
@@ -88,23 +103,21 @@ proptest! {
         // Tension only (with a shear strength out of reach): break iff sigma >= sigma_c.
         let law = BondLaw::new(BondParams { tensile_strength: sc, cohesion: 1e30, ..params() });
         let s = BondSection::new(&law.params, ri, rj, 1.0);
-        let below = bond_stress(&law, &s, sc * s.area * (1.0 - eps), 0.0, 0.0);
-        let above = bond_stress(&law, &s, sc * s.area * (1.0 + eps), 0.0, 0.0);
-        prop_assert_eq!(failure(&law, &below), None);
-        prop_assert_eq!(failure(&law, &above), Some(BreakMode::Tensile));
+        prop_assert_eq!(fails(&law, &s, sc * s.area * (1.0 - eps), 0.0, 0.0), None);
+        prop_assert_eq!(fails(&law, &s, sc * s.area * (1.0 + eps), 0.0, 0.0), Some(BreakMode::Tensile));
         // Bending alone: sigma = beta |M| R / I.
         let m_c = sc * s.inertia / s.radius;
-        prop_assert_eq!(failure(&law, &bond_stress(&law, &s, 0.0, 0.0, m_c * (1.0 - eps))), None);
-        prop_assert_eq!(failure(&law, &bond_stress(&law, &s, 0.0, 0.0, -m_c * (1.0 + eps))), Some(BreakMode::Tensile));
+        prop_assert_eq!(fails(&law, &s, 0.0, 0.0, m_c * (1.0 - eps)), None);
+        prop_assert_eq!(fails(&law, &s, 0.0, 0.0, -m_c * (1.0 + eps)), Some(BreakMode::Tensile));
         // Shear at a normal stress below sigma_c: strength c - sigma_n tan(phi). (With friction,
         // enough tension makes tau_c negative: that is the law, so sigma_n stays below c/tan.)
         let law = BondLaw::new(BondParams { tensile_strength: sc, cohesion: c, friction_angle: phi, ..params() });
         let sigma_n = sigma_n_frac.min(0.9 * c / sc / phi.tan().max(1e-12)) * sc;
         let tau_c = c - sigma_n * phi.tan();
         let fnb = sigma_n * s.area;
-        prop_assert_eq!(failure(&law, &bond_stress(&law, &s, fnb, tau_c * s.area * (1.0 - eps), 0.0)), None);
+        prop_assert_eq!(fails(&law, &s, fnb, tau_c * s.area * (1.0 - eps), 0.0), None);
         prop_assert_eq!(
-            failure(&law, &bond_stress(&law, &s, fnb, -tau_c * s.area * (1.0 + eps), 0.0)),
+            fails(&law, &s, fnb, -tau_c * s.area * (1.0 + eps), 0.0),
             Some(BreakMode::Shear)
         );
     }
