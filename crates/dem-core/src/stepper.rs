@@ -35,7 +35,7 @@ pub struct StageTimes {
 /// on: any fresh stepper continues a world bit-identically.
 #[derive(Debug, Default)]
 pub struct Stepper {
-    topology: Option<u64>,
+    topology: Option<(u64, u64)>,
     /// `adj_start[p]..adj_start[p+1]` indexes `adj`; entries are `slot << 1 | side`
     /// (side 1: the particle is `j` of the interaction).
     adj_start: Vec<u32>,
@@ -87,9 +87,10 @@ impl Stepper {
         if world.needs_rebuild() {
             world.rebuild()?;
         }
-        if self.topology != Some(world.verlet.topology) {
+        let epoch = (world.verlet.topology, world.verlet.mass_epoch);
+        if self.topology != Some(epoch) {
             self.build_adjacency(world);
-            self.topology = Some(world.verlet.topology);
+            self.topology = Some(epoch);
         }
         let t1 = Instant::now();
         self.times.rebuild += t1 - t0;

@@ -119,6 +119,8 @@ pub(crate) struct Verlet {
     pub topology: u64,
     /// Critical step of the current list (s).
     pub critical_dt: f64,
+    /// Incremented whenever masses change without a topology change.
+    pub mass_epoch: u64,
 }
 
 /// The whole state of a simulation. Build it with [`World::new`], add particles, walls and
@@ -225,6 +227,11 @@ impl World {
     /// The walls.
     pub fn walls(&self) -> &[Wall] {
         &self.walls
+    }
+    /// Candidate ball-wall contacts of wall `k` (particles within the skin), empty if `k`
+    /// does not exist.
+    pub fn wall_contacts(&self, k: usize) -> &[WallContact] {
+        self.wall_contacts.get(k).map(|v| &v[..]).unwrap_or(&[])
     }
     /// Every bond break so far, in the order they happened.
     pub fn cracks(&self) -> &[BreakEvent] {
@@ -347,6 +354,21 @@ impl World {
         Ok(())
     }
 
+    /// Grows every radius by `factor` in `[1, 1 + skin_fraction / 4]` without forcing a
+    /// neighbour rebuild: the growth counts as particle travel for the Verlet criterion (radius
+    /// expansion during genesis). Masses and inertias follow.
+    pub fn grow_radii(&mut self, factor: f64) -> Result<()> {
+        in_range("grow_radii.factor", factor, 1.0, 1.0 + 0.25 * self.config.skin_fraction, "in [1, 1 + skin_fraction/4]")?;
+        let growth = (factor - 1.0) * self.particles.max_radius();
+        for k in 0..self.particles.len() {
+            let r = self.particles.radius[k] * factor;
+            self.set_mass_from_radius(k, r);
+        }
+        self.verlet.particle_travel += growth;
+        self.verlet.mass_epoch += 1;
+        Ok(())
+    }
+
     /// Sets the prescribed velocity of wall `k` (m/s).
     pub fn set_wall_velocity(&mut self, k: usize, v: DVec2) -> Result<()> {
         self.check_wall(k)?;
@@ -370,6 +392,21 @@ impl World {
         w.displacement += offset;
         self.mark_stale();
         Ok(())
+    }
+
+    /// Starts a fresh history: clock, crack log, broken-bond counters, damping and wall work
+    /// back to zero, bonds that already broke stay broken. Used between genesis and a test.
+    pub fn reset_history(&mut self) {
+        self.clock.step = 0;
+        self.clock.time = 0.0;
+        self.cracks.clear();
+        self.broken_tensile = 0;
+        self.broken_shear = 0;
+        self.damping_dissipated = 0.0;
+        for w in &mut self.walls {
+            w.work = 0.0;
+            w.displacement = DVec2::ZERO;
+        }
     }
 
     /// Sets every velocity and angular velocity to zero.
