@@ -86,12 +86,23 @@ pub struct BondLaw {
     pub params: BondParams,
     /// `tan(phi)`.
     pub tan_phi: f64,
+    /// `1 / kappabar*`.
+    pub inv_kratio: f64,
 }
 
 impl BondLaw {
     /// Prepares `params` (assumed validated).
     pub fn new(params: BondParams) -> BondLaw {
-        BondLaw { params, tan_phi: params.friction_angle.tan() }
+        BondLaw { params, tan_phi: params.friction_angle.tan(), inv_kratio: 1.0 / params.kratio }
+    }
+
+    /// [`BondSection::new`] from `min(R1, R2)` and a precomputed `1 / (R1 + R2)`.
+    #[inline]
+    pub fn section(&self, r_small: f64, inv_sum: f64, thickness: f64) -> BondSection {
+        let radius = self.params.radius_multiplier * r_small;
+        let kn = self.params.emod * inv_sum;
+        let area = 2.0 * radius * thickness;
+        BondSection { radius, area, inertia: area * radius * radius / 3.0, kn, ks: kn * self.inv_kratio }
     }
 }
 

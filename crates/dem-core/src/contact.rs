@@ -18,8 +18,21 @@ pub struct ContactStiffness {
 /// `A = 2 t min(R1, R2)` and `L = R1 + R2` (PFC `deform` method).
 #[inline]
 pub fn ball_ball_stiffness(p: &ContactParams, ri: f64, rj: f64, thickness: f64) -> ContactStiffness {
-    let kn = 2.0 * thickness * ri.min(rj) * p.emod / (ri + rj);
-    ContactStiffness { kn, ks: kn / p.kratio }
+    ball_ball_stiffness_with(p.emod, 1.0 / p.kratio, ri.min(rj), 1.0 / (ri + rj), thickness)
+}
+
+/// [`ball_ball_stiffness`] from precomputed reciprocals: `1/kappa*` and `1/(R1 + R2)`
+/// (the stepper shares `1/(R1 + R2)` with the bond).
+#[inline]
+pub fn ball_ball_stiffness_with(
+    emod: f64,
+    inv_kratio: f64,
+    r_small: f64,
+    inv_sum: f64,
+    thickness: f64,
+) -> ContactStiffness {
+    let kn = 2.0 * thickness * r_small * emod * inv_sum;
+    ContactStiffness { kn, ks: kn * inv_kratio }
 }
 
 /// Ball-wall stiffness by the deformability method: `A = 2 R t`, `L = R`, so `kn = 2 t E*`

@@ -37,7 +37,7 @@ impl PairFrame {
     pub fn ball_ball(xi: DVec2, xj: DVec2, ri: f64, rj: f64) -> PairFrame {
         let delta = xj - xi;
         let d = delta.length();
-        let normal = if d > 0.0 { delta / d } else { DVec2::X };
+        let normal = if d > 0.0 { delta * (1.0 / d) } else { DVec2::X };
         let arm_i = 0.5 * (d + ri - rj);
         PairFrame {
             normal,

@@ -189,7 +189,12 @@ pub fn unbalanced_force_ratio(world: &World) -> f64 {
         let (i, j) = (c.i as usize, c.j as usize);
         let overlap = p.radius()[i] + p.radius()[j] - p.pos()[i].distance(p.pos()[j]);
         if overlap > 0.0 {
-            let k = crate::contact::ball_ball_stiffness(&world.material().contact, p.radius()[i], p.radius()[j], t);
+            let k = crate::contact::ball_ball_stiffness(
+                &world.material().contact,
+                p.radius()[i],
+                p.radius()[j],
+                t,
+            );
             sum += k.kn * overlap;
             n += 1;
         }

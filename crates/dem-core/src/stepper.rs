@@ -3,8 +3,8 @@
 //! neighbour list if the skin is exceeded -> contact and bond forces, bond breaks ->
 //! gather per particle -> wall forces -> integrate -> move walls. Each stage is timed.
 
-use crate::bond::{line_angle, update_bond, Bond, BondLaw, BondSection, BreakEvent};
-use crate::contact::{ball_ball_stiffness, ball_wall_stiffness, linear_contact, ContactInput};
+use crate::bond::{line_angle, update_bond, Bond, BondLaw, BreakEvent};
+use crate::contact::{ball_ball_stiffness_with, ball_wall_stiffness, linear_contact, ContactInput};
 use crate::error::{CoreError, Result};
 use crate::integrate::advance;
 use crate::kinematics::{PairForce, PairFrame};
@@ -35,7 +35,8 @@ pub struct StageTimes {
 /// on: any fresh stepper continues a world bit-identically.
 #[derive(Debug, Default)]
 pub struct Stepper {
-    topology: Option<(u64, u64)>,
+    topology: Option<u64>,
+    mass_epoch: Option<u64>,
     /// `adj_start[p]..adj_start[p+1]` indexes `adj`; entries are `slot << 1 | side`
     /// (side 1: the particle is `j` of the interaction).
     adj_start: Vec<u32>,
@@ -87,10 +88,14 @@ impl Stepper {
         if world.needs_rebuild() {
             world.rebuild()?;
         }
-        let epoch = (world.verlet.topology, world.verlet.mass_epoch);
-        if self.topology != Some(epoch) {
+        if self.topology != Some(world.verlet.topology) {
             self.build_adjacency(world);
-            self.topology = Some(epoch);
+            self.topology = Some(world.verlet.topology);
+            self.mass_epoch = None;
+        }
+        if self.mass_epoch != Some(world.verlet.mass_epoch) {
+            self.refresh_inverse_masses(world);
+            self.mass_epoch = Some(world.verlet.mass_epoch);
         }
         let t1 = Instant::now();
         self.times.rebuild += t1 - t0;
@@ -146,8 +151,15 @@ impl Stepper {
             *s0 = 0;
         }
         self.bond_split = split;
-        self.inv_mass = world.particles.mass.iter().map(|m| 1.0 / m).collect();
-        self.inv_inertia = world.particles.inertia.iter().map(|i| 1.0 / i).collect();
+    }
+
+    /// `1/m` and `1/I` of every particle (parallel, elementwise: order-free).
+    fn refresh_inverse_masses(&mut self, world: &World) {
+        let p = &world.particles;
+        self.inv_mass.resize(p.len(), 0.0);
+        self.inv_inertia.resize(p.len(), 0.0);
+        self.inv_mass.par_iter_mut().zip(&p.mass).for_each(|(inv, m)| *inv = 1.0 / m);
+        self.inv_inertia.par_iter_mut().zip(&p.inertia).for_each(|(inv, i)| *inv = 1.0 / i);
     }
 
     /// Contact and bond forces of every pair, in parallel over fixed chunks of pairs; each
@@ -159,6 +171,7 @@ impl Stepper {
             (&p.pos[..], &p.vel[..], &p.omega[..], &p.radius[..], &p.mass[..]);
         let cp = world.material.contact;
         let law = BondLaw::new(world.material.bond);
+        let inv_kratio = 1.0 / cp.kratio;
         let t = world.config.thickness;
         let dt = world.clock.dt;
         let mut bond_chunks: Vec<(u32, &mut [Bond])> = Vec::with_capacity(self.bond_split.len());
@@ -188,9 +201,10 @@ impl Stepper {
                     }
                     let frame = PairFrame::ball_ball(xi, xj, ri, rj);
                     let vrel = frame.relative_velocity(vel[i], vel[j], omega[i], omega[j]);
+                    let (r_small, inv_sum) = (ri.min(rj), 1.0 / reach);
                     let mut force = PairForce::default();
                     if frame.overlap > 0.0 {
-                        let k = ball_ball_stiffness(&cp, ri, rj, t);
+                        let k = ball_ball_stiffness_with(cp.emod, inv_kratio, r_small, inv_sum, t);
                         let (dn, ds) = dashpots(&cp, k.kn, k.ks, mass[i], mass[j]);
                         let inp = ContactInput {
                             stiffness: k,
@@ -208,7 +222,7 @@ impl Stepper {
                     }
                     if c.bond != NO_BOND {
                         let b = &mut bonds[(c.bond - bond_base) as usize];
-                        let s = BondSection::new(&law.params, ri, rj, t);
+                        let s = law.section(r_small, inv_sum, t);
                         let state = (b.normal, b.shear, b.moment);
                         let u = update_bond(&law, &s, &frame, state, vrel, omega[j] - omega[i], dt);
                         b.normal = u.normal;

@@ -358,12 +358,19 @@ impl World {
     /// neighbour rebuild: the growth counts as particle travel for the Verlet criterion (radius
     /// expansion during genesis). Masses and inertias follow.
     pub fn grow_radii(&mut self, factor: f64) -> Result<()> {
-        in_range("grow_radii.factor", factor, 1.0, 1.0 + 0.25 * self.config.skin_fraction, "in [1, 1 + skin_fraction/4]")?;
+        in_range(
+            "grow_radii.factor",
+            factor,
+            1.0,
+            1.0 + 0.25 * self.config.skin_fraction,
+            "in [1, 1 + skin_fraction/4]",
+        )?;
         let growth = (factor - 1.0) * self.particles.max_radius();
-        for k in 0..self.particles.len() {
-            let r = self.particles.radius[k] * factor;
-            self.set_mass_from_radius(k, r);
-        }
+        let f2 = factor * factor;
+        let p = &mut self.particles;
+        p.radius.iter_mut().for_each(|r| *r *= factor);
+        p.mass.iter_mut().for_each(|m| *m *= f2);
+        p.inertia.iter_mut().for_each(|i| *i *= f2 * f2);
         self.verlet.particle_travel += growth;
         self.verlet.mass_epoch += 1;
         Ok(())

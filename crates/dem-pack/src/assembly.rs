@@ -1,0 +1,90 @@
+//! A packed, bonded specimen: the world, the specimen rectangle and the genesis report,
+//! saved and loaded as JSON (every `f64` round-trips exactly).
+
+use crate::error::{PackError, Result};
+use dem_core::{Rect, World};
+use serde::{Deserialize, Serialize};
+use std::path::Path;
+
+/// What one genesis stage did.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct StageReport {
+    /// Stage name.
+    pub name: String,
+    /// Engine steps taken.
+    pub steps: u64,
+    /// Wall-clock seconds.
+    pub seconds: f64,
+    /// Why the stage stopped (goal reached or cap hit).
+    pub stop: String,
+    /// Unbalanced-force ratio at the end of the stage.
+    pub unbalanced_ratio: f64,
+}
+
+/// Figures of a finished genesis.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct GenesisReport {
+    /// Number of particles.
+    pub particles: usize,
+    /// Number of parallel bonds installed.
+    pub bonds: usize,
+    /// Achieved porosity `1 - sum(pi R^2) / A` over the specimen rectangle.
+    pub porosity: f64,
+    /// Mean contacts per particle (overlapping ball-ball contacts), `2 Nc / N`.
+    pub coordination_contacts: f64,
+    /// Mean bonds per particle, `2 Nb / N`.
+    pub bonds_per_particle: f64,
+    /// Fraction of particles with fewer than 3 bondable neighbours (particles or vessel walls
+    /// within the bond gap) when bonds were installed.
+    pub floater_fraction: f64,
+    /// Fabric anisotropy `lambda_max - lambda_min` of contact and bond normals.
+    pub fabric_anisotropy: f64,
+    /// Mean stress installed before bonding (Pa, compression positive).
+    pub installed_stress_pa: f64,
+    /// Residual mean stress of the released, bonded specimen (Pa, tension positive).
+    pub residual_mean_stress_pa: f64,
+    /// Smallest and largest radius (m).
+    pub radius_range: (f64, f64),
+    /// Total wall-clock seconds.
+    pub seconds: f64,
+    /// The seed.
+    pub seed: u64,
+    /// Resolution factor.
+    pub resolution: f64,
+    /// Per-stage figures.
+    pub stages: Vec<StageReport>,
+}
+
+/// A bonded specimen ready for a virtual test.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct Assembly {
+    /// Particles, bonds and their state (walls removed).
+    pub world: World,
+    /// The specimen rectangle (the vessel when bonds were installed).
+    pub specimen: Rect,
+    /// Genesis figures.
+    pub report: GenesisReport,
+}
+
+impl Assembly {
+    /// Writes the assembly as JSON, atomically (temporary file, then rename).
+    pub fn save(&self, path: &Path) -> Result<()> {
+        let err = |e: String| PackError::File { path: path.display().to_string(), reason: e };
+        let text = serde_json::to_string(self).map_err(|e| err(e.to_string()))?;
+        let tmp = path.with_extension("json.tmp");
+        std::fs::write(&tmp, text).map_err(|e| err(e.to_string()))?;
+        std::fs::rename(&tmp, path).map_err(|e| err(e.to_string()))
+    }
+
+    /// Reads an assembly written by [`Assembly::save`]; a truncated or inconsistent file gives
+    /// an error naming the file and the problem.
+    pub fn load(path: &Path) -> Result<Assembly> {
+        let err = |e: String| PackError::File { path: path.display().to_string(), reason: e };
+        let text = std::fs::read_to_string(path).map_err(|e| err(e.to_string()))?;
+        let a: Assembly = serde_json::from_str(&text).map_err(|e| err(e.to_string()))?;
+        // Re-validate the world through its own checked loader.
+        let world = World::from_json(&a.world.to_json().map_err(|e| err(e.to_string()))?)
+            .map_err(|e| err(e.to_string()))?;
+        Ok(Assembly { world, ..a })
+    }
+}

@@ -1,0 +1,334 @@
+//! The bonded-material genesis of Potyondy & Cundall (2004, IJRMMS 41:1329, section 3.1) as
+//! PFC runs it: random placement at reduced size inside a rigid vessel, frictionless radius
+//! expansion to the target porosity, relaxation, isotropic stress installed by servo-controlled
+//! walls, floater elimination, parallel bonds for every pair within the bond gap, release from
+//! the vessel and relaxation of the locked-in stress. Every stage has a step cap and reports
+//! why it stopped.
+
+use crate::assembly::{Assembly, GenesisReport, StageReport};
+use crate::error::{engine, PackError, Result};
+use crate::place::random_sequential;
+use crate::spec::PackSpec;
+use dem_core::measure::{average_stress, contacts_per_particle, fabric, unbalanced_force_ratio};
+use dem_core::{DVec2, DampingParams, Rect, Stepper, TimeStep, Wall, World, WorldConfig};
+use rand::SeedableRng;
+use rand_pcg::Pcg64;
+use std::time::Instant;
+
+/// Wall indices of the vessel.
+const BOTTOM: usize = 0;
+const TOP: usize = 1;
+const LEFT: usize = 2;
+const RIGHT: usize = 3;
+
+/// Packs and bonds a specimen as requested; see the module docs for the stages.
+pub fn pack(spec: &PackSpec) -> Result<Assembly> {
+    pack_with_progress(spec, |_| {})
+}
+
+/// As [`pack`], calling `progress` after each stage.
+pub fn pack_with_progress(spec: &PackSpec, mut progress: impl FnMut(&StageReport)) -> Result<Assembly> {
+    spec.validate()?;
+    let start = Instant::now();
+    let rect = Rect::new(DVec2::ZERO, DVec2::new(spec.width, spec.height));
+    let mut rng = Pcg64::seed_from_u64(spec.seed);
+    let (r_min, r_max) = (spec.r_min_scaled(), spec.r_max_scaled());
+
+    // Radii: N from the target solid area, then scaled so that the porosity is exact.
+    let solid = (1.0 - spec.porosity) * rect.area();
+    let n = (solid / spec.distribution.mean_area(r_min, r_max)).round().max(1.0);
+    if n > 5e7 {
+        return Err(PackError::InvalidParameter {
+            field: "resolution",
+            value: spec.resolution,
+            allowed: format!("large enough for at most 5e7 particles (this asks for {n:e})"),
+        });
+    }
+    let mut radii: Vec<f64> =
+        (0..n as usize).map(|_| spec.distribution.sample(&mut rng, r_min, r_max)).collect();
+    let area: f64 = radii.iter().map(|r| std::f64::consts::PI * r * r).sum();
+    let exact = (solid / area).sqrt();
+    radii.iter_mut().for_each(|r| *r *= exact);
+
+    // Random placement at reduced radii.
+    let shrink = (spec.control.initial_fraction / (1.0 - spec.porosity)).sqrt();
+    let small: Vec<f64> = radii.iter().map(|r| r * shrink).collect();
+    let pos = random_sequential(&small, &rect, &mut rng, 5000)?;
+
+    // The bond gap scales with the particle size, so a coarse preview bonds like the paper.
+    let bond_gap = spec.material.bond_gap * spec.resolution;
+    let mut final_material = spec.material;
+    final_material.bond_gap = bond_gap;
+    let mut genesis_material = final_material;
+    genesis_material.contact.friction = spec.control.friction;
+    let config = WorldConfig {
+        damping: DampingParams::QUASI_STATIC,
+        timestep: TimeStep::Auto { safety: 0.8 },
+        ..WorldConfig::default()
+    };
+    let mut world = World::new(genesis_material, config).map_err(engine("setup"))?;
+    for (p, r) in pos.iter().zip(&small) {
+        world.add_particle(*p, *r).map_err(engine("setup"))?;
+    }
+    let e = 2.0 * r_max;
+    let (w, h) = (spec.width, spec.height);
+    let segment = |a: DVec2, b: DVec2| Wall::segment(a, b).map_err(engine("setup"));
+    world.add_wall(segment(DVec2::new(-e, 0.0), DVec2::new(w + e, 0.0))?);
+    world.add_wall(segment(DVec2::new(w + e, h), DVec2::new(-e, h))?);
+    world.add_wall(segment(DVec2::new(0.0, h + e), DVec2::new(0.0, -e))?);
+    world.add_wall(segment(DVec2::new(w, -e), DVec2::new(w, h + e))?);
+    world.sort_by_cell();
+
+    let mut stepper = Stepper::new();
+    let mut stages = Vec::new();
+    let mut finish = |stages: &mut Vec<StageReport>, s: StageReport| {
+        progress(&s);
+        stages.push(s);
+    };
+
+    // Stage 1: frictionless radius expansion to the final size.
+    let t0 = Instant::now();
+    let steps = spec.control.growth_steps;
+    let overgrow = ((1.0 - spec.porosity + spec.control.overcompression) / (1.0 - spec.porosity)).sqrt();
+    let factor = (overgrow / shrink).powf(1.0 / steps as f64);
+    for _ in 0..steps {
+        world.grow_radii(factor).map_err(engine("expansion"))?;
+        stepper.step(&mut world).map_err(engine("expansion"))?;
+    }
+    let now: f64 = world.particles().solid_area();
+    let over = (1.0 - spec.porosity + spec.control.overcompression) * rect.area();
+    world.scale_radii((over / now).sqrt()).map_err(engine("expansion"))?;
+    stepper.run(&mut world, spec.control.hold_steps).map_err(engine("expansion"))?;
+    let why =
+        format!("radii at porosity {:.4}, held {} steps", 1.0 - over / rect.area(), spec.control.hold_steps);
+    finish(&mut stages, stage("expansion", steps + spec.control.hold_steps, t0, why, &world));
+
+    // Stage 3: isotropic stress by servo-controlled walls.
+    let t0 = Instant::now();
+    let (servo_steps, stop) = servo(&mut world, &mut stepper, spec, &rect)?;
+    finish(&mut stages, stage("isotropic stress", servo_steps, t0, stop, &world));
+    let vessel = vessel_rect(&world);
+    let installed = {
+        let (sx, sy) = wall_stresses(&world);
+        0.5 * (sx + sy)
+    };
+
+    // Stage 4: floater elimination (enlarge floaters until they touch three neighbours).
+    let t0 = Instant::now();
+    let (rounds, floaters, floater_steps) = eliminate_floaters(&mut world, &mut stepper, spec, bond_gap)?;
+    let n_particles = world.particles().len();
+    finish(
+        &mut stages,
+        stage(
+            "floaters",
+            floater_steps,
+            t0,
+            format!("{rounds} rounds, {floaters} floaters left of {n_particles}"),
+            &world,
+        ),
+    );
+    let contact_counts = contacts_per_particle(&world);
+    let contacts: u32 = contact_counts.iter().sum();
+
+    // Stage 5: bonds with the real material (friction back on), then release and relax.
+    let t0 = Instant::now();
+    world.set_material(final_material).map_err(engine("bonding"))?;
+    let bonds = world.install_bonds();
+    world.clear_walls();
+    world.zero_velocities();
+    let goal = 0.02 * spec.isotropic_stress.max(1e-4 * spec.material.contact.emod);
+    let s = relax(&mut world, &mut stepper, spec, "release", Some(goal))?;
+    let release = StageReport { seconds: t0.elapsed().as_secs_f64(), ..s };
+    finish(&mut stages, release);
+    world.zero_velocities();
+    world.reset_history();
+
+    let solid_now = world.particles().solid_area();
+    let report = GenesisReport {
+        particles: n_particles,
+        bonds,
+        porosity: 1.0 - solid_now / vessel.area(),
+        coordination_contacts: contacts as f64 / n_particles as f64,
+        bonds_per_particle: 2.0 * world.intact_bonds() as f64 / n_particles as f64,
+        floater_fraction: floaters as f64 / n_particles as f64,
+        fabric_anisotropy: fabric(&world, true).anisotropy,
+        installed_stress_pa: installed,
+        residual_mean_stress_pa: average_stress(&world, &vessel).mean(),
+        radius_range: (world.particles().min_radius(), world.particles().max_radius()),
+        seconds: start.elapsed().as_secs_f64(),
+        seed: spec.seed,
+        resolution: spec.resolution,
+        stages,
+    };
+    Ok(Assembly { world, specimen: vessel, report })
+}
+
+fn stage(name: &str, steps: u64, t0: Instant, stop: String, world: &World) -> StageReport {
+    StageReport {
+        name: name.into(),
+        steps,
+        seconds: t0.elapsed().as_secs_f64(),
+        stop,
+        unbalanced_ratio: unbalanced_force_ratio(world),
+    }
+}
+
+/// Steps until the unbalanced-force ratio is below the tolerance (checked every 50 steps)
+/// and, when `stress_goal` is given, the specimen's mean stress is below it in magnitude
+/// (a released specimen can sit in a uniformly stressed, slowly breathing state whose
+/// interior forces balance, so the force ratio alone would stop it too early).
+fn relax(
+    world: &mut World,
+    stepper: &mut Stepper,
+    spec: &PackSpec,
+    name: &'static str,
+    stress_goal: Option<f64>,
+) -> Result<StageReport> {
+    let t0 = Instant::now();
+    let mut steps = 0;
+    while steps < spec.control.max_relax_steps {
+        stepper.run(world, 50).map_err(engine(name))?;
+        steps += 50;
+        let ratio = unbalanced_force_ratio(world);
+        if ratio >= spec.control.equilibrium_ratio {
+            continue;
+        }
+        match stress_goal {
+            None => return Ok(stage(name, steps, t0, format!("equilibrium (ratio {ratio:.2e})"), world)),
+            Some(goal) => {
+                let mean = average_stress(world, &particle_box(world)).mean();
+                if mean.abs() < goal {
+                    let why = format!("equilibrium (ratio {ratio:.2e}, mean stress {mean:.2e} Pa)");
+                    return Ok(stage(name, steps, t0, why, world));
+                }
+            }
+        }
+    }
+    Ok(stage(name, steps, t0, format!("step cap {} reached", spec.control.max_relax_steps), world))
+}
+
+/// Horizontal and vertical wall stresses (Pa, compression positive), from the mean force
+/// of each pair of opposite walls over the current wall spacing.
+fn wall_stresses(world: &World) -> (f64, f64) {
+    let w = world.walls();
+    let t = world.config().thickness;
+    let r = vessel_rect(world);
+    let sx = 0.5 * (w[RIGHT].force.x - w[LEFT].force.x) / (r.height() * t);
+    let sy = 0.5 * (w[TOP].force.y - w[BOTTOM].force.y) / (r.width() * t);
+    (sx, sy)
+}
+
+/// Bounding box of the particle centres.
+fn particle_box(world: &World) -> Rect {
+    let p = world.particles().pos();
+    let lo = p.iter().fold(DVec2::splat(f64::INFINITY), |a, &b| a.min(b));
+    let hi = p.iter().fold(DVec2::splat(f64::NEG_INFINITY), |a, &b| a.max(b));
+    Rect::new(lo, hi)
+}
+
+/// The rectangle bounded by the four vessel walls.
+fn vessel_rect(world: &World) -> Rect {
+    let w = world.walls();
+    Rect::new(DVec2::new(w[LEFT].p0.x, w[BOTTOM].p0.y), DVec2::new(w[RIGHT].p0.x, w[TOP].p0.y))
+}
+
+/// Installs the isotropic stress as PFC's bonded-material genesis does: all radii change
+/// uniformly inside the fixed vessel (no wall motion, so no wave delay), by a secant step
+/// `dR/R = (sigma0 - sigma) / (4 E*)` every 50 steps (at most -0.2 % or +0.1 %), until the
+/// mean wall stress has stayed within the tolerance for three checks.
+fn servo(world: &mut World, stepper: &mut Stepper, spec: &PackSpec, _rect: &Rect) -> Result<(u64, String)> {
+    let target = spec.isotropic_stress;
+    let emod = spec.material.contact.emod;
+    let tol = spec.control.stress_tolerance;
+    let mut steps = 0;
+    let cap = spec.control.max_servo_steps;
+    let tol_abs = (tol * target).max(1e-6 * emod);
+    let mut settled = 0;
+    while steps < cap {
+        stepper.run(world, 50).map_err(engine("isotropic stress"))?;
+        steps += 50;
+        let (sx, sy) = wall_stresses(world);
+        let mean = 0.5 * (sx + sy);
+        settled = if (mean - target).abs() < tol_abs { settled + 1 } else { 0 };
+        if settled >= 3 {
+            return Ok((steps, format!("mean stress {mean:.3e} Pa (sx {sx:.3e}, sy {sy:.3e})")));
+        }
+        // Shrinking is fast (it only unloads contacts), growing is gentle.
+        let factor = (1.0 + (target - mean) / (4.0 * emod)).clamp(0.998, 1.001);
+        let grown = if factor >= 1.0 { world.grow_radii(factor) } else { world.scale_radii(factor) };
+        grown.map_err(engine("isotropic stress"))?;
+    }
+    let (sx, sy) = wall_stresses(world);
+    Ok((steps, format!("step cap {cap} reached (sx {sx:.3e}, sy {sy:.3e} Pa)")))
+}
+
+/// Number of neighbours of each particle within the bond gap `g` (the pairs that will be
+/// bonded).
+fn bondable_neighbours(world: &World, gap: f64) -> Vec<u32> {
+    let p = world.particles();
+    let mut n = vec![0u32; p.len()];
+    for c in world.pairs() {
+        let (i, j) = (c.i as usize, c.j as usize);
+        if p.pos()[i].distance(p.pos()[j]) - p.radius()[i] - p.radius()[j] <= gap {
+            n[i] += 1;
+            n[j] += 1;
+        }
+    }
+    // A vessel wall holds a boundary particle as a neighbour does (PFC counts wall contacts).
+    for (w, wall) in world.walls().iter().enumerate() {
+        for c in world.wall_contacts(w) {
+            let q = c.particle as usize;
+            if wall.distance(p.pos()[q]) - p.radius()[q] <= gap {
+                n[q] += 1;
+            }
+        }
+    }
+    n
+}
+
+/// Floater elimination: a particle that would get fewer than three bonds (neighbours or
+/// walls within the bond gap) is enlarged towards its third-nearest neighbour, by at most
+/// 0.5 % of its radius per round so that its contacts load gently, then the assembly relaxes
+/// for 25 steps; repeated while floaters remain, up to the round cap.
+/// Returns (rounds, floaters left, steps).
+fn eliminate_floaters(
+    world: &mut World,
+    stepper: &mut Stepper,
+    spec: &PackSpec,
+    gap: f64,
+) -> Result<(u32, usize, u64)> {
+    let mut steps = 0;
+    for round in 0..spec.control.max_floater_rounds {
+        let counts = bondable_neighbours(world, gap);
+        let floaters: Vec<usize> = (0..counts.len()).filter(|&k| counts[k] < 3).collect();
+        if floaters.is_empty() {
+            return Ok((round, 0, steps));
+        }
+        let p = world.particles();
+        let mut gaps: Vec<Vec<f64>> = vec![Vec::new(); p.len()];
+        for c in world.pairs() {
+            let (i, j) = (c.i as usize, c.j as usize);
+            let g = p.pos()[i].distance(p.pos()[j]) - p.radius()[i] - p.radius()[j];
+            gaps[i].push(g);
+            gaps[j].push(g);
+        }
+        let mut grow = Vec::with_capacity(floaters.len());
+        for &k in &floaters {
+            let r = p.radius()[k];
+            let g = &mut gaps[k];
+            g.sort_by(f64::total_cmp);
+            let step = match g.get(2) {
+                Some(&g3) => (g3 - 0.5 * gap).max(0.0),
+                None => f64::INFINITY,
+            };
+            grow.push((k, r + step.min(0.005 * r)));
+        }
+        for (k, r) in grow {
+            world.set_radius(k, r).map_err(engine("floaters"))?;
+        }
+        stepper.run(world, 25).map_err(engine("floaters"))?;
+        steps += 25;
+    }
+    let left = bondable_neighbours(world, gap).iter().filter(|&&c| c < 3).count();
+    Ok((spec.control.max_floater_rounds, left, steps))
+}
