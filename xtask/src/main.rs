@@ -1,2 +1,61 @@
-//! `cargo xtask`: studies, benchmarks and single runs.
-fn main() {}
+//! `cargo xtask`: the project's command line. One module per subcommand; no physics here,
+//! only composition of the library crates, I/O and reports.
+//!
+//! - `cargo xtask bench step --particles N --steps S --threads T`: engine throughput (JSON line)
+//! - `cargo xtask pack [--width W --height H --resolution F --seed S --out FILE]`: one specimen
+//! - `cargo xtask study <name|list> [--out DIR]`: reproduce a table or figure of the paper
+
+mod bench;
+mod pack;
+mod study;
+
+use clap::{Parser, Subcommand};
+use std::path::PathBuf;
+use std::process::ExitCode;
+
+/// Workspace root (the parent of this crate's manifest directory).
+pub fn project_root() -> PathBuf {
+    PathBuf::from(env!("CARGO_MANIFEST_DIR"))
+        .parent()
+        .expect("xtask lives in the workspace root")
+        .to_path_buf()
+}
+
+#[derive(Parser)]
+#[command(name = "cargo xtask", about = "Bonded-particle studies, benchmarks and single runs")]
+struct Cli {
+    #[command(subcommand)]
+    command: Command,
+}
+
+#[derive(Subcommand)]
+enum Command {
+    /// Benchmarks that print one JSON line each.
+    Bench {
+        #[command(subcommand)]
+        which: bench::Bench,
+    },
+    /// Pack and bond one specimen, print its genesis report as one JSON line.
+    Pack(pack::PackArgs),
+    /// Reproduce a table or figure of the paper (`cargo xtask study list` lists them).
+    Study(study::StudyArgs),
+}
+
+fn main() -> ExitCode {
+    let cli = Cli::parse();
+    let result = match cli.command {
+        Command::Bench { which } => bench::run(which),
+        Command::Pack(args) => pack::run(args),
+        Command::Study(args) => study::run(args),
+    };
+    match result {
+        Ok(()) => ExitCode::SUCCESS,
+        Err(e) => {
+            eprintln!("error: {e}");
+            ExitCode::FAILURE
+        }
+    }
+}
+
+/// Error type of the commands: a message for the user.
+pub type CmdResult = Result<(), String>;

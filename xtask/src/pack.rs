@@ -1,0 +1,63 @@
+//! `cargo xtask pack`: packs one specimen (defaults: the 2 x 4 mm UCS specimen at Table 2
+//! resolution), optionally writes it, and prints the genesis report as one JSON line.
+
+use crate::CmdResult;
+use clap::Args;
+use dem_pack::{pack_with_progress, PackSpec};
+use std::path::PathBuf;
+
+/// Arguments of `cargo xtask pack` (SI units).
+#[derive(Args, Debug)]
+pub struct PackArgs {
+    /// Specimen width (m).
+    #[arg(long, default_value_t = 2e-3)]
+    width: f64,
+    /// Specimen height (m).
+    #[arg(long, default_value_t = 4e-3)]
+    height: f64,
+    /// Resolution factor F multiplying every radius (1 = paper, 4 = ~16x coarser).
+    #[arg(long, default_value_t = 1.0)]
+    resolution: f64,
+    /// Seed of the radius draw and placement.
+    #[arg(long, default_value_t = 1)]
+    seed: u64,
+    /// Write the assembly (JSON) here.
+    #[arg(long)]
+    out: Option<PathBuf>,
+}
+
+/// Runs the command.
+pub fn run(args: PackArgs) -> CmdResult {
+    let spec = PackSpec {
+        width: args.width,
+        height: args.height,
+        resolution: args.resolution,
+        seed: args.seed,
+        ..PackSpec::default()
+    };
+    let asm = pack_with_progress(&spec, |s| {
+        eprintln!("  {:<17} {:>6} steps {:>7.2} s  {}", s.name, s.steps, s.seconds, s.stop);
+    })
+    .map_err(|e| e.to_string())?;
+    if let Some(path) = &args.out {
+        asm.save(path).map_err(|e| e.to_string())?;
+        eprintln!("  wrote {}", path.display());
+    }
+    let r = &asm.report;
+    let line = serde_json::json!({
+        "particles": r.particles,
+        "bonds": r.bonds,
+        "porosity": r.porosity,
+        "coordination_contacts": r.coordination_contacts,
+        "bonds_per_particle": r.bonds_per_particle,
+        "floater_fraction": r.floater_fraction,
+        "fabric_anisotropy": r.fabric_anisotropy,
+        "installed_stress_pa": r.installed_stress_pa,
+        "residual_mean_stress_pa": r.residual_mean_stress_pa,
+        "seconds": r.seconds,
+        "seed": r.seed,
+        "resolution": r.resolution,
+    });
+    println!("{line}");
+    Ok(())
+}
