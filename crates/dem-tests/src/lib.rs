@@ -1,3 +1,33 @@
 //! # dem-tests
 //!
-//! Virtual laboratory tests on bonded-particle specimens (to be filled by the `[lab]` issue).
+//! Virtual laboratory tests on bonded-particle specimens packed by `dem-pack`: uniaxial
+//! compression between rigid platens ([`ucs`]), with the measurements of the paper
+//! (stress-strain and crack-count curves, Young's modulus, Poisson's ratio, compressive
+//! strength, crack-initiation stress). Three-point bending and SENB follow in `[lab]`.
+//!
+//! ```
+//! use dem_pack::{pack, PackSpec};
+//! use dem_tests::ucs::{run_ucs, ModulusWindow, StopRule, UcsConfig};
+//!
+//! // A coarse 0.5 x 1 mm specimen, loaded elastically to 0.05 % strain.
+//! let spec = PackSpec { width: 0.5e-3, height: 1e-3, resolution: 4.0, ..PackSpec::default() };
+//! let specimen = pack(&spec)?;
+//! let cfg = UcsConfig {
+//!     stop: StopRule::Strain(5e-4),
+//!     modulus_window: ModulusWindow::Strain(2e-4, 5e-4),
+//!     ramp_steps: 200,
+//!     sample_every: 20,
+//!     ..UcsConfig::default()
+//! };
+//! let r = run_ucs(&specimen, &cfg)?;
+//! let e = r.properties.youngs_modulus.unwrap();
+//! assert!(e > 1e11 && e < 1e12, "E = {e:e} Pa");
+//! # Ok::<(), Box<dyn std::error::Error>>(())
+//! ```
+#![warn(missing_docs)]
+
+pub mod error;
+pub mod fit;
+pub mod ucs;
+
+pub use error::{LabError, Result};

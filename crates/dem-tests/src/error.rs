@@ -1,0 +1,36 @@
+//! Errors of the virtual lab tests: bad settings name the field, value and allowed range;
+//! engine faults carry the engine's error (which names the step and particle).
+
+use thiserror::Error;
+
+/// Everything that can go wrong in a lab test.
+#[derive(Debug, Error)]
+pub enum LabError {
+    /// A test setting is outside its allowed range.
+    #[error("invalid {field} = {value:e}: allowed {allowed}")]
+    InvalidParameter {
+        /// Name of the offending field.
+        field: &'static str,
+        /// The value given.
+        value: f64,
+        /// The allowed range in words.
+        allowed: &'static str,
+    },
+    /// The specimen cannot be tested as asked (e.g. empty, or no gauge particles).
+    #[error("specimen: {0}")]
+    Specimen(String),
+    /// The engine stopped with an error.
+    #[error("engine: {0}")]
+    Engine(#[from] dem_core::CoreError),
+}
+
+/// Result alias of the crate.
+pub type Result<T> = std::result::Result<T, LabError>;
+
+pub(crate) fn check(field: &'static str, value: f64, ok: bool, allowed: &'static str) -> Result<()> {
+    if ok && value.is_finite() {
+        Ok(())
+    } else {
+        Err(LabError::InvalidParameter { field, value, allowed })
+    }
+}

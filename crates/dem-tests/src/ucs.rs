@@ -1,0 +1,404 @@
+//! Uniaxial compression (UCS) between two rigid platens, lateral sides free. The platens
+//! close at a prescribed speed (with an optional linear ramp-up); the run stops when the
+//! stress has fallen below a fraction of its peak (paper: 80 %), at a strain cap, or at a
+//! prescribed strain for purely elastic runs. Lab quantities are compression positive.
+
+use crate::error::{check, LabError, Result};
+use crate::fit::slope;
+use dem_core::{BreakEvent, DVec2, DampingParams, Stepper, Wall, World};
+use dem_pack::Assembly;
+use serde::{Deserialize, Serialize};
+use std::time::Instant;
+
+/// When a UCS run ends.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+pub enum StopRule {
+    /// After the peak, when the stress drops below `fraction * peak`; or at `strain_cap`.
+    PostPeak {
+        /// Fraction of the peak stress (paper: 0.8).
+        fraction: f64,
+        /// Axial strain at which the run ends regardless (-).
+        strain_cap: f64,
+    },
+    /// At this axial strain (elastic runs, e.g. for the effective modulus).
+    Strain(f64),
+}
+
+/// Where Young's modulus and Poisson's ratio are fitted.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+pub enum ModulusWindow {
+    /// Pre-peak samples with stress between `lo * peak` and `hi * peak`.
+    PeakFraction(f64, f64),
+    /// Samples with axial strain between `lo` and `hi`.
+    Strain(f64, f64),
+}
+
+/// Settings of a UCS run (SI units).
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct UcsConfig {
+    /// Speed of each platen (m/s); they close at twice this rate.
+    pub platen_speed: f64,
+    /// Steps over which the platen speed ramps up linearly from zero (0 = no ramp).
+    pub ramp_steps: u64,
+    /// Friction coefficient of the platen contacts (-).
+    pub platen_friction: f64,
+    /// Damping of the particles during the test.
+    pub damping: DampingParams,
+    /// Steps between recorded samples.
+    pub sample_every: u64,
+    /// When to stop.
+    pub stop: StopRule,
+    /// Fit window of E and nu.
+    pub modulus_window: ModulusWindow,
+    /// Crack-initiation stress: stress at which the crack count first reaches this fraction
+    /// of its value at the peak (default 0.01).
+    pub crack_initiation_fraction: f64,
+    /// Hard cap on the number of steps.
+    pub max_steps: u64,
+}
+
+impl Default for UcsConfig {
+    fn default() -> Self {
+        UcsConfig {
+            platen_speed: 0.5,
+            ramp_steps: 1000,
+            platen_friction: 0.0,
+            damping: DampingParams::QUASI_STATIC,
+            sample_every: 100,
+            stop: StopRule::PostPeak { fraction: 0.8, strain_cap: 0.02 },
+            modulus_window: ModulusWindow::PeakFraction(0.1, 0.5),
+            crack_initiation_fraction: 0.01,
+            max_steps: 5_000_000,
+        }
+    }
+}
+
+impl UcsConfig {
+    /// Checks every field.
+    pub fn validate(&self) -> Result<()> {
+        check("platen_speed", self.platen_speed, self.platen_speed > 0.0, "> 0 m/s")?;
+        check("platen_friction", self.platen_friction, self.platen_friction >= 0.0, ">= 0")?;
+        check("sample_every", self.sample_every as f64, self.sample_every >= 1, ">= 1")?;
+        check("max_steps", self.max_steps as f64, self.max_steps >= 1, ">= 1")?;
+        check(
+            "crack_initiation_fraction",
+            self.crack_initiation_fraction,
+            self.crack_initiation_fraction > 0.0 && self.crack_initiation_fraction <= 1.0,
+            "in (0, 1]",
+        )?;
+        self.damping.validate()?;
+        match self.stop {
+            StopRule::PostPeak { fraction, strain_cap } => {
+                check("stop.fraction", fraction, fraction > 0.0 && fraction < 1.0, "in (0, 1)")?;
+                check("stop.strain_cap", strain_cap, strain_cap > 0.0 && strain_cap < 0.5, "in (0, 0.5)")?;
+            }
+            StopRule::Strain(e) => check("stop.strain", e, e > 0.0 && e < 0.5, "in (0, 0.5)")?,
+        }
+        let (lo, hi) = match self.modulus_window {
+            ModulusWindow::PeakFraction(lo, hi) | ModulusWindow::Strain(lo, hi) => (lo, hi),
+        };
+        check("modulus_window.lo", lo, lo >= 0.0, ">= 0")?;
+        check("modulus_window.hi", hi, hi > lo, "> lo")?;
+        Ok(())
+    }
+}
+
+/// One recorded sample of a UCS run.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+pub struct UcsSample {
+    /// Step counter.
+    pub step: u64,
+    /// Simulated time (s).
+    pub time: f64,
+    /// Axial strain: platen gap change over the initial gap (compression positive).
+    pub axial_strain: f64,
+    /// Mean of the two platen stresses (Pa, compression positive).
+    pub axial_stress: f64,
+    /// Top platen stress (Pa).
+    pub top_stress: f64,
+    /// Bottom platen stress (Pa).
+    pub bottom_stress: f64,
+    /// Lateral strain from the gauge particles (expansion positive).
+    pub lateral_strain: f64,
+    /// Axial strain from gauge bands inside the specimen (compression positive): relative
+    /// change of the distance between the mean heights of the particles in `[0.25, 0.4] h`
+    /// and in `[0.6, 0.75] h`, free of the platen-contact (bedding) compliance.
+    pub gauge_axial_strain: f64,
+    /// Bonds broken in tension so far.
+    pub cracks_tensile: u64,
+    /// Bonds broken in shear so far.
+    pub cracks_shear: u64,
+    /// Kinetic energy (J per thickness).
+    pub kinetic_energy: f64,
+    /// Unbalanced-force ratio.
+    pub unbalanced_ratio: f64,
+}
+
+impl UcsSample {
+    /// Total crack count.
+    pub fn cracks(&self) -> u64 {
+        self.cracks_tensile + self.cracks_shear
+    }
+}
+
+/// Properties derived from a UCS curve.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+pub struct UcsProperties {
+    /// Young's modulus from the fit window (Pa), if the window held at least 3 samples.
+    pub youngs_modulus: Option<f64>,
+    /// Poisson's ratio from the same window.
+    pub poisson_ratio: Option<f64>,
+    /// Young's modulus with the gauge-band axial strain (Pa), same window.
+    pub youngs_modulus_gauge: Option<f64>,
+    /// Poisson's ratio with the gauge-band axial strain, same window.
+    pub poisson_ratio_gauge: Option<f64>,
+    /// Peak axial stress (Pa).
+    pub peak_stress: f64,
+    /// Axial strain at the peak.
+    pub strain_at_peak: f64,
+    /// Stress when the crack count first reached the initiation fraction of its value at
+    /// the peak (Pa); `None` if no bond broke before the peak.
+    pub crack_initiation_stress: Option<f64>,
+    /// Stress at the first recorded bond break (Pa).
+    pub first_break_stress: Option<f64>,
+    /// Stress bounds of the modulus window actually used (Pa).
+    pub window_stress: (f64, f64),
+    /// Largest relative difference of the two platen stresses over the modulus window.
+    pub platen_mismatch: f64,
+}
+
+/// How a UCS run ended.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+pub enum UcsStop {
+    /// Stress fell below the post-peak fraction.
+    PostPeak,
+    /// The strain cap was reached before that.
+    StrainCap,
+    /// The prescribed strain of an elastic run was reached.
+    Strain,
+    /// The step cap was reached.
+    StepCap,
+}
+
+/// The full result of a UCS run.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct UcsResult {
+    /// The settings.
+    pub config: UcsConfig,
+    /// Particles in the specimen.
+    pub particles: usize,
+    /// Intact bonds at the start.
+    pub bonds: usize,
+    /// Initial specimen width and height (m).
+    pub size: (f64, f64),
+    /// Steps taken.
+    pub steps: u64,
+    /// Wall-clock seconds.
+    pub seconds: f64,
+    /// Why it stopped.
+    pub stop: UcsStop,
+    /// The recorded curve.
+    pub samples: Vec<UcsSample>,
+    /// Every microcrack, in the order they formed.
+    pub cracks: Vec<BreakEvent>,
+    /// Derived properties.
+    pub properties: UcsProperties,
+}
+
+/// Runs a UCS test on a copy of `assembly`'s world.
+pub fn run_ucs(assembly: &Assembly, config: &UcsConfig) -> Result<UcsResult> {
+    run_ucs_with_progress(assembly, config, |_| {}).map(|(r, _)| r)
+}
+
+/// As [`run_ucs`], calling `progress` after each sample; also returns the final world.
+pub fn run_ucs_with_progress(
+    assembly: &Assembly,
+    config: &UcsConfig,
+    mut progress: impl FnMut(&UcsSample),
+) -> Result<(UcsResult, World)> {
+    config.validate()?;
+    let start = Instant::now();
+    let mut world = assembly.world.clone();
+    if world.particles().is_empty() {
+        return Err(LabError::Specimen("the specimen has no particles".into()));
+    }
+    let mut cfg = *world.config();
+    cfg.damping = config.damping;
+    world.set_config(cfg)?;
+    world.clear_walls();
+    world.reset_history();
+
+    let p = world.particles();
+    let (mut lo, mut hi) = (DVec2::splat(f64::INFINITY), DVec2::splat(f64::NEG_INFINITY));
+    for (x, r) in p.pos().iter().zip(p.radius()) {
+        lo = lo.min(*x - DVec2::splat(*r));
+        hi = hi.max(*x + DVec2::splat(*r));
+    }
+    let (w0, h0) = (hi.x - lo.x, hi.y - lo.y);
+    let rmax = p.max_radius();
+    // Gauge particles: the outermost layer on each side, over the middle half of the height.
+    let middle = |y: f64| y > lo.y + 0.25 * h0 && y < lo.y + 0.75 * h0;
+    let left: Vec<usize> = (0..p.len())
+        .filter(|&k| p.pos()[k].x - p.radius()[k] < lo.x + rmax && middle(p.pos()[k].y))
+        .collect();
+    let right: Vec<usize> = (0..p.len())
+        .filter(|&k| p.pos()[k].x + p.radius()[k] > hi.x - rmax && middle(p.pos()[k].y))
+        .collect();
+    if left.is_empty() || right.is_empty() {
+        return Err(LabError::Specimen("no gauge particles on the lateral sides".into()));
+    }
+    let band = |a: f64, b: f64| -> Vec<usize> {
+        (0..p.len()).filter(|&k| p.pos()[k].y > lo.y + a * h0 && p.pos()[k].y < lo.y + b * h0).collect()
+    };
+    let (lower, upper) = (band(0.25, 0.4), band(0.6, 0.75));
+    if lower.is_empty() || upper.is_empty() {
+        return Err(LabError::Specimen("no particles in the axial gauge bands".into()));
+    }
+    let mean_y = |set: &[usize], pos: &[DVec2]| set.iter().map(|&k| pos[k].y).sum::<f64>() / set.len() as f64;
+    let gauge0 = mean_y(&upper, p.pos()) - mean_y(&lower, p.pos());
+    let x0_left: Vec<f64> = left.iter().map(|&k| p.pos()[k].x).collect();
+    let x0_right: Vec<f64> = right.iter().map(|&k| p.pos()[k].x).collect();
+    let bonds0 = world.intact_bonds();
+    let n = p.len();
+
+    let overhang = 0.5 * w0;
+    let bottom = Wall::segment(DVec2::new(lo.x - overhang, lo.y), DVec2::new(hi.x + overhang, lo.y))?
+        .with_friction(config.platen_friction)?;
+    let top = Wall::segment(DVec2::new(hi.x + overhang, hi.y), DVec2::new(lo.x - overhang, hi.y))?
+        .with_friction(config.platen_friction)?;
+    let (ib, it) = (world.add_wall(bottom), world.add_wall(top));
+    let t = world.config().thickness;
+
+    let mut stepper = Stepper::new();
+    let mut samples = Vec::new();
+    let mut peak = 0.0f64;
+    let mut stop = UcsStop::StepCap;
+    let mut step = 0u64;
+    while step < config.max_steps {
+        let ramp = if config.ramp_steps == 0 {
+            1.0
+        } else {
+            ((step + 1) as f64 / config.ramp_steps as f64).min(1.0)
+        };
+        let v = config.platen_speed * ramp;
+        world.set_wall_velocity(ib, DVec2::new(0.0, v))?;
+        world.set_wall_velocity(it, DVec2::new(0.0, -v))?;
+        stepper.step(&mut world)?;
+        step += 1;
+        if step % config.sample_every != 0 {
+            continue;
+        }
+        let walls = world.walls();
+        let gap = walls[it].p0.y - walls[ib].p0.y;
+        let top_stress = walls[it].force.y / (w0 * t);
+        let bottom_stress = -walls[ib].force.y / (w0 * t);
+        let pos = world.particles().pos();
+        let mean_dx = |set: &[usize], x0: &[f64]| {
+            set.iter().zip(x0).map(|(&k, x)| pos[k].x - x).sum::<f64>() / set.len() as f64
+        };
+        let lateral = (mean_dx(&right, &x0_right) - mean_dx(&left, &x0_left)) / w0;
+        let (ct, cs) = world.broken_counts();
+        let s = UcsSample {
+            step,
+            time: world.clock().time,
+            axial_strain: (h0 - gap) / h0,
+            axial_stress: 0.5 * (top_stress + bottom_stress),
+            top_stress,
+            bottom_stress,
+            lateral_strain: lateral,
+            gauge_axial_strain: (gauge0 - (mean_y(&upper, pos) - mean_y(&lower, pos))) / gauge0,
+            cracks_tensile: ct,
+            cracks_shear: cs,
+            kinetic_energy: world.energies().kinetic,
+            unbalanced_ratio: dem_core::measure::unbalanced_force_ratio(&world),
+        };
+        progress(&s);
+        samples.push(s);
+        peak = peak.max(s.axial_stress);
+        match config.stop {
+            StopRule::PostPeak { fraction, strain_cap } => {
+                if peak > 0.0 && s.axial_stress < fraction * peak && s.cracks() > 0 {
+                    stop = UcsStop::PostPeak;
+                    break;
+                }
+                if s.axial_strain >= strain_cap {
+                    stop = UcsStop::StrainCap;
+                    break;
+                }
+            }
+            StopRule::Strain(e) => {
+                if s.axial_strain >= e {
+                    stop = UcsStop::Strain;
+                    break;
+                }
+            }
+        }
+    }
+    let properties = derive_properties(&samples, config);
+    let result = UcsResult {
+        config: *config,
+        particles: n,
+        bonds: bonds0,
+        size: (w0, h0),
+        steps: step,
+        seconds: start.elapsed().as_secs_f64(),
+        stop,
+        samples,
+        cracks: world.cracks().to_vec(),
+        properties,
+    };
+    Ok((result, world))
+}
+
+/// Derives E, nu, peak, crack-initiation stresses and the platen mismatch from a curve.
+pub fn derive_properties(samples: &[UcsSample], config: &UcsConfig) -> UcsProperties {
+    let ipeak =
+        (0..samples.len()).max_by(|&a, &b| samples[a].axial_stress.total_cmp(&samples[b].axial_stress));
+    let (peak, strain_at_peak, ipeak) = match ipeak {
+        Some(k) => (samples[k].axial_stress, samples[k].axial_strain, k),
+        None => (0.0, 0.0, 0),
+    };
+    let pre = if samples.is_empty() { &samples[..0] } else { &samples[..=ipeak] };
+    let window: Vec<&UcsSample> = match config.modulus_window {
+        ModulusWindow::PeakFraction(lo, hi) => {
+            pre.iter().filter(|s| s.axial_stress >= lo * peak && s.axial_stress <= hi * peak).collect()
+        }
+        ModulusWindow::Strain(lo, hi) => {
+            samples.iter().filter(|s| s.axial_strain >= lo && s.axial_strain <= hi).collect()
+        }
+    };
+    let ex: Vec<f64> = window.iter().map(|s| s.axial_strain).collect();
+    let sy: Vec<f64> = window.iter().map(|s| s.axial_stress).collect();
+    let lat: Vec<f64> = window.iter().map(|s| s.lateral_strain).collect();
+    let eg: Vec<f64> = window.iter().map(|s| s.gauge_axial_strain).collect();
+    let window_stress = (
+        sy.iter().copied().fold(f64::INFINITY, f64::min),
+        sy.iter().copied().fold(f64::NEG_INFINITY, f64::max),
+    );
+    let cracks_at_peak = pre.last().map(|s| s.cracks()).unwrap_or(0);
+    let threshold = (config.crack_initiation_fraction * cracks_at_peak as f64).ceil().max(1.0) as u64;
+    let crack_initiation_stress = if cracks_at_peak == 0 {
+        None
+    } else {
+        pre.iter().find(|s| s.cracks() >= threshold).map(|s| s.axial_stress)
+    };
+    let first_break_stress = samples.iter().find(|s| s.cracks() > 0).map(|s| s.axial_stress);
+    let platen_mismatch = window
+        .iter()
+        .filter(|s| s.axial_stress > 0.0)
+        .map(|s| (s.top_stress - s.bottom_stress).abs() / s.axial_stress)
+        .fold(0.0, f64::max);
+    UcsProperties {
+        youngs_modulus: slope(&ex, &sy),
+        poisson_ratio: slope(&ex, &lat),
+        youngs_modulus_gauge: slope(&eg, &sy),
+        poisson_ratio_gauge: slope(&eg, &lat),
+        peak_stress: peak,
+        strain_at_peak,
+        crack_initiation_stress,
+        first_break_stress,
+        window_stress,
+        platen_mismatch,
+    }
+}

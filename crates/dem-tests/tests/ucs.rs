@@ -1,0 +1,135 @@
+//! UCS acceptance on coarse specimens: the gauge E against an independent interior
+//! measurement, the bedding compliance of the platen E, platen agreement, the post-peak
+//! stop rule, and bad settings.
+
+use dem_core::measure::{average_stress, Rect};
+use dem_core::DVec2;
+use dem_pack::{pack, Assembly, PackSpec};
+use dem_tests::ucs::{run_ucs, run_ucs_with_progress, ModulusWindow, StopRule, UcsConfig, UcsStop};
+use dem_tests::LabError;
+use std::sync::OnceLock;
+
+/// 1 x 2 mm at resolution 4 (~1,000 disks).
+fn specimen() -> &'static Assembly {
+    static A: OnceLock<Assembly> = OnceLock::new();
+    A.get_or_init(|| {
+        pack(&PackSpec { width: 1e-3, height: 2e-3, resolution: 4.0, seed: 5, ..Default::default() }).unwrap()
+    })
+}
+
+/// Slow elastic loading: ~20 P-wave transits of the specimen before `strain` is reached;
+/// the modulus is fitted between 50 % and 100 % of it (after the start-up transient, in
+/// which the two platen stresses still differ by a few per cent).
+fn elastic(strain: f64) -> UcsConfig {
+    elastic_to(strain, strain)
+}
+
+/// The loading of [`elastic`]`(window_top)`, stopped early at `strain`.
+fn elastic_to(window_top: f64, strain: f64) -> UcsConfig {
+    UcsConfig {
+        platen_speed: 0.1,
+        stop: StopRule::Strain(strain),
+        modulus_window: ModulusWindow::Strain(0.5 * window_top, window_top),
+        ramp_steps: 1000,
+        sample_every: 20,
+        ..UcsConfig::default()
+    }
+}
+
+/// Least-squares displacement gradient d(u_y)/dy of the particles inside `region`.
+fn interior_strain_yy(before: &[DVec2], after: &[DVec2], region: &Rect) -> f64 {
+    let pts: Vec<(f64, f64)> = before
+        .iter()
+        .zip(after)
+        .filter(|(b, _)| region.contains(**b))
+        .map(|(b, a)| (b.y, a.y - b.y))
+        .collect();
+    let n = pts.len() as f64;
+    let (my, mu) = (pts.iter().map(|p| p.0).sum::<f64>() / n, pts.iter().map(|p| p.1).sum::<f64>() / n);
+    let sxy: f64 = pts.iter().map(|p| (p.0 - my) * (p.1 - mu)).sum();
+    let sxx: f64 = pts.iter().map(|p| (p.0 - my).powi(2)).sum();
+    sxy / sxx
+}
+
+#[test]
+fn platen_modulus_matches_an_independent_interior_measurement() {
+    let a = specimen();
+    let cfg = elastic(4e-4);
+    let (r, world) = run_ucs_with_progress(a, &cfg, |_| {}).unwrap();
+    assert_eq!(r.stop, UcsStop::Strain);
+    let e_platen = r.properties.youngs_modulus.unwrap();
+    let e_gauge = r.properties.youngs_modulus_gauge.unwrap();
+    // Independent: the increment of the Love-Weber stress of the contacts and bonds in the
+    // middle of the specimen over the strain of a least-squares fit to the particle
+    // displacements there, between the two ends of the fit window (no platen contact and no
+    // platen position enters).
+    let s = a.specimen;
+    let mid = Rect::new(
+        s.min + DVec2::new(0.2 * s.width(), 0.25 * s.height()),
+        s.max - DVec2::new(0.2 * s.width(), 0.25 * s.height()),
+    );
+    // The same loading stopped at the window's lower strain is a prefix of this run.
+    let (_, world1) = run_ucs_with_progress(a, &elastic_to(4e-4, 2e-4), |_| {}).unwrap();
+    let eps = -interior_strain_yy(world1.particles().pos(), world.particles().pos(), &mid);
+    let sigma1 = -average_stress(&world1, &mid).yy;
+    let sigma = -average_stress(&world, &mid).yy;
+    let e_interior = (sigma - sigma1) / eps;
+    // Platen stress over gauge strain vs interior stress over interior strain: two stress
+    // measurements (boundary forces, internal contact forces) that equilibrium ties together.
+    let diff = (e_gauge / e_interior - 1.0).abs();
+    assert!(diff < 0.02, "gauge E {e_gauge:e} vs interior {e_interior:e} ({:.2} %)", 100.0 * diff);
+    // The platen-gap strain also holds the platen contacts and the looser end layers, so it
+    // reads a lower modulus (bedding error, ~7 % at this coarse resolution), never higher.
+    assert!(e_platen < e_gauge && e_platen > 0.85 * e_gauge, "platen E {e_platen:e}, gauge E {e_gauge:e}");
+    assert!(
+        r.properties.platen_mismatch < 0.01,
+        "platens differ by {:.2} %",
+        100.0 * r.properties.platen_mismatch
+    );
+    let nu = r.properties.poisson_ratio.unwrap();
+    assert!(nu > 0.0 && nu < 0.5, "nu {nu}");
+}
+
+#[test]
+fn post_peak_stop_rule_fires_below_eighty_percent() {
+    // Weak bonds fail early, so the whole curve takes a few thousand steps.
+    let mut a = specimen().clone();
+    let mut m = *a.world.material();
+    m.bond.tensile_strength = 1e8;
+    m.bond.cohesion = 1e8;
+    a.world.set_material(m).unwrap();
+    let cfg = UcsConfig { platen_speed: 1.0, ramp_steps: 200, sample_every: 20, ..UcsConfig::default() };
+    let r = run_ucs(&a, &cfg).unwrap();
+    assert_eq!(r.stop, UcsStop::PostPeak);
+    let last = r.samples.last().unwrap();
+    assert!(last.axial_stress < 0.8 * r.properties.peak_stress);
+    assert!(last.cracks() > 0);
+    let ci = r.properties.crack_initiation_stress.unwrap();
+    assert!(ci > 0.0 && ci <= r.properties.peak_stress);
+    assert!(r.properties.first_break_stress.unwrap() <= ci);
+    // Every crack of the log is counted in the curve.
+    assert_eq!(r.cracks.len() as u64, last.cracks());
+}
+
+#[test]
+fn bad_settings_are_refused_naming_the_field() {
+    let field = |cfg: UcsConfig| match run_ucs(specimen(), &cfg) {
+        Err(LabError::InvalidParameter { field, .. }) => field,
+        other => panic!("expected InvalidParameter, got {:?}", other.map(|r| r.stop)),
+    };
+    assert_eq!(field(UcsConfig { platen_speed: 0.0, ..Default::default() }), "platen_speed");
+    assert_eq!(field(UcsConfig { platen_speed: -1.0, ..Default::default() }), "platen_speed");
+    assert_eq!(
+        field(UcsConfig {
+            stop: StopRule::PostPeak { fraction: 1.2, strain_cap: 0.02 },
+            ..Default::default()
+        }),
+        "stop.fraction"
+    );
+    assert_eq!(field(UcsConfig { stop: StopRule::Strain(-1e-3), ..Default::default() }), "stop.strain");
+    assert_eq!(
+        field(UcsConfig { modulus_window: ModulusWindow::PeakFraction(0.5, 0.1), ..Default::default() }),
+        "modulus_window.hi"
+    );
+    assert_eq!(field(UcsConfig { sample_every: 0, ..Default::default() }), "sample_every");
+}
