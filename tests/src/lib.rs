@@ -1,1 +1,2 @@
-//! Cross-crate integration tests live in `tests/tests/`; this library holds shared helpers.
+//! Cross-crate tests live in `tests/tests/`: pack -> carve -> lab test pipelines that no
+//! single crate can check alone.

@@ -7,6 +7,7 @@
 
 mod bench;
 mod pack;
+mod plot;
 mod study;
 
 use clap::{Parser, Subcommand};

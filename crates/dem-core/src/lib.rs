@@ -62,3 +62,8 @@ pub use stepper::{StageTimes, Stepper};
 pub use timestep::TimeStep;
 pub use wall::Wall;
 pub use world::{Clock, Energies, World, WorldConfig};
+
+/// The README's examples, compiled and run as doctests.
+#[cfg(doctest)]
+#[doc = include_str!("../../../README.md")]
+pub struct ReadmeDoctests;

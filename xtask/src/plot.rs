@@ -1,0 +1,148 @@
+//! Figures for the studies: scatter series with error bars and theory curves, written as SVG
+//! and PNG with plotters. Text needs a TrueType font: DejaVu Sans from the system (Debian's
+//! fonts-dejavu-core) or the file named by `CERAMDEM_FONT`.
+
+use plotters::prelude::*;
+use plotters::style::{register_font, FontStyle};
+use std::path::Path;
+use std::sync::OnceLock;
+
+/// How a series is drawn.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Kind {
+    /// Markers with vertical error bars.
+    Points,
+    /// A solid line.
+    Line,
+    /// A dashed-looking thin line.
+    ThinLine,
+}
+
+/// One series of a figure.
+#[derive(Debug, Clone)]
+pub struct Series {
+    /// Legend label.
+    pub label: String,
+    /// Points `(x, y, y_error)`.
+    pub points: Vec<(f64, f64, f64)>,
+    /// Drawing style.
+    pub kind: Kind,
+    /// Colour index into the palette.
+    pub colour: usize,
+}
+
+/// A 2D figure.
+#[derive(Debug, Clone)]
+pub struct Figure {
+    /// Title line.
+    pub title: String,
+    /// X axis label.
+    pub x_label: String,
+    /// Y axis label.
+    pub y_label: String,
+    /// X range.
+    pub x_range: (f64, f64),
+    /// Y range.
+    pub y_range: (f64, f64),
+    /// The series.
+    pub series: Vec<Series>,
+}
+
+const PALETTE: [RGBColor; 6] = [
+    RGBColor(31, 119, 180),
+    RGBColor(214, 39, 40),
+    RGBColor(44, 160, 44),
+    RGBColor(148, 103, 189),
+    RGBColor(255, 127, 14),
+    RGBColor(90, 90, 90),
+];
+
+/// Registers a sans-serif font once; `Err` says why figures cannot carry text.
+fn font() -> Result<(), String> {
+    static FONT: OnceLock<Result<(), String>> = OnceLock::new();
+    FONT.get_or_init(|| {
+        let candidates = [
+            std::env::var("CERAMDEM_FONT").unwrap_or_default(),
+            "/usr/share/fonts/truetype/dejavu/DejaVuSans.ttf".to_string(),
+            "/usr/share/fonts/TTF/DejaVuSans.ttf".to_string(),
+            "/usr/share/fonts/dejavu/DejaVuSans.ttf".to_string(),
+        ];
+        for path in candidates.iter().filter(|p| !p.is_empty()) {
+            if let Ok(bytes) = std::fs::read(path) {
+                let bytes: &'static [u8] = Box::leak(bytes.into_boxed_slice());
+                return register_font("sans-serif", FontStyle::Normal, bytes)
+                    .map_err(|_| format!("{path} is not a usable TrueType font"));
+            }
+        }
+        Err("no TrueType font found: install fonts-dejavu-core or set CERAMDEM_FONT".into())
+    })
+    .clone()
+}
+
+/// Writes `<stem>.svg` and `<stem>.png`; returns the files written.
+pub fn write(fig: &Figure, stem: &Path) -> Result<Vec<std::path::PathBuf>, String> {
+    font()?;
+    let svg = stem.with_extension("svg");
+    let png = stem.with_extension("png");
+    draw(fig, SVGBackend::new(&svg, (900, 640)).into_drawing_area())?;
+    draw(fig, BitMapBackend::new(&png, (900, 640)).into_drawing_area())?;
+    Ok(vec![svg, png])
+}
+
+fn draw<DB: DrawingBackend>(fig: &Figure, root: DrawingArea<DB, plotters::coord::Shift>) -> Result<(), String>
+where
+    DB::ErrorType: 'static,
+{
+    let e = |x: DrawingAreaErrorKind<DB::ErrorType>| x.to_string();
+    root.fill(&WHITE).map_err(e)?;
+    let mut chart = ChartBuilder::on(&root)
+        .caption(&fig.title, ("sans-serif", 20))
+        .margin(16)
+        .x_label_area_size(48)
+        .y_label_area_size(64)
+        .build_cartesian_2d(fig.x_range.0..fig.x_range.1, fig.y_range.0..fig.y_range.1)
+        .map_err(e)?;
+    chart
+        .configure_mesh()
+        .x_desc(&fig.x_label)
+        .y_desc(&fig.y_label)
+        .label_style(("sans-serif", 15))
+        .axis_desc_style(("sans-serif", 17))
+        .draw()
+        .map_err(e)?;
+    for s in &fig.series {
+        let c = PALETTE[s.colour % PALETTE.len()];
+        match s.kind {
+            Kind::Line | Kind::ThinLine => {
+                let width = if s.kind == Kind::Line { 2 } else { 1 };
+                chart
+                    .draw_series(LineSeries::new(s.points.iter().map(|p| (p.0, p.1)), c.stroke_width(width)))
+                    .map_err(e)?
+                    .label(&s.label)
+                    .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 20, y)], c.stroke_width(width)));
+            }
+            Kind::Points => {
+                chart
+                    .draw_series(s.points.iter().map(|p| {
+                        PathElement::new(vec![(p.0, p.1 - p.2), (p.0, p.1 + p.2)], c.stroke_width(1))
+                    }))
+                    .map_err(e)?;
+                chart
+                    .draw_series(s.points.iter().map(|p| Circle::new((p.0, p.1), 5, c.filled())))
+                    .map_err(e)?
+                    .label(&s.label)
+                    .legend(move |(x, y)| Circle::new((x + 10, y), 5, c.filled()));
+            }
+        }
+    }
+    chart
+        .configure_series_labels()
+        .background_style(WHITE.mix(0.85))
+        .border_style(BLACK)
+        .label_font(("sans-serif", 14))
+        .position(SeriesLabelPosition::UpperRight)
+        .draw()
+        .map_err(e)?;
+    root.present().map_err(e)?;
+    Ok(())
+}

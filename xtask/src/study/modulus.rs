@@ -1,0 +1,328 @@
+//! Modulus studies (paper Fig 13): for each seed one packed specimen; the intact specimen
+//! and every pore setting (N, b2 over the Table 4 grid, each aspect ratio by eq 10) carved
+//! from it and loaded elastically; E/E0 against the pore density 3p + q beside the
+//! homogenisation schemes.
+
+use super::runner::{run_jobs, write_atomic, Job};
+use super::spec::{ModulusStudy, PoreScale};
+use super::StudyOptions;
+use crate::plot::{self, Figure, Kind, Series};
+use dem_defects::{
+    carve, equal_content_semi_minor, place, BoundaryPolicy, OverlapPolicy, Placement, PoreSpec,
+};
+use dem_pack::{Assembly, PackSpec};
+use dem_tests::ucs::{run_ucs, ModulusWindow, StopRule, UcsConfig};
+use serde::{Deserialize, Serialize};
+use std::collections::BTreeMap;
+use std::path::Path;
+use std::sync::Arc;
+
+/// One elastic run.
+#[derive(Debug, Clone, Serialize, Deserialize)]
+pub struct ModulusRun {
+    /// Seed of the specimen (and of the pore draw with the setting).
+    pub seed: u64,
+    /// Aspect ratio, 0 for the intact specimen.
+    pub aspect_ratio: f64,
+    /// Pore count actually placed.
+    pub count: usize,
+    /// Paper's Table 4 count this setting stands for.
+    pub paper_count: usize,
+    /// Semi-minor axis (m).
+    pub semi_minor: f64,
+    /// Nominal pore content p (eq 9).
+    pub p: f64,
+    /// Eccentricity q (eq 13).
+    pub q: f64,
+    /// Removed solid area over specimen area.
+    pub removed_fraction: f64,
+    /// Young's modulus from the platen strain (Pa).
+    pub youngs_modulus: f64,
+    /// Young's modulus from the gauge strain (Pa).
+    pub youngs_modulus_gauge: f64,
+    /// Particles in the test.
+    pub particles: usize,
+    /// Steps of the test.
+    pub steps: u64,
+    /// Wall-clock seconds of the test.
+    pub seconds: f64,
+}
+
+/// Runs the study at the chosen scale into `dir`.
+pub fn run(study: &ModulusStudy, opts: &StudyOptions, dir: &Path) -> Result<(), String> {
+    let scale = study.scales.get(&opts.scale).ok_or_else(|| {
+        format!("study {} has no scale '{}' (has: {:?})", study.name, opts.scale, study.scales.keys())
+    })?;
+    let seeds: Vec<u64> = match opts.seeds {
+        Some(k) => (1..=k as u64).collect(),
+        None => scale.seeds.clone(),
+    };
+    std::fs::create_dir_all(dir.join("specimens")).map_err(|e| e.to_string())?;
+    eprintln!(
+        "study {} at scale '{}': {} seed(s), specimen {:.1} x {:.1} mm at resolution {}",
+        study.name,
+        opts.scale,
+        seeds.len(),
+        scale.specimen.width * 1e3,
+        scale.specimen.height * 1e3,
+        scale.specimen.resolution
+    );
+    let mut specimens: BTreeMap<u64, Arc<Assembly>> = BTreeMap::new();
+    for &seed in &seeds {
+        specimens.insert(seed, Arc::new(specimen(scale, seed, &dir.join("specimens"))?));
+    }
+    let mut jobs: Vec<Job<ModulusRun>> = Vec::new();
+    for &seed in &seeds {
+        let asm = specimens[&seed].clone();
+        let test = study.test;
+        jobs.push(Job {
+            id: format!("s{seed}-intact"),
+            work: Box::new(move || measure(&asm, &[], test, seed, 0.0, 0, 0, 0.0)),
+        });
+        for (ai, &ar) in study.aspect_ratios.iter().enumerate() {
+            for &n in &scale.counts {
+                for &b2 in &scale.b2_um {
+                    let asm = specimens[&seed].clone();
+                    let count = ((n as f64 * scale.count_scale).round() as usize).max(1);
+                    let b = equal_content_semi_minor(b2 * 1e-6, 0.5, ar).map_err(|e| e.to_string())?;
+                    let pore_seed = seed * 1_000_003 + ai as u64 * 10_007 + n as u64 * 101 + b2 as u64;
+                    let r_min = asm.world.particles().min_radius();
+                    let policy = study.pores.clone();
+                    jobs.push(Job {
+                        id: format!("s{seed}-ar{ar}-n{n}-b{b2}"),
+                        work: Box::new(move || {
+                            let spec = PoreSpec::new(count, ar, b).map_err(|e| e.to_string())?;
+                            let region = dem_defects::Rect::new(asm.specimen.min, asm.specimen.max)
+                                .map_err(|e| e.to_string())?;
+                            let overlap = match policy.overlap.as_str() {
+                                "allow" => OverlapPolicy::Allow,
+                                _ => OverlapPolicy::Reject { min_gap: policy.min_gap_radii * r_min },
+                            };
+                            let boundary = match policy.boundary.as_str() {
+                                "fully_inside" => BoundaryPolicy::FullyInside,
+                                _ => BoundaryPolicy::CentreInside,
+                            };
+                            let placement =
+                                Placement::new(region).with_overlap(overlap).with_boundary(boundary);
+                            let pores = place(&spec, &placement, pore_seed).map_err(|e| e.to_string())?;
+                            measure(&asm, &pores, test, seed, ar, count, n, b)
+                        }),
+                    });
+                }
+            }
+        }
+    }
+    let total = jobs.len();
+    eprintln!("{total} elastic runs on {} job thread(s); finished runs are reused", opts.jobs);
+    let results = run_jobs(dir, jobs, opts.jobs, opts.shard)?;
+    let failed: Vec<String> = results.iter().filter(|r| r.1.is_err()).map(|r| r.0.clone()).collect();
+    let runs: Vec<ModulusRun> = results.into_iter().filter_map(|r| r.1.ok()).collect();
+    if opts.shard.1 > 1 {
+        eprintln!("shard {}/{} done; run `merge` when every shard has finished", opts.shard.0, opts.shard.1);
+        return Ok(());
+    }
+    summarise(study, opts, scale, &runs, dir)?;
+    if failed.is_empty() {
+        Ok(())
+    } else {
+        Err(format!("{} of {total} runs failed: {failed:?} (see runs/*.failed.txt)", failed.len()))
+    }
+}
+
+/// Packs (or reloads) the intact specimen of a seed.
+fn specimen(scale: &PoreScale, seed: u64, dir: &Path) -> Result<Assembly, String> {
+    let path = dir.join(format!("seed{seed}.json"));
+    if let Ok(a) = Assembly::load(&path) {
+        return Ok(a);
+    }
+    let spec = PackSpec {
+        width: scale.specimen.width,
+        height: scale.specimen.height,
+        resolution: scale.specimen.resolution,
+        seed,
+        ..PackSpec::default()
+    };
+    eprintln!("  packing specimen seed {seed} ...");
+    let a = dem_pack::pack(&spec).map_err(|e| e.to_string())?;
+    let r = &a.report;
+    eprintln!(
+        "  packed {} particles, {} bonds, porosity {:.4} in {:.1} s",
+        r.particles, r.bonds, r.porosity, r.seconds
+    );
+    a.save(&path).map_err(|e| e.to_string())?;
+    Ok(a)
+}
+
+/// Carves `pores` from a copy of the specimen and measures its modulus.
+#[allow(clippy::too_many_arguments)]
+fn measure(
+    asm: &Assembly,
+    pores: &[dem_defects::Ellipse],
+    test: super::spec::ElasticTest,
+    seed: u64,
+    aspect_ratio: f64,
+    count: usize,
+    paper_count: usize,
+    semi_minor: f64,
+) -> Result<ModulusRun, String> {
+    let mut a = asm.clone();
+    let area = a.specimen.area();
+    let report = carve(&mut a.world, pores, area).map_err(|e| e.to_string())?;
+    let cfg = UcsConfig {
+        platen_speed: test.platen_speed,
+        ramp_steps: test.ramp_steps,
+        sample_every: test.sample_every,
+        stop: StopRule::Strain(test.strain),
+        modulus_window: ModulusWindow::Strain(test.window_from, test.strain),
+        ..UcsConfig::default()
+    };
+    let r = run_ucs(&a, &cfg).map_err(|e| e.to_string())?;
+    let e = r.properties.youngs_modulus.ok_or("too few samples in the modulus window")?;
+    let eg = r.properties.youngs_modulus_gauge.ok_or("too few samples in the modulus window")?;
+    Ok(ModulusRun {
+        seed,
+        aspect_ratio,
+        count,
+        paper_count,
+        semi_minor,
+        p: report.content,
+        q: report.eccentricity,
+        removed_fraction: report.removed_solid_fraction,
+        youngs_modulus: e,
+        youngs_modulus_gauge: eg,
+        particles: r.particles,
+        steps: r.steps,
+        seconds: r.seconds,
+    })
+}
+
+/// Mean and sample standard deviation.
+fn mean_sd(v: &[f64]) -> (f64, f64) {
+    let n = v.len() as f64;
+    let m = v.iter().sum::<f64>() / n;
+    let sd =
+        if v.len() > 1 { (v.iter().map(|x| (x - m).powi(2)).sum::<f64>() / (n - 1.0)).sqrt() } else { 0.0 };
+    (m, sd)
+}
+
+fn summarise(
+    study: &ModulusStudy,
+    opts: &StudyOptions,
+    scale: &PoreScale,
+    runs: &[ModulusRun],
+    dir: &Path,
+) -> Result<(), String> {
+    let e0: BTreeMap<u64, f64> =
+        runs.iter().filter(|r| r.count == 0).map(|r| (r.seed, r.youngs_modulus)).collect();
+    // Group the pore runs by setting over seeds.
+    let mut groups: BTreeMap<(String, usize, String), Vec<&ModulusRun>> = BTreeMap::new();
+    for r in runs.iter().filter(|r| r.count > 0 && e0.contains_key(&r.seed)) {
+        groups
+            .entry((format!("{}", r.aspect_ratio), r.paper_count, format!("{:.1}", r.semi_minor * 1e6)))
+            .or_default()
+            .push(r);
+    }
+    let mut csv = String::from("aspect_ratio,paper_N,N,b_um,p,q,density,E_over_E0_mean,E_over_E0_sd,seeds,mori_tanaka,self_consistent\n");
+    let mut rows = Vec::new();
+    for ((ar, n, b), g) in &groups {
+        let ratio: Vec<f64> = g.iter().map(|r| r.youngs_modulus / e0[&r.seed]).collect();
+        let (m, sd) = mean_sd(&ratio);
+        let (p, q) = (g[0].p, g[0].q);
+        let density = 3.0 * p + q;
+        let mt = homog::mori_tanaka(p, q).unwrap_or(f64::NAN);
+        let sc = homog::self_consistent(p, q).unwrap_or(f64::NAN);
+        csv.push_str(&format!(
+            "{ar},{n},{},{b},{p:.6},{q:.6},{density:.6},{m:.5},{sd:.5},{},{mt:.5},{sc:.5}\n",
+            g[0].count,
+            g.len()
+        ));
+        rows.push(serde_json::json!({
+            "aspect_ratio": g[0].aspect_ratio, "paper_N": n, "N": g[0].count, "b_um": g[0].semi_minor * 1e6,
+            "p": p, "q": q, "density": density,
+            "E_over_E0": {"mean": m, "sd": sd, "seeds": g.len()},
+            "mori_tanaka": mt, "self_consistent": sc,
+        }));
+    }
+    let e0s: Vec<f64> = e0.values().copied().collect();
+    let (e0m, e0sd) = mean_sd(&e0s);
+    let summary = serde_json::json!({
+        "study": study.name,
+        "scale": opts.scale,
+        "specimen": scale.specimen,
+        "seeds": e0.keys().collect::<Vec<_>>(),
+        "E0_GPa": {"mean": e0m / 1e9, "sd": e0sd / 1e9, "seeds": e0s.len()},
+        "modulus": "platen-strain secant-free fit over the strain window of the elastic test",
+        "rows": rows,
+    });
+    write_atomic(
+        &dir.join("summary.json"),
+        &serde_json::to_string_pretty(&summary).map_err(|e| e.to_string())?,
+    )?;
+    write_atomic(&dir.join(format!("{}.csv", study.name)), &csv)?;
+
+    let dmax = rows.iter().filter_map(|r| r["density"].as_f64()).fold(0.05, f64::max) * 1.1;
+    let mut series = Vec::new();
+    let curve = |label: &str, f: &dyn Fn(f64) -> Option<f64>, colour, kind| Series {
+        label: label.into(),
+        points: (0..=100)
+            .filter_map(|k| {
+                let x = dmax * k as f64 / 100.0;
+                f(x).map(|y| (x, y, 0.0))
+            })
+            .collect(),
+        kind,
+        colour,
+    };
+    // Theory along the ray of each aspect ratio: q/p = (1 - Ar)^2 / Ar, so p = d / (3 + q/p).
+    let ray = |ar: f64| (1.0 - ar).powi(2) / ar;
+    let y_min = 0.5;
+    let sc = |d: f64| homog::self_consistent(d / 3.0, 0.0).ok().filter(|&y| y >= y_min);
+    series.push(curve("Self-consistent (eq 15)", &sc, 5, Kind::Line));
+    series.push(curve("Non-interaction", &|d| homog::non_interaction(d / 3.0, 0.0).ok(), 4, Kind::ThinLine));
+    for (k, &ar) in study.aspect_ratios.iter().enumerate() {
+        let r = ray(ar);
+        series.push(curve(
+            &format!("Mori-Tanaka (eq 14), Ar = {ar}"),
+            &|d| {
+                let p = d / (3.0 + r);
+                homog::mori_tanaka(p, r * p).ok()
+            },
+            k,
+            Kind::ThinLine,
+        ));
+        let pts: Vec<(f64, f64, f64)> = rows
+            .iter()
+            .filter(|row| row["aspect_ratio"].as_f64() == Some(ar))
+            .map(|row| {
+                (
+                    row["density"].as_f64().unwrap(),
+                    row["E_over_E0"]["mean"].as_f64().unwrap(),
+                    row["E_over_E0"]["sd"].as_f64().unwrap(),
+                )
+            })
+            .collect();
+        series.push(Series { label: format!("DEM, Ar = {ar}"), points: pts, kind: Kind::Points, colour: k });
+    }
+    let fig = Figure {
+        title: format!("E/E0 vs pore density ({} scale, E0 = {:.0} GPa)", opts.scale, e0m / 1e9),
+        x_label: "pore density 3p + q".into(),
+        y_label: "E / E0".into(),
+        x_range: (0.0, dmax),
+        y_range: (y_min, 1.02),
+        series,
+    };
+    match plot::write(&fig, &dir.join(&study.name)) {
+        Ok(files) => {
+            for f in files {
+                eprintln!("wrote {}", f.display());
+            }
+        }
+        Err(e) => eprintln!("figure skipped: {e}"),
+    }
+    eprintln!("wrote {}", dir.join("summary.json").display());
+    println!(
+        "{}",
+        serde_json::json!({"study": study.name, "scale": opts.scale, "runs": runs.len(), "E0_GPa": e0m / 1e9})
+    );
+    Ok(())
+}

@@ -1,0 +1,94 @@
+//! Runs a study's jobs in parallel, each finished run written atomically to
+//! `<dir>/runs/<id>.json`; a rerun loads finished runs instead of recomputing them, so a
+//! killed study resumes where it stopped. A job that fails or panics is recorded as failed
+//! (`<id>.failed.txt`) without stopping the others.
+
+use serde::{de::DeserializeOwned, Serialize};
+use std::path::{Path, PathBuf};
+use std::sync::atomic::{AtomicUsize, Ordering};
+use std::sync::Mutex;
+use std::time::Instant;
+
+/// One unit of work.
+pub struct Job<T> {
+    /// File-name-safe identifier.
+    pub id: String,
+    /// The computation.
+    pub work: Box<dyn Fn() -> Result<T, String> + Send + Sync>,
+}
+
+/// The outcome of each job: its id and its result or error message.
+pub type Outcomes<T> = Vec<(String, Result<T, String>)>;
+
+/// Writes `text` to `path` through a temporary file and a rename.
+pub fn write_atomic(path: &Path, text: &str) -> Result<(), String> {
+    let tmp = path.with_extension("tmp");
+    std::fs::write(&tmp, text).map_err(|e| format!("{}: {e}", tmp.display()))?;
+    std::fs::rename(&tmp, path).map_err(|e| format!("{}: {e}", path.display()))
+}
+
+/// Runs the jobs of shard `shard.0` of `shard.1` (job k belongs to shard `k % n`) on `threads`
+/// threads; returns `(id, result)` in job order for the jobs of this shard.
+pub fn run_jobs<T: Serialize + DeserializeOwned + Send>(
+    dir: &Path,
+    jobs: Vec<Job<T>>,
+    threads: usize,
+    shard: (usize, usize),
+) -> Result<Outcomes<T>, String> {
+    let runs = dir.join("runs");
+    std::fs::create_dir_all(&runs).map_err(|e| format!("{}: {e}", runs.display()))?;
+    let mine: Vec<Job<T>> =
+        jobs.into_iter().enumerate().filter(|(k, _)| k % shard.1 == shard.0).map(|(_, j)| j).collect();
+    let total = mine.len();
+    let done = AtomicUsize::new(0);
+    let start = Instant::now();
+    let log = Mutex::new(());
+    let pool = rayon::ThreadPoolBuilder::new().num_threads(threads).build().map_err(|e| e.to_string())?;
+    let path_of = |id: &str| -> PathBuf { runs.join(format!("{id}.json")) };
+    let results: Outcomes<T> = pool.install(|| {
+        use rayon::prelude::*;
+        mine.par_iter()
+            .map(|job| {
+                let path = path_of(&job.id);
+                if let Ok(text) = std::fs::read_to_string(&path) {
+                    if let Ok(v) = serde_json::from_str::<T>(&text) {
+                        done.fetch_add(1, Ordering::SeqCst);
+                        return (job.id.clone(), Ok(v));
+                    }
+                }
+                let t0 = Instant::now();
+                let outcome = std::panic::catch_unwind(std::panic::AssertUnwindSafe(|| (job.work)()))
+                    .unwrap_or_else(|p| {
+                        let msg = p
+                            .downcast_ref::<String>()
+                            .cloned()
+                            .or_else(|| p.downcast_ref::<&str>().map(|s| s.to_string()))
+                            .unwrap_or_else(|| "unknown panic".into());
+                        Err(format!("panicked: {msg}"))
+                    });
+                let outcome = match outcome {
+                    Ok(v) => match serde_json::to_string_pretty(&v).map_err(|e| e.to_string()) {
+                        Ok(text) => write_atomic(&path, &text).map(|_| v),
+                        Err(e) => Err(e),
+                    },
+                    Err(e) => {
+                        let _ = write_atomic(&runs.join(format!("{}.failed.txt", job.id)), &e);
+                        Err(e)
+                    }
+                };
+                let k = done.fetch_add(1, Ordering::SeqCst) + 1;
+                let elapsed = start.elapsed().as_secs_f64();
+                let _guard = log.lock();
+                let status = if outcome.is_ok() { "done" } else { "FAILED" };
+                eprintln!(
+                    "  [{k:>3}/{total}] {:<28} {status} in {:>6.1} s   elapsed {:>6.0} s",
+                    job.id,
+                    t0.elapsed().as_secs_f64(),
+                    elapsed
+                );
+                (job.id.clone(), outcome)
+            })
+            .collect()
+    });
+    Ok(results)
+}
