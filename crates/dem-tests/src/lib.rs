@@ -3,7 +3,8 @@
 //! Virtual laboratory tests on bonded-particle specimens packed by `dem-pack`: uniaxial
 //! compression between rigid platens ([`ucs`]), with the measurements of the paper
 //! (stress-strain and crack-count curves, Young's modulus, Poisson's ratio, compressive
-//! strength, crack-initiation stress). Three-point bending and SENB follow in `[lab]`.
+//! strength, crack-initiation stress) and three-point bending / SENB ([`bending`]) with the
+//! bending strength and the ASTM E399 fracture toughness.
 //!
 //! ```
 //! use dem_pack::{pack, PackSpec};
@@ -26,6 +27,7 @@
 //! ```
 #![warn(missing_docs)]
 
+pub mod bending;
 pub mod error;
 pub mod fit;
 pub mod ucs;

@@ -1,0 +1,276 @@
+//! Three-point bending (3PB) and single-edge-notched beam (SENB) tests. The beam rests on two
+//! supports at `x_c +- S/2` under its lower face and is loaded by a pin at mid-span on its
+//! upper face, displacement-controlled. Supports and pin are short rigid wall segments
+//! (length `4 r_max`, flat), an approximation of rollers documented in `docs/model.md`.
+//! Bending strength `sigma_f = 3 P S / (2 B W^2)`; SENB toughness by ASTM E399 for S/W = 4:
+//! `K_IC = P S / (B W^1.5) f(a/W)`.
+
+use crate::error::{check, LabError, Result};
+use dem_core::{BreakEvent, DVec2, DampingParams, Stepper, Wall, World};
+use dem_pack::Assembly;
+use serde::{Deserialize, Serialize};
+use std::time::Instant;
+
+/// Settings of a bending test (SI units).
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct BendConfig {
+    /// Support span `S` (m); the paper: 3 mm.
+    pub span: f64,
+    /// Pin speed (m/s, downwards).
+    pub pin_speed: f64,
+    /// Steps over which the pin speed ramps up linearly.
+    pub ramp_steps: u64,
+    /// Friction of the pin and support contacts (-).
+    pub contact_friction: f64,
+    /// Damping of the particles.
+    pub damping: DampingParams,
+    /// Steps between samples.
+    pub sample_every: u64,
+    /// Stop when the load falls below this fraction of its peak (paper: 0.8).
+    pub post_peak_fraction: f64,
+    /// Stop at this pin displacement over the beam depth regardless (-).
+    pub deflection_cap: f64,
+    /// Notch depth `a` (m) for SENB; 0 for plain 3PB.
+    pub notch_depth: f64,
+    /// Notch width (m); 0 means two mean particle diameters.
+    pub notch_width: f64,
+    /// Hard cap on steps.
+    pub max_steps: u64,
+}
+
+impl Default for BendConfig {
+    fn default() -> Self {
+        BendConfig {
+            span: 3e-3,
+            pin_speed: 0.05,
+            ramp_steps: 1000,
+            contact_friction: 0.0,
+            damping: DampingParams::QUASI_STATIC,
+            sample_every: 100,
+            post_peak_fraction: 0.8,
+            deflection_cap: 0.05,
+            notch_depth: 0.0,
+            notch_width: 0.0,
+            max_steps: 20_000_000,
+        }
+    }
+}
+
+impl BendConfig {
+    /// The paper's SENB: a 0.375 mm notch (a/W = 0.5 for the 0.75 mm beam).
+    pub fn senb() -> BendConfig {
+        BendConfig { notch_depth: 0.375e-3, ..BendConfig::default() }
+    }
+}
+
+/// One sample of a bending test.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+pub struct BendSample {
+    /// Step counter.
+    pub step: u64,
+    /// Pin displacement (m, downwards positive).
+    pub deflection: f64,
+    /// Pin load `P` (N per unit thickness).
+    pub load: f64,
+    /// Sum of the support reactions (N per unit thickness).
+    pub reaction: f64,
+    /// Broken bonds so far (tensile, shear).
+    pub cracks: (u64, u64),
+}
+
+/// Result of a bending test.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct BendResult {
+    /// Settings.
+    pub config: BendConfig,
+    /// Particles after notching.
+    pub particles: usize,
+    /// Beam length and depth `W` (m).
+    pub size: (f64, f64),
+    /// Notch actually cut: depth, width (m), and particles removed.
+    pub notch: Option<(f64, f64, usize)>,
+    /// Peak load `P` (N per unit thickness).
+    pub peak_load: f64,
+    /// Bending strength `3 P S / (2 B W^2)` (Pa) with `B` the thickness.
+    pub bending_strength: f64,
+    /// `K_IC` (Pa m^0.5) for a notched beam.
+    pub fracture_toughness: Option<f64>,
+    /// Steps and wall-clock seconds.
+    pub steps: u64,
+    /// Wall-clock seconds.
+    pub seconds: f64,
+    /// True if the post-peak rule ended the run (false: deflection or step cap).
+    pub post_peak_stop: bool,
+    /// The curve.
+    pub samples: Vec<BendSample>,
+    /// Microcracks.
+    pub cracks: Vec<BreakEvent>,
+}
+
+/// Bending strength of a beam: `sigma_f = 3 P S / (2 B W^2)`.
+pub fn bending_strength(load: f64, span: f64, thickness: f64, depth: f64) -> f64 {
+    3.0 * load * span / (2.0 * thickness * depth * depth)
+}
+
+/// ASTM E399 geometry factor of a single-edge-notched beam with S/W = 4:
+/// `f(x) = 3 sqrt(x) [1.99 - x (1 - x)(2.15 - 3.93 x + 2.7 x^2)] / (2 (1 + 2x)(1 - x)^1.5)`.
+pub fn senb_geometry_factor(x: f64) -> f64 {
+    3.0 * x.sqrt() * (1.99 - x * (1.0 - x) * (2.15 - 3.93 * x + 2.7 * x * x))
+        / (2.0 * (1.0 + 2.0 * x) * (1.0 - x).powf(1.5))
+}
+
+/// `K_IC = P S / (B W^1.5) f(a/W)` (ASTM E399, S/W = 4).
+pub fn senb_toughness(load: f64, span: f64, thickness: f64, depth: f64, notch: f64) -> f64 {
+    load * span / (thickness * depth.powf(1.5)) * senb_geometry_factor(notch / depth)
+}
+
+/// Runs a 3PB test (or SENB if `config.notch_depth > 0`) on a copy of the beam.
+pub fn run_bend(assembly: &Assembly, config: &BendConfig) -> Result<BendResult> {
+    let start = Instant::now();
+    check("pin_speed", config.pin_speed, config.pin_speed > 0.0, "> 0 m/s")?;
+    check("span", config.span, config.span > 0.0, "> 0 m")?;
+    check("contact_friction", config.contact_friction, config.contact_friction >= 0.0, ">= 0")?;
+    check(
+        "post_peak_fraction",
+        config.post_peak_fraction,
+        config.post_peak_fraction > 0.0 && config.post_peak_fraction < 1.0,
+        "in (0, 1)",
+    )?;
+    check("deflection_cap", config.deflection_cap, config.deflection_cap > 0.0, "> 0")?;
+    check("sample_every", config.sample_every as f64, config.sample_every >= 1, ">= 1")?;
+    check("notch_depth", config.notch_depth, config.notch_depth >= 0.0, ">= 0 m")?;
+    check("notch_width", config.notch_width, config.notch_width >= 0.0, ">= 0 m")?;
+    let mut world = assembly.world.clone();
+    if world.particles().is_empty() {
+        return Err(LabError::Specimen("the beam has no particles".into()));
+    }
+    let mut cfg = *world.config();
+    cfg.damping = config.damping;
+    world.set_config(cfg)?;
+    world.clear_walls();
+    world.reset_history();
+    let (lo, hi) = extent(&world);
+    let (length, depth) = (hi.x - lo.x, hi.y - lo.y);
+    if config.span >= length {
+        return Err(LabError::InvalidParameter {
+            field: "span",
+            value: config.span,
+            allowed: "< beam length",
+        });
+    }
+    if config.notch_depth >= depth {
+        return Err(LabError::InvalidParameter {
+            field: "notch_depth",
+            value: config.notch_depth,
+            allowed: "< beam depth",
+        });
+    }
+    let xc = 0.5 * (lo.x + hi.x);
+    let p = world.particles();
+    let rmax = p.max_radius();
+    let r_mean = p.radius().iter().sum::<f64>() / p.len() as f64;
+    // Notch on the lower (tension) face at mid-span: delete particles whose centres lie in it.
+    let notch = if config.notch_depth > 0.0 {
+        let width = if config.notch_width > 0.0 { config.notch_width } else { 4.0 * r_mean };
+        let mask: Vec<bool> = p
+            .pos()
+            .iter()
+            .map(|x| (x.x - xc).abs() < 0.5 * width && x.y < lo.y + config.notch_depth)
+            .collect();
+        let removed = mask.iter().filter(|&&m| m).count();
+        world.remove_particles(&mask)?;
+        Some((config.notch_depth, width, removed))
+    } else {
+        None
+    };
+    let half = 2.0 * rmax;
+    let seg = |a: DVec2, b: DVec2| -> Result<Wall> {
+        Ok(Wall::segment(a, b)?.with_friction(config.contact_friction)?)
+    };
+    let s2 = 0.5 * config.span;
+    let left = world.add_wall(seg(DVec2::new(xc - s2 - half, lo.y), DVec2::new(xc - s2 + half, lo.y))?);
+    let right = world.add_wall(seg(DVec2::new(xc + s2 - half, lo.y), DVec2::new(xc + s2 + half, lo.y))?);
+    let pin = world.add_wall(seg(DVec2::new(xc + half, hi.y), DVec2::new(xc - half, hi.y))?);
+    let t = world.config().thickness;
+    let mut stepper = Stepper::new();
+    let (mut samples, mut peak, mut step, mut post_peak_stop) = (Vec::new(), 0.0f64, 0u64, false);
+    while step < config.max_steps {
+        let ramp = if config.ramp_steps == 0 {
+            1.0
+        } else {
+            ((step + 1) as f64 / config.ramp_steps as f64).min(1.0)
+        };
+        world.set_wall_velocity(pin, DVec2::new(0.0, -config.pin_speed * ramp))?;
+        stepper.step(&mut world)?;
+        step += 1;
+        if step % config.sample_every != 0 {
+            continue;
+        }
+        let w = world.walls();
+        let s = BendSample {
+            step,
+            deflection: -w[pin].displacement.y,
+            load: w[pin].force.y,
+            reaction: -(w[left].force.y + w[right].force.y),
+            cracks: world.broken_counts(),
+        };
+        samples.push(s);
+        peak = peak.max(s.load);
+        if peak > 0.0 && s.load < config.post_peak_fraction * peak && s.cracks.0 + s.cracks.1 > 0 {
+            post_peak_stop = true;
+            break;
+        }
+        if s.deflection > config.deflection_cap * depth {
+            break;
+        }
+    }
+    let fracture_toughness = notch.map(|(a, _, _)| senb_toughness(peak, config.span, t, depth, a));
+    Ok(BendResult {
+        config: *config,
+        particles: world.particles().len(),
+        size: (length, depth),
+        notch,
+        peak_load: peak,
+        bending_strength: bending_strength(peak, config.span, t, depth),
+        fracture_toughness,
+        steps: step,
+        seconds: start.elapsed().as_secs_f64(),
+        post_peak_stop,
+        samples,
+        cracks: world.cracks().to_vec(),
+    })
+}
+
+/// Bounding box of the disks (surfaces included).
+fn extent(world: &World) -> (DVec2, DVec2) {
+    let p = world.particles();
+    let (mut lo, mut hi) = (DVec2::splat(f64::INFINITY), DVec2::splat(f64::NEG_INFINITY));
+    for (x, r) in p.pos().iter().zip(p.radius()) {
+        lo = lo.min(*x - DVec2::splat(*r));
+        hi = hi.max(*x + DVec2::splat(*r));
+    }
+    (lo, hi)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn astm_geometry_factor_at_half_depth_is_2_66() {
+        // Hand value: x = 0.5: 1.99 - 0.25 (2.15 - 1.965 + 0.675) = 1.775;
+        // 3 sqrt(0.5) 1.775 / (2 * 2 * 0.5^1.5) = 3.7654 / 1.4142 = 2.6625.
+        assert!((senb_geometry_factor(0.5) - 2.6625).abs() < 1e-4);
+    }
+
+    #[test]
+    fn bending_and_toughness_formulas_match_hand_values() {
+        // P = 320 N (per m), S = 3 mm, B = 1 m, W = 0.75 mm:
+        // sigma_f = 3 * 320 * 3e-3 / (2 * 5.625e-7) = 2.56e6 Pa.
+        assert!((bending_strength(320.0, 3e-3, 1.0, 0.75e-3) / 2.56e6 - 1.0).abs() < 1e-12);
+        // K = 100 * 3e-3 / (0.75e-3)^1.5 * f(0.5) = 0.3 / 2.0540e-5 * 2.6625 = 3.8887e4.
+        let k = senb_toughness(100.0, 3e-3, 1.0, 0.75e-3, 0.375e-3);
+        assert!((k / 3.8887e4 - 1.0).abs() < 1e-3, "{k}");
+    }
+}

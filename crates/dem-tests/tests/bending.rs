@@ -1,0 +1,73 @@
+//! Bending acceptance on a coarse beam (3.6 x 0.75 mm at resolution 4, ~1,400 disks): the
+//! notch exists with the requested depth, a fast 3PB run reaches its post-peak stop with the
+//! pin load balanced by the support reactions, and bad settings are refused.
+
+use dem_pack::{pack, Assembly, PackSpec};
+use dem_tests::bending::{run_bend, BendConfig};
+use dem_tests::LabError;
+use std::sync::OnceLock;
+
+fn beam() -> &'static Assembly {
+    static A: OnceLock<Assembly> = OnceLock::new();
+    A.get_or_init(|| pack(&PackSpec { resolution: 4.0, seed: 3, ..PackSpec::beam() }).unwrap())
+}
+
+#[test]
+fn the_notch_is_cut_to_the_requested_depth_at_mid_span() {
+    let cfg = BendConfig { max_steps: 1, ..BendConfig::senb() };
+    let r = run_bend(beam(), &cfg).unwrap();
+    let (depth, width, removed) = r.notch.unwrap();
+    assert_eq!(depth, 0.375e-3);
+    assert!(removed > 0 && r.particles + removed == beam().world.particles().len());
+    // Independent check on the original beam: every particle whose centre is inside the notch
+    // rectangle is gone, and the count matches.
+    let p = beam().world.particles();
+    let (y0, xc) = {
+        let ys = p.pos().iter().zip(p.radius()).map(|(x, r)| x.y - r).fold(f64::INFINITY, f64::min);
+        let (a, b) = p
+            .pos()
+            .iter()
+            .zip(p.radius())
+            .fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), (x, r)| (a.min(x.x - r), b.max(x.x + r)));
+        (ys, 0.5 * (a + b))
+    };
+    let inside = p.pos().iter().filter(|x| (x.x - xc).abs() < 0.5 * width && x.y < y0 + depth).count();
+    assert_eq!(inside, removed);
+    // A crack-like notch: ~2 particle diameters wide, half the depth of the beam.
+    assert!(width > 3.0 * p.min_radius() && width < 6.0 * p.max_radius());
+    assert!((depth / r.size.1 - 0.5).abs() < 0.02, "a/W = {}", depth / r.size.1);
+}
+
+#[test]
+fn three_point_bending_reaches_its_post_peak_stop_in_equilibrium() {
+    // A fast pin (0.2 m/s, 4x the default) keeps the test short.
+    let cfg = BendConfig { pin_speed: 0.2, ramp_steps: 500, sample_every: 50, ..BendConfig::default() };
+    let r = run_bend(beam(), &cfg).unwrap();
+    assert!(r.post_peak_stop, "stopped without passing the peak");
+    let last = r.samples.last().unwrap();
+    assert!(last.load < 0.8 * r.peak_load);
+    // On the elastic branch (30-80 % of the peak, before cracking makes the beam ring) the
+    // supports carry the pin load: within 5 %.
+    let ipeak = r.samples.iter().position(|s| s.load == r.peak_load).unwrap();
+    let branch =
+        r.samples[..ipeak].iter().filter(|s| s.load > 0.3 * r.peak_load && s.load < 0.8 * r.peak_load);
+    assert!(branch.clone().count() >= 5);
+    for s in branch {
+        assert!((s.reaction / s.load - 1.0).abs() < 0.05, "load {} reaction {}", s.load, s.reaction);
+    }
+    let expected = 3.0 * r.peak_load * 3e-3 / (2.0 * 1.0 * r.size.1 * r.size.1);
+    assert!((r.bending_strength / expected - 1.0).abs() < 1e-12);
+    assert!(r.fracture_toughness.is_none());
+}
+
+#[test]
+fn bad_bending_settings_are_refused() {
+    let field = |cfg: BendConfig| match run_bend(beam(), &cfg) {
+        Err(LabError::InvalidParameter { field, .. }) => field,
+        other => panic!("expected InvalidParameter, got {:?}", other.map(|r| r.steps)),
+    };
+    assert_eq!(field(BendConfig { pin_speed: 0.0, ..Default::default() }), "pin_speed");
+    assert_eq!(field(BendConfig { span: 4e-3, ..Default::default() }), "span");
+    assert_eq!(field(BendConfig { notch_depth: 0.8e-3, ..Default::default() }), "notch_depth");
+    assert_eq!(field(BendConfig { post_peak_fraction: 1.0, ..Default::default() }), "post_peak_fraction");
+}
