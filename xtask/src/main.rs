@@ -3,9 +3,11 @@
 //!
 //! - `cargo xtask bench step --particles N --steps S --threads T`: engine throughput (JSON line)
 //! - `cargo xtask pack [--width W --height H --resolution F --seed S --out FILE]`: one specimen
+//! - `cargo xtask lab <ucs|3pb|senb> [--resolution F --seed S --pores N,AR,B --speed V]`: one test
 //! - `cargo xtask study <name|list> [--out DIR]`: reproduce a table or figure of the paper
 
 mod bench;
+mod lab;
 mod pack;
 mod plot;
 mod study;
@@ -38,6 +40,8 @@ enum Command {
     },
     /// Pack and bond one specimen, print its genesis report as one JSON line.
     Pack(pack::PackArgs),
+    /// Run one virtual lab test (UCS, 3PB, SENB) and print its properties as one JSON line.
+    Lab(lab::LabArgs),
     /// Reproduce a table or figure of the paper (`cargo xtask study list` lists them).
     Study(study::StudyArgs),
 }
@@ -47,6 +51,7 @@ fn main() -> ExitCode {
     let result = match cli.command {
         Command::Bench { which } => bench::run(which),
         Command::Pack(args) => pack::run(args),
+        Command::Lab(args) => lab::run(args),
         Command::Study(args) => study::run(args),
     };
     match result {

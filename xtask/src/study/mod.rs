@@ -4,7 +4,7 @@
 //! of a study file of your own.
 
 mod modulus;
-mod runner;
+pub mod runner;
 mod spec;
 mod table4;
 
