@@ -104,3 +104,27 @@ fn carving_a_packed_specimen_removes_the_pore_area_times_the_solid_fraction() {
     let r = run_ucs(&a, &elastic()).unwrap();
     assert!(r.properties.youngs_modulus.unwrap() > 0.0);
 }
+
+#[test]
+fn the_model_is_exactly_self_similar_under_a_power_of_two_rescaling() {
+    // Doubling every length (specimen, radii, bond gap) keeps stiffness per thickness
+    // (kn = 2 t min(R) E* / (R1 + R2)), scales masses by 4 and the time step by 2, so the
+    // same platen speed reaches the same strain in the same number of steps. With a factor
+    // of two every floating-point operation scales exactly, so the two runs agree bit for
+    // bit once lengths are divided by 2: a check of the dimensional consistency of genesis,
+    // contact, bond, integration and measurement together.
+    let small =
+        pack(&PackSpec { width: 0.5e-3, height: 1e-3, resolution: 4.0, seed: 4, ..Default::default() })
+            .unwrap();
+    let large = pack(&PackSpec { width: 1e-3, height: 2e-3, resolution: 8.0, seed: 4, ..Default::default() })
+        .unwrap();
+    assert_eq!(small.world.particles().len(), large.world.particles().len());
+    for (a, b) in small.world.particles().pos().iter().zip(large.world.particles().pos()) {
+        assert_eq!(2.0 * *a, *b);
+    }
+    assert_eq!(small.report.porosity, large.report.porosity);
+    let (rs, rl) = (run_ucs(&small, &elastic()).unwrap(), run_ucs(&large, &elastic()).unwrap());
+    assert_eq!(rs.steps, rl.steps);
+    assert_eq!(rs.properties.youngs_modulus, rl.properties.youngs_modulus);
+    assert_eq!(rs.properties.poisson_ratio, rl.properties.poisson_ratio);
+}

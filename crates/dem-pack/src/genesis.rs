@@ -105,7 +105,7 @@ pub fn pack_with_progress(spec: &PackSpec, mut progress: impl FnMut(&StageReport
 
     // Stage 3: isotropic stress by servo-controlled walls.
     let t0 = Instant::now();
-    let (servo_steps, stop) = servo(&mut world, &mut stepper, spec, &rect)?;
+    let (servo_steps, stop) = servo(&mut world, &mut stepper, spec)?;
     finish(&mut stages, stage("isotropic stress", servo_steps, t0, stop, &world));
     let vessel = vessel_rect(&world);
     let installed = {
@@ -233,10 +233,13 @@ fn vessel_rect(world: &World) -> Rect {
 }
 
 /// Installs the isotropic stress as PFC's bonded-material genesis does: all radii change
-/// uniformly inside the fixed vessel (no wall motion, so no wave delay), by a secant step
-/// `dR/R = (sigma0 - sigma) / (4 E*)` every 50 steps (at most -0.2 % or +0.1 %), until the
-/// mean wall stress has stayed within the tolerance for three checks.
-fn servo(world: &mut World, stepper: &mut Stepper, spec: &PackSpec, _rect: &Rect) -> Result<(u64, String)> {
+/// uniformly inside the vessel (no wave delay), by a secant step
+/// `dR/R = (sigma0 - sigma_mean) / (4 E*)` every 50 steps (at most -0.2 % or +0.1 %). Stops
+/// when the mean wall stress has been within the tolerance for three checks in a row. (The
+/// horizontal and vertical stresses can stay apart: at `sigma0 / E* ~ 1e-4` the frictionless
+/// packing sits just above jamming and its sparse force network holds a deviator; waiting
+/// 10^4 more steps did not remove it at 16,700 disks.)
+fn servo(world: &mut World, stepper: &mut Stepper, spec: &PackSpec) -> Result<(u64, String)> {
     let target = spec.isotropic_stress;
     let emod = spec.material.contact.emod;
     let tol = spec.control.stress_tolerance;
@@ -244,19 +247,27 @@ fn servo(world: &mut World, stepper: &mut Stepper, spec: &PackSpec, _rect: &Rect
     let cap = spec.control.max_servo_steps;
     let tol_abs = (tol * target).max(1e-6 * emod);
     let mut settled = 0;
+    let stage = "isotropic stress";
     while steps < cap {
-        stepper.run(world, 50).map_err(engine("isotropic stress"))?;
+        stepper.run(world, 50).map_err(engine(stage))?;
         steps += 50;
         let (sx, sy) = wall_stresses(world);
         let mean = 0.5 * (sx + sy);
-        settled = if (mean - target).abs() < tol_abs { settled + 1 } else { 0 };
+        let ok = (mean - target).abs() < tol_abs;
+        settled = if ok { settled + 1 } else { 0 };
         if settled >= 3 {
+            for k in 0..4 {
+                world.set_wall_velocity(k, DVec2::ZERO).map_err(engine(stage))?;
+            }
             return Ok((steps, format!("mean stress {mean:.3e} Pa (sx {sx:.3e}, sy {sy:.3e})")));
         }
         // Shrinking is fast (it only unloads contacts), growing is gentle.
         let factor = (1.0 + (target - mean) / (4.0 * emod)).clamp(0.998, 1.001);
         let grown = if factor >= 1.0 { world.grow_radii(factor) } else { world.scale_radii(factor) };
-        grown.map_err(engine("isotropic stress"))?;
+        grown.map_err(engine(stage))?;
+    }
+    for k in 0..4 {
+        world.set_wall_velocity(k, DVec2::ZERO).map_err(engine(stage))?;
     }
     let (sx, sy) = wall_stresses(world);
     Ok((steps, format!("step cap {cap} reached (sx {sx:.3e}, sy {sy:.3e} Pa)")))
