@@ -39,6 +39,7 @@
 pub mod bond;
 pub mod contact;
 pub mod error;
+pub mod fire;
 pub mod grid;
 pub mod integrate;
 pub mod kinematics;
@@ -54,6 +55,7 @@ pub mod world;
 
 pub use bond::{Bond, BondSection, BreakEvent, BreakMode};
 pub use error::{CoreError, Result};
+pub use fire::Fire;
 pub use glam::DVec2;
 pub use measure::Rect;
 pub use params::{BondParams, ContactParams, DampingParams, Material};

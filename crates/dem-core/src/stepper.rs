@@ -6,10 +6,13 @@
 use crate::bond::{line_angle, update_bond, Bond, BondLaw, BreakEvent};
 use crate::contact::{ball_ball_stiffness_with, ball_wall_stiffness, linear_contact, ContactInput};
 use crate::error::{CoreError, Result};
+use crate::fire::{Fire, FireMix};
 use crate::integrate::advance;
 use crate::kinematics::{PairForce, PairFrame};
 use crate::pairs::NO_BOND;
+use crate::par::ordered_sum;
 use crate::par::CHUNK;
+use crate::params::DampingParams;
 use crate::particles::Fixity;
 use crate::world::World;
 use glam::DVec2;
@@ -84,6 +87,17 @@ impl Stepper {
 
     /// Advances `world` by one time step.
     pub fn step(&mut self, world: &mut World) -> Result<()> {
+        self.step_inner(world, None)
+    }
+
+    /// One FIRE relaxation step (see [`crate::fire`]): forces as in [`Stepper::step`], then the
+    /// translational velocities are mixed by `fire` before the usual update; rotation keeps the
+    /// configured damping. For reaching equilibrium, not for dynamics.
+    pub fn step_fire(&mut self, world: &mut World, fire: &mut Fire) -> Result<()> {
+        self.step_inner(world, Some(fire))
+    }
+
+    fn step_inner(&mut self, world: &mut World, fire: Option<&mut Fire>) -> Result<()> {
         let t0 = Instant::now();
         if world.needs_rebuild() {
             world.rebuild()?;
@@ -108,7 +122,15 @@ impl Stepper {
         wall_forces(world);
         let t5 = Instant::now();
         self.times.walls += t5 - t4;
-        let result = integrate(world, &self.inv_mass, &self.inv_inertia);
+        let mix = fire.map(|f| {
+            let p = &world.particles;
+            let n = p.len();
+            let power = ordered_sum(n, |k| p.force[k].dot(p.vel[k]));
+            let v2 = ordered_sum(n, |k| p.vel[k].length_squared());
+            let f2 = ordered_sum(n, |k| p.force[k].length_squared());
+            f.mix(power, v2.sqrt(), f2.sqrt())
+        });
+        let result = integrate(world, &self.inv_mass, &self.inv_inertia, mix);
         self.times.integrate += t5.elapsed();
         result
     }
@@ -347,9 +369,11 @@ fn wall_forces(world: &mut World) {
 
 /// Integrates every particle (parallel over fixed chunks), checks for faults, then moves the
 /// walls and advances the clock. `inv_mass` and `inv_inertia` are `1/m` and `1/I`.
-fn integrate(world: &mut World, inv_mass: &[f64], inv_inertia: &[f64]) -> Result<()> {
+fn integrate(world: &mut World, inv_mass: &[f64], inv_inertia: &[f64], fire: Option<FireMix>) -> Result<()> {
     let dt = world.clock.dt;
     let damping = world.config.damping;
+    // Under FIRE the translational damping is FIRE's mixing.
+    let translational = if fire.is_some() { DampingParams::NONE } else { damping };
     let runaway = world.config.runaway_fraction;
     let p = &mut world.particles;
     let (force, moment, mass, inertia, radius, fixity) =
@@ -367,11 +391,20 @@ fn integrate(world: &mut World, inv_mass: &[f64], inv_inertia: &[f64]) -> Result
             for k in 0..pos.len() {
                 let q = base + k;
                 let (f, m, fx) = (force[q], moment[q], fixity[q]);
-                let v0 = vel[k];
+                let v0 = match fire {
+                    None => vel[k],
+                    Some(mix) => {
+                        let mixed = mix.keep * vel[k] + mix.push * f;
+                        DVec2::new(
+                            if fx.contains(Fixity::X) { vel[k].x } else { mixed.x },
+                            if fx.contains(Fixity::Y) { vel[k].y } else { mixed.y },
+                        )
+                    }
+                };
                 let w0 = omega[k];
                 let dt_m = dt * inv_mass[q];
-                let (vx, fdx) = advance(&damping, f.x, v0.x, mass[q], dt_m, fx.contains(Fixity::X));
-                let (vy, fdy) = advance(&damping, f.y, v0.y, mass[q], dt_m, fx.contains(Fixity::Y));
+                let (vx, fdx) = advance(&translational, f.x, v0.x, mass[q], dt_m, fx.contains(Fixity::X));
+                let (vy, fdy) = advance(&translational, f.y, v0.y, mass[q], dt_m, fx.contains(Fixity::Y));
                 let dt_i = dt * inv_inertia[q];
                 let (w, md) = advance(&damping, m, w0, inertia[q], dt_i, fx.contains(Fixity::ROTATION));
                 let v = DVec2::new(vx, vy);

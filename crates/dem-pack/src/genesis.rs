@@ -10,7 +10,7 @@ use crate::error::{engine, PackError, Result};
 use crate::place::random_sequential;
 use crate::spec::PackSpec;
 use dem_core::measure::{average_stress, contacts_per_particle, fabric, unbalanced_force_ratio};
-use dem_core::{DVec2, DampingParams, Rect, Stepper, TimeStep, Wall, World, WorldConfig};
+use dem_core::{DVec2, DampingParams, Fire, Rect, Stepper, TimeStep, Wall, World, WorldConfig};
 use rand::SeedableRng;
 use rand_pcg::Pcg64;
 use std::time::Instant;
@@ -98,7 +98,7 @@ pub fn pack_with_progress(spec: &PackSpec, mut progress: impl FnMut(&StageReport
     let now: f64 = world.particles().solid_area();
     let over = (1.0 - spec.porosity + spec.control.overcompression) * rect.area();
     world.scale_radii((over / now).sqrt()).map_err(engine("expansion"))?;
-    stepper.run(&mut world, spec.control.hold_steps).map_err(engine("expansion"))?;
+    relax_steps(&mut world, &mut stepper, spec, spec.control.hold_steps).map_err(engine("expansion"))?;
     let why =
         format!("radii at porosity {:.4}, held {} steps", 1.0 - over / rect.area(), spec.control.hold_steps);
     finish(&mut stages, stage("expansion", steps + spec.control.hold_steps, t0, why, &world));
@@ -163,6 +163,20 @@ pub fn pack_with_progress(spec: &PackSpec, mut progress: impl FnMut(&StageReport
     Ok(Assembly { world, specimen: vessel, report })
 }
 
+/// `n` relaxation steps of the frictionless stages: FIRE (fresh state each call) when
+/// `control.fire` is set, otherwise plain damped steps.
+fn relax_steps(world: &mut World, stepper: &mut Stepper, spec: &PackSpec, n: u64) -> dem_core::Result<()> {
+    if spec.control.fire {
+        let mut fire = Fire::default();
+        for _ in 0..n {
+            stepper.step_fire(world, &mut fire)?;
+        }
+        Ok(())
+    } else {
+        stepper.run(world, n)
+    }
+}
+
 fn stage(name: &str, steps: u64, t0: Instant, stop: String, world: &World) -> StageReport {
     StageReport {
         name: name.into(),
@@ -187,6 +201,8 @@ fn relax(
     let t0 = Instant::now();
     let mut steps = 0;
     while steps < spec.control.max_relax_steps {
+        // Release relaxes with damped dynamics: with bonds and friction FIRE's global restarts
+        // slowed the breathing mode down (9,600 vs 3,500 steps at 67k disks).
         stepper.run(world, 50).map_err(engine(name))?;
         steps += 50;
         let ratio = unbalanced_force_ratio(world);
@@ -249,7 +265,7 @@ fn servo(world: &mut World, stepper: &mut Stepper, spec: &PackSpec) -> Result<(u
     let mut settled = 0;
     let stage = "isotropic stress";
     while steps < cap {
-        stepper.run(world, 50).map_err(engine(stage))?;
+        relax_steps(world, stepper, spec, 50).map_err(engine(stage))?;
         steps += 50;
         let (sx, sy) = wall_stresses(world);
         let mean = 0.5 * (sx + sy);
@@ -337,7 +353,7 @@ fn eliminate_floaters(
         for (k, r) in grow {
             world.set_radius(k, r).map_err(engine("floaters"))?;
         }
-        stepper.run(world, 25).map_err(engine("floaters"))?;
+        relax_steps(world, stepper, spec, 25).map_err(engine("floaters"))?;
         steps += 25;
     }
     let left = bondable_neighbours(world, gap).iter().filter(|&&c| c < 3).count();

@@ -33,6 +33,9 @@ pub struct GenesisControl {
     pub overcompression: f64,
     /// Steps held at the overcompressed state before the isotropic stress is set.
     pub hold_steps: u64,
+    /// Relax with FIRE (fast inertial relaxation) instead of damped dynamics in the hold,
+    /// isotropic-stress and floater stages (denser, better-connected packings).
+    pub fire: bool,
 }
 
 impl Default for GenesisControl {
@@ -46,8 +49,9 @@ impl Default for GenesisControl {
             stress_tolerance: 0.05,
             max_floater_rounds: 40,
             friction: 0.0,
-            overcompression: 0.1,
+            overcompression: 0.04,
             hold_steps: 1000,
+            fire: true,
         }
     }
 }
