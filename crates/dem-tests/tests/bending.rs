@@ -40,8 +40,8 @@ fn the_notch_is_cut_to_the_requested_depth_at_mid_span() {
 
 #[test]
 fn three_point_bending_reaches_its_post_peak_stop_in_equilibrium() {
-    // A fast pin (0.2 m/s, 4x the default) keeps the test short.
-    let cfg = BendConfig { pin_speed: 0.2, ramp_steps: 500, sample_every: 50, ..BendConfig::default() };
+    // A pin at 0.1 m/s (2x the default, within 1.5 % of its strength) keeps the test short.
+    let cfg = BendConfig { pin_speed: 0.1, ramp_steps: 500, sample_every: 50, ..BendConfig::default() };
     let r = run_bend(beam(), &cfg).unwrap();
     assert!(r.post_peak_stop, "stopped without passing the peak");
     let last = r.samples.last().unwrap();

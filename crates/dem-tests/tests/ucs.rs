@@ -17,7 +17,7 @@ fn specimen() -> &'static Assembly {
     })
 }
 
-/// Slow elastic loading: ~20 P-wave transits of the specimen before `strain` is reached;
+/// Slow elastic loading: ~40 P-wave transits of the specimen before `strain` is reached;
 /// the modulus is fitted between 50 % and 100 % of it (after the start-up transient, in
 /// which the two platen stresses still differ by a few per cent).
 fn elastic(strain: f64) -> UcsConfig {
@@ -27,7 +27,7 @@ fn elastic(strain: f64) -> UcsConfig {
 /// The loading of [`elastic`]`(window_top)`, stopped early at `strain`.
 fn elastic_to(window_top: f64, strain: f64) -> UcsConfig {
     UcsConfig {
-        platen_speed: 0.1,
+        platen_speed: 0.05,
         stop: StopRule::Strain(strain),
         modulus_window: ModulusWindow::Strain(0.5 * window_top, window_top),
         ramp_steps: 1000,
