@@ -6,6 +6,7 @@
 mod modulus;
 pub mod runner;
 mod spec;
+mod table1;
 mod table4;
 
 use crate::CmdResult;
@@ -49,6 +50,7 @@ pub struct StudyOptions {
 
 /// The studies available now, with one line each.
 const STUDIES: &[(&str, &str)] = &[
+    ("table1", "Table 1: E, nu, UCS, bending strength, K_IC from UCS/3PB/SENB per material set (studies/table1.json)"),
     ("table4", "Table 4: pore content p2 over pore number N and semi-minor axis b2 (Ar = 0.5)"),
     (
         "fig13",
@@ -89,6 +91,11 @@ pub fn run(args: StudyArgs) -> CmdResult {
             Ok(())
         }
         "table4" => table4::run(&out.join("table4")),
+        "table1" => {
+            let file = crate::project_root().join("studies/table1.json");
+            let study: table1::Table1Study = spec::load(&file)?;
+            table1::run(&study, &opts, &out.join("table1"))
+        }
         "fig13" => {
             let file = crate::project_root().join("studies/fig13.json");
             let study: spec::ModulusStudy = spec::load(&file)?;

@@ -1,0 +1,249 @@
+//! Study `table1`: the paper's Table 1 from virtual tests. For each material set of the study
+//! file and each seed: a UCS test on the 2 x 4 mm specimen (E, nu, UCS), a three-point bending
+//! test on the 3.6 x 0.75 mm beam (bending strength) and a SENB test on the same beam with the
+//! 0.375 mm notch (K_IC). Mean and s.d. over seeds beside the paper's DEM column.
+
+use super::runner::{run_jobs, write_atomic, Job};
+use super::StudyOptions;
+use crate::plot::{self, Figure, Kind, Series};
+use dem_core::Material;
+use dem_pack::{pack, PackSpec};
+use dem_tests::bending::{run_bend, BendConfig};
+use dem_tests::ucs::{run_ucs, UcsConfig};
+use serde::{Deserialize, Serialize};
+use std::collections::BTreeMap;
+use std::path::Path;
+
+/// A material set of the study.
+#[derive(Debug, Clone, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct MaterialSet {
+    /// Short name (file-name safe).
+    pub name: String,
+    /// What it is.
+    pub note: String,
+    /// The micro-parameters.
+    pub material: Material,
+}
+
+/// Resolution and seeds of a scale.
+#[derive(Debug, Clone, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Table1Scale {
+    /// Resolution factor F.
+    pub resolution: f64,
+    /// Seeds.
+    pub seeds: Vec<u64>,
+}
+
+/// Loading speeds.
+#[derive(Debug, Clone, Copy, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct UcsSpeed {
+    /// Platen speed (m/s each).
+    pub platen_speed: f64,
+}
+
+/// Loading speed of the bending tests.
+#[derive(Debug, Clone, Copy, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct BendSpeed {
+    /// Pin speed (m/s).
+    pub pin_speed: f64,
+}
+
+/// The study file.
+#[derive(Debug, Clone, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Table1Study {
+    /// Study name.
+    pub name: String,
+    /// Title.
+    pub title: String,
+    /// Scales.
+    pub scales: BTreeMap<String, Table1Scale>,
+    /// Material sets.
+    pub materials: Vec<MaterialSet>,
+    /// UCS settings.
+    pub ucs: UcsSpeed,
+    /// Bending settings.
+    pub bending: BendSpeed,
+    /// The paper's DEM column (for the comparison).
+    pub paper: BTreeMap<String, f64>,
+}
+
+/// One test's figures.
+#[derive(Debug, Clone, Serialize, Deserialize)]
+pub struct Table1Run {
+    /// Material set name.
+    pub material: String,
+    /// Seed.
+    pub seed: u64,
+    /// `ucs`, `3pb` or `senb`.
+    pub test: String,
+    /// Properties by key (`E_GPa`, `nu`, `UCS_MPa`, `bending_MPa`, `KIC_MPa_sqrt_m`, ...).
+    pub values: BTreeMap<String, f64>,
+    /// Stress-strain curve of a UCS run (strain, MPa), thinned.
+    pub curve: Vec<(f64, f64)>,
+    /// Particles, steps, seconds.
+    pub particles: usize,
+    /// Steps.
+    pub steps: u64,
+    /// Wall-clock seconds.
+    pub seconds: f64,
+}
+
+fn one(set: &MaterialSet, seed: u64, test: &str, f: f64, study: &Table1Study) -> Result<Table1Run, String> {
+    let base = if test == "ucs" { PackSpec::default() } else { PackSpec::beam() };
+    let spec = PackSpec { resolution: f, seed, material: set.material, ..base };
+    let specimen = pack(&spec).map_err(|e| e.to_string())?;
+    let mut values = BTreeMap::new();
+    let (particles, steps, seconds, curve) = match test {
+        "ucs" => {
+            let cfg = UcsConfig { platen_speed: study.ucs.platen_speed, ..UcsConfig::default() };
+            let r = run_ucs(&specimen, &cfg).map_err(|e| e.to_string())?;
+            let p = r.properties;
+            if let Some(e) = p.youngs_modulus {
+                values.insert("E_GPa".into(), e / 1e9);
+            }
+            if let Some(nu) = p.poisson_ratio {
+                values.insert("nu".into(), nu);
+            }
+            values.insert("UCS_MPa".into(), p.peak_stress / 1e6);
+            values.insert("strain_at_peak".into(), p.strain_at_peak);
+            if let Some(s) = p.crack_initiation_stress {
+                values.insert("sigma_ci_MPa".into(), s / 1e6);
+            }
+            let (t, s) = r.samples.last().map(|s| (s.cracks_tensile, s.cracks_shear)).unwrap_or((0, 0));
+            values.insert("cracks_tensile".into(), t as f64);
+            values.insert("cracks_shear".into(), s as f64);
+            let every = (r.samples.len() / 200).max(1);
+            let curve = r.samples.iter().step_by(every).map(|s| (s.axial_strain, s.axial_stress / 1e6)).collect();
+            (r.particles, r.steps, r.seconds, curve)
+        }
+        _ => {
+            let base = if test == "senb" { BendConfig::senb() } else { BendConfig::default() };
+            let cfg = BendConfig { pin_speed: study.bending.pin_speed, ..base };
+            let r = run_bend(&specimen, &cfg).map_err(|e| e.to_string())?;
+            if test == "senb" {
+                values.insert("KIC_MPa_sqrt_m".into(), r.fracture_toughness.unwrap_or(f64::NAN) / 1e6);
+            } else {
+                values.insert("bending_MPa".into(), r.bending_strength / 1e6);
+            }
+            (r.particles, r.steps, r.seconds, Vec::new())
+        }
+    };
+    Ok(Table1Run { material: set.name.clone(), seed, test: test.into(), values, curve, particles, steps, seconds })
+}
+
+/// Runs the study into `dir`.
+pub fn run(study: &Table1Study, opts: &StudyOptions, dir: &Path) -> Result<(), String> {
+    let scale = study.scales.get(&opts.scale).ok_or_else(|| format!("study table1 has no scale '{}'", opts.scale))?;
+    let seeds: Vec<u64> = match opts.seeds {
+        Some(k) => (1..=k as u64).collect(),
+        None => scale.seeds.clone(),
+    };
+    for m in &study.materials {
+        m.material.validate().map_err(|e| format!("material set '{}': {e}", m.name))?;
+    }
+    let mut jobs = Vec::new();
+    for set in &study.materials {
+        for &seed in &seeds {
+            for test in ["ucs", "3pb", "senb"] {
+                let (set, s, f) = (set.clone(), study.clone(), scale.resolution);
+                jobs.push(Job {
+                    id: format!("{}-s{seed}-{test}", set.name),
+                    work: Box::new(move || one(&set, seed, test, f, &s)),
+                });
+            }
+        }
+    }
+    eprintln!(
+        "study table1 at scale '{}' (resolution {}): {} material set(s) x {} seed(s) x 3 tests",
+        opts.scale,
+        scale.resolution,
+        study.materials.len(),
+        seeds.len()
+    );
+    let results = run_jobs(dir, jobs, opts.jobs, opts.shard)?;
+    let failed: Vec<String> = results.iter().filter(|r| r.1.is_err()).map(|r| r.0.clone()).collect();
+    let runs: Vec<Table1Run> = results.into_iter().filter_map(|r| r.1.ok()).collect();
+    if opts.shard.1 > 1 {
+        return Ok(());
+    }
+    let keys = ["E_GPa", "nu", "UCS_MPa", "bending_MPa", "KIC_MPa_sqrt_m"];
+    let mut sets = serde_json::Map::new();
+    let mut table = String::from("| property | paper DEM |");
+    for m in &study.materials {
+        table.push_str(&format!(" {} |", m.name));
+    }
+    table.push_str("\n|---|---|");
+    table.push_str(&"---|".repeat(study.materials.len()));
+    table.push('\n');
+    let mut cells: BTreeMap<(&str, String), String> = BTreeMap::new();
+    for m in &study.materials {
+        let mut props = serde_json::Map::new();
+        for key in keys {
+            let v: Vec<f64> =
+                runs.iter().filter(|r| r.material == m.name).filter_map(|r| r.values.get(key).copied()).collect();
+            if v.is_empty() {
+                continue;
+            }
+            let n = v.len() as f64;
+            let mean = v.iter().sum::<f64>() / n;
+            let sd = if v.len() > 1 { (v.iter().map(|x| (x - mean).powi(2)).sum::<f64>() / (n - 1.0)).sqrt() } else { 0.0 };
+            props.insert(key.into(), serde_json::json!({"mean": mean, "sd": sd, "seeds": v.len()}));
+            cells.insert((key, m.name.clone()), format!("{mean:.3} +- {sd:.3}"));
+        }
+        sets.insert(m.name.clone(), serde_json::Value::Object(props));
+    }
+    for key in keys {
+        table.push_str(&format!("| {key} | {} |", study.paper.get(key).map(|v| v.to_string()).unwrap_or_default()));
+        for m in &study.materials {
+            table.push_str(&format!(" {} |", cells.get(&(key, m.name.clone())).cloned().unwrap_or_default()));
+        }
+        table.push('\n');
+    }
+    let summary = serde_json::json!({
+        "study": study.name, "scale": opts.scale, "resolution": scale.resolution, "seeds": seeds,
+        "material_sets": sets, "paper": study.paper,
+    });
+    write_atomic(&dir.join("summary.json"), &serde_json::to_string_pretty(&summary).map_err(|e| e.to_string())?)?;
+    write_atomic(&dir.join("table1.md"), &table)?;
+    print!("{table}");
+    // Stress-strain curves of the UCS runs.
+    let mut series = Vec::new();
+    let mut ymax: f64 = 100.0;
+    let mut xmax: f64 = 1e-3;
+    for (k, r) in runs.iter().filter(|r| r.test == "ucs").enumerate() {
+        let colour = study.materials.iter().position(|m| m.name == r.material).unwrap_or(k);
+        for &(x, y) in &r.curve {
+            ymax = ymax.max(y);
+            xmax = xmax.max(x);
+        }
+        series.push(Series {
+            label: format!("{} seed {}", r.material, r.seed),
+            points: r.curve.iter().map(|&(x, y)| (x * 100.0, y, 0.0)).collect(),
+            kind: Kind::Line,
+            colour,
+        });
+    }
+    let fig = Figure {
+        title: format!("UCS stress-strain curves ({} scale, resolution {})", opts.scale, scale.resolution),
+        x_label: "axial strain (%)".into(),
+        y_label: "axial stress (MPa)".into(),
+        x_range: (0.0, xmax * 100.0 * 1.05),
+        y_range: (0.0, ymax * 1.1),
+        series,
+    };
+    match plot::write(&fig, &dir.join("table1_ucs_curves")) {
+        Ok(files) => files.iter().for_each(|f| eprintln!("wrote {}", f.display())),
+        Err(e) => eprintln!("figure skipped: {e}"),
+    }
+    eprintln!("wrote {}", dir.join("summary.json").display());
+    if failed.is_empty() {
+        Ok(())
+    } else {
+        Err(format!("{} runs failed: {failed:?} (see runs/*.failed.txt)", failed.len()))
+    }
+}
