@@ -118,7 +118,8 @@ fn one(set: &MaterialSet, seed: u64, test: &str, f: f64, study: &Table1Study) ->
             values.insert("cracks_tensile".into(), t as f64);
             values.insert("cracks_shear".into(), s as f64);
             let every = (r.samples.len() / 200).max(1);
-            let curve = r.samples.iter().step_by(every).map(|s| (s.axial_strain, s.axial_stress / 1e6)).collect();
+            let curve =
+                r.samples.iter().step_by(every).map(|s| (s.axial_strain, s.axial_stress / 1e6)).collect();
             (r.particles, r.steps, r.seconds, curve)
         }
         _ => {
@@ -133,12 +134,22 @@ fn one(set: &MaterialSet, seed: u64, test: &str, f: f64, study: &Table1Study) ->
             (r.particles, r.steps, r.seconds, Vec::new())
         }
     };
-    Ok(Table1Run { material: set.name.clone(), seed, test: test.into(), values, curve, particles, steps, seconds })
+    Ok(Table1Run {
+        material: set.name.clone(),
+        seed,
+        test: test.into(),
+        values,
+        curve,
+        particles,
+        steps,
+        seconds,
+    })
 }
 
 /// Runs the study into `dir`.
 pub fn run(study: &Table1Study, opts: &StudyOptions, dir: &Path) -> Result<(), String> {
-    let scale = study.scales.get(&opts.scale).ok_or_else(|| format!("study table1 has no scale '{}'", opts.scale))?;
+    let scale =
+        study.scales.get(&opts.scale).ok_or_else(|| format!("study table1 has no scale '{}'", opts.scale))?;
     let seeds: Vec<u64> = match opts.seeds {
         Some(k) => (1..=k as u64).collect(),
         None => scale.seeds.clone(),
@@ -184,21 +195,31 @@ pub fn run(study: &Table1Study, opts: &StudyOptions, dir: &Path) -> Result<(), S
     for m in &study.materials {
         let mut props = serde_json::Map::new();
         for key in keys {
-            let v: Vec<f64> =
-                runs.iter().filter(|r| r.material == m.name).filter_map(|r| r.values.get(key).copied()).collect();
+            let v: Vec<f64> = runs
+                .iter()
+                .filter(|r| r.material == m.name)
+                .filter_map(|r| r.values.get(key).copied())
+                .collect();
             if v.is_empty() {
                 continue;
             }
             let n = v.len() as f64;
             let mean = v.iter().sum::<f64>() / n;
-            let sd = if v.len() > 1 { (v.iter().map(|x| (x - mean).powi(2)).sum::<f64>() / (n - 1.0)).sqrt() } else { 0.0 };
+            let sd = if v.len() > 1 {
+                (v.iter().map(|x| (x - mean).powi(2)).sum::<f64>() / (n - 1.0)).sqrt()
+            } else {
+                0.0
+            };
             props.insert(key.into(), serde_json::json!({"mean": mean, "sd": sd, "seeds": v.len()}));
             cells.insert((key, m.name.clone()), format!("{mean:.3} +- {sd:.3}"));
         }
         sets.insert(m.name.clone(), serde_json::Value::Object(props));
     }
     for key in keys {
-        table.push_str(&format!("| {key} | {} |", study.paper.get(key).map(|v| v.to_string()).unwrap_or_default()));
+        table.push_str(&format!(
+            "| {key} | {} |",
+            study.paper.get(key).map(|v| v.to_string()).unwrap_or_default()
+        ));
         for m in &study.materials {
             table.push_str(&format!(" {} |", cells.get(&(key, m.name.clone())).cloned().unwrap_or_default()));
         }
@@ -208,7 +229,10 @@ pub fn run(study: &Table1Study, opts: &StudyOptions, dir: &Path) -> Result<(), S
         "study": study.name, "scale": opts.scale, "resolution": scale.resolution, "seeds": seeds,
         "material_sets": sets, "paper": study.paper,
     });
-    write_atomic(&dir.join("summary.json"), &serde_json::to_string_pretty(&summary).map_err(|e| e.to_string())?)?;
+    write_atomic(
+        &dir.join("summary.json"),
+        &serde_json::to_string_pretty(&summary).map_err(|e| e.to_string())?,
+    )?;
     write_atomic(&dir.join("table1.md"), &table)?;
     print!("{table}");
     // Stress-strain curves of the UCS runs.
