@@ -194,6 +194,7 @@ impl Stepper {
         let cp = world.material.contact;
         let law = BondLaw::new(world.material.bond);
         let inv_kratio = 1.0 / cp.kratio;
+        let damped = cp.damp_normal != 0.0 || cp.damp_shear != 0.0;
         let t = world.config.thickness;
         let dt = world.clock.dt;
         let mut bond_chunks: Vec<(u32, &mut [Bond])> = Vec::with_capacity(self.bond_split.len());
@@ -227,7 +228,8 @@ impl Stepper {
                     let mut force = PairForce::default();
                     if frame.overlap > 0.0 {
                         let k = ball_ball_stiffness_with(cp.emod, inv_kratio, r_small, inv_sum, t);
-                        let (dn, ds) = dashpots(&cp, k.kn, k.ks, mass[i], mass[j]);
+                        let (dn, ds) =
+                            if damped { dashpots(&cp, k.kn, k.ks, mass[i], mass[j]) } else { (0.0, 0.0) };
                         let inp = ContactInput {
                             stiffness: k,
                             friction: cp.friction,
@@ -293,15 +295,13 @@ impl Stepper {
                     let q = chunk * CHUNK + k;
                     let mut fsum = g * mass[q];
                     let mut msum = 0.0;
+                    // Branch-free (the side bit is unpredictable): -f for side i, +f for side j;
+                    // `a + (-1.0 * b)` equals `a - b` exactly.
                     for &e in &adj[adj_start[q] as usize..adj_start[q + 1] as usize] {
                         let s = &slots[(e >> 1) as usize];
-                        if e & 1 == 1 {
-                            fsum += s.force_j;
-                            msum += s.moment_j;
-                        } else {
-                            fsum -= s.force_j;
-                            msum += s.moment_i;
-                        }
+                        let side = (e & 1) as usize;
+                        fsum += s.force_j * [-1.0, 1.0][side];
+                        msum += [s.moment_i, s.moment_j][side];
                     }
                     *f = fsum;
                     *m = msum;
