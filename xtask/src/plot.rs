@@ -21,7 +21,7 @@ pub enum Kind {
 /// One series of a figure.
 #[derive(Debug, Clone)]
 pub struct Series {
-    /// Legend label.
+    /// Legend label (empty: not in the legend).
     pub label: String,
     /// Points `(x, y, y_error)`.
     pub points: Vec<(f64, f64, f64)>,
@@ -115,11 +115,14 @@ where
         match s.kind {
             Kind::Line | Kind::ThinLine => {
                 let width = if s.kind == Kind::Line { 2 } else { 1 };
-                chart
+                let drawn = chart
                     .draw_series(LineSeries::new(s.points.iter().map(|p| (p.0, p.1)), c.stroke_width(width)))
-                    .map_err(e)?
-                    .label(&s.label)
-                    .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 20, y)], c.stroke_width(width)));
+                    .map_err(e)?;
+                if !s.label.is_empty() {
+                    drawn.label(&s.label).legend(move |(x, y)| {
+                        PathElement::new(vec![(x, y), (x + 20, y)], c.stroke_width(width))
+                    });
+                }
             }
             Kind::Points => {
                 chart

@@ -6,6 +6,7 @@
 mod modulus;
 pub mod runner;
 mod spec;
+mod strength;
 mod table1;
 mod table4;
 
@@ -95,6 +96,11 @@ pub fn run(args: StudyArgs) -> CmdResult {
             let file = crate::project_root().join("studies/table1.json");
             let study: table1::Table1Study = spec::load(&file)?;
             table1::run(&study, &opts, &out.join("table1"))
+        }
+        "fig11" | "fig12" => {
+            let file = crate::project_root().join(format!("studies/{}.json", args.name));
+            let study: strength::StrengthStudy = spec::load(&file)?;
+            strength::run(&study, &opts, &out, &out.join(&study.name))
         }
         "fig13" => {
             let file = crate::project_root().join("studies/fig13.json");

@@ -91,20 +91,7 @@ pub fn run(study: &ModulusStudy, opts: &StudyOptions, dir: &Path) -> Result<(), 
                     jobs.push(Job {
                         id: format!("s{seed}-ar{ar}-n{n}-b{b2}"),
                         work: Box::new(move || {
-                            let spec = PoreSpec::new(count, ar, b).map_err(|e| e.to_string())?;
-                            let region = dem_defects::Rect::new(asm.specimen.min, asm.specimen.max)
-                                .map_err(|e| e.to_string())?;
-                            let overlap = match policy.overlap.as_str() {
-                                "allow" => OverlapPolicy::Allow,
-                                _ => OverlapPolicy::Reject { min_gap: policy.min_gap_radii * r_min },
-                            };
-                            let boundary = match policy.boundary.as_str() {
-                                "fully_inside" => BoundaryPolicy::FullyInside,
-                                _ => BoundaryPolicy::CentreInside,
-                            };
-                            let placement =
-                                Placement::new(region).with_overlap(overlap).with_boundary(boundary);
-                            let pores = place(&spec, &placement, pore_seed).map_err(|e| e.to_string())?;
+                            let pores = place_for(&asm, count, ar, b, pore_seed, &policy, r_min)?;
                             measure(&asm, &pores, test, seed, ar, count, n, b)
                         }),
                     });
@@ -129,8 +116,33 @@ pub fn run(study: &ModulusStudy, opts: &StudyOptions, dir: &Path) -> Result<(), 
     }
 }
 
+/// Places `count` pores of aspect ratio `ar` and semi-minor axis `b` in the specimen, by the
+/// study's overlap and boundary policy.
+pub(super) fn place_for(
+    asm: &Assembly,
+    count: usize,
+    ar: f64,
+    b: f64,
+    pore_seed: u64,
+    policy: &super::spec::PorePolicy,
+    r_min: f64,
+) -> Result<Vec<dem_defects::Ellipse>, String> {
+    let spec = PoreSpec::new(count, ar, b).map_err(|e| e.to_string())?;
+    let region = dem_defects::Rect::new(asm.specimen.min, asm.specimen.max).map_err(|e| e.to_string())?;
+    let overlap = match policy.overlap.as_str() {
+        "allow" => OverlapPolicy::Allow,
+        _ => OverlapPolicy::Reject { min_gap: policy.min_gap_radii * r_min },
+    };
+    let boundary = match policy.boundary.as_str() {
+        "fully_inside" => BoundaryPolicy::FullyInside,
+        _ => BoundaryPolicy::CentreInside,
+    };
+    let placement = Placement::new(region).with_overlap(overlap).with_boundary(boundary);
+    place(&spec, &placement, pore_seed).map_err(|e| e.to_string())
+}
+
 /// Packs (or reloads) the intact specimen of a seed.
-fn specimen(scale: &PoreScale, seed: u64, dir: &Path) -> Result<Assembly, String> {
+pub(super) fn specimen(scale: &PoreScale, seed: u64, dir: &Path) -> Result<Assembly, String> {
     let path = dir.join(format!("seed{seed}.json"));
     if let Ok(a) = Assembly::load(&path) {
         return Ok(a);
@@ -197,7 +209,7 @@ fn measure(
 }
 
 /// Mean and sample standard deviation.
-fn mean_sd(v: &[f64]) -> (f64, f64) {
+pub(super) fn mean_sd(v: &[f64]) -> (f64, f64) {
     let n = v.len() as f64;
     let m = v.iter().sum::<f64>() / n;
     let sd =

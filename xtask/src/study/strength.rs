@@ -1,0 +1,283 @@
+//! Strength studies (paper Figs 9, 11, 12): UCS tests to 80 % post-peak on the intact
+//! specimen and on every pore setting carved from it; compressive strength (Fig 11) and
+//! crack-initiation stress (Fig 12) against the pore content p for each aspect ratio, mean
+//! and s.d. over seeds. Fig 11 and Fig 12 share their runs (`runs` in the study file).
+
+use super::modulus::{mean_sd, place_for, specimen};
+use super::runner::{run_jobs, write_atomic, Job};
+use super::spec::{PorePolicy, PoreScale};
+use super::StudyOptions;
+use crate::plot::{self, Figure, Kind, Series};
+use dem_defects::{carve, equal_content_semi_minor};
+use dem_pack::Assembly;
+use dem_tests::ucs::{run_ucs, UcsConfig};
+use serde::{Deserialize, Serialize};
+use std::collections::BTreeMap;
+use std::path::Path;
+use std::sync::Arc;
+
+/// UCS settings of a strength study.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct UcsTest {
+    /// Platen speed (m/s each).
+    pub platen_speed: f64,
+    /// Ramp-up steps.
+    pub ramp_steps: u64,
+    /// Steps between samples.
+    pub sample_every: u64,
+}
+
+/// A strength study file.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct StrengthStudy {
+    /// Study name (the figure).
+    pub name: String,
+    /// Figure title.
+    pub title: String,
+    /// Which property to plot: `"ucs"` or `"crack_initiation"`.
+    pub plot: String,
+    /// Name of the shared run directory (studies with the same runs reuse each other's).
+    pub runs: String,
+    /// Scales by name.
+    pub scales: BTreeMap<String, PoreScale>,
+    /// Aspect ratios.
+    pub aspect_ratios: Vec<f64>,
+    /// Placement policy.
+    pub pores: PorePolicy,
+    /// UCS settings.
+    pub test: UcsTest,
+}
+
+/// One UCS run of a strength study.
+#[derive(Debug, Clone, Serialize, Deserialize)]
+pub struct StrengthRun {
+    /// Seed.
+    pub seed: u64,
+    /// Aspect ratio (0 for intact).
+    pub aspect_ratio: f64,
+    /// Pores placed.
+    pub count: usize,
+    /// Table 4 count represented.
+    pub paper_count: usize,
+    /// Semi-minor axis (m).
+    pub semi_minor: f64,
+    /// Pore content p (eq 9).
+    pub p: f64,
+    /// Eccentricity q (eq 13).
+    pub q: f64,
+    /// Young's modulus (Pa), 10-50 % of peak.
+    pub youngs_modulus: Option<f64>,
+    /// Compressive strength (Pa).
+    pub ucs: f64,
+    /// Crack-initiation stress, 1 % of cracks at peak (Pa).
+    pub crack_initiation: Option<f64>,
+    /// First-break stress (Pa).
+    pub first_break: Option<f64>,
+    /// Tensile and shear microcracks at the end.
+    pub cracks: (u64, u64),
+    /// Thinned curve: (axial strain, stress MPa, cracks).
+    pub curve: Vec<(f64, f64, u64)>,
+    /// Steps and seconds.
+    pub steps: u64,
+    /// Wall-clock seconds.
+    pub seconds: f64,
+}
+
+fn measure(
+    asm: &Assembly,
+    pores: &[dem_defects::Ellipse],
+    test: UcsTest,
+    setting: (u64, f64, usize, usize, f64),
+) -> Result<StrengthRun, String> {
+    let (seed, aspect_ratio, count, paper_count, semi_minor) = setting;
+    let mut a = asm.clone();
+    let area = a.specimen.area();
+    let report = carve(&mut a.world, pores, area).map_err(|e| e.to_string())?;
+    let cfg = UcsConfig {
+        platen_speed: test.platen_speed,
+        ramp_steps: test.ramp_steps,
+        sample_every: test.sample_every,
+        ..UcsConfig::default()
+    };
+    let r = run_ucs(&a, &cfg).map_err(|e| e.to_string())?;
+    let p = r.properties;
+    let every = (r.samples.len() / 300).max(1);
+    Ok(StrengthRun {
+        seed,
+        aspect_ratio,
+        count,
+        paper_count,
+        semi_minor,
+        p: report.content,
+        q: report.eccentricity,
+        youngs_modulus: p.youngs_modulus,
+        ucs: p.peak_stress,
+        crack_initiation: p.crack_initiation_stress,
+        first_break: p.first_break_stress,
+        cracks: r.samples.last().map(|s| (s.cracks_tensile, s.cracks_shear)).unwrap_or((0, 0)),
+        curve: r
+            .samples
+            .iter()
+            .step_by(every)
+            .map(|s| (s.axial_strain, s.axial_stress / 1e6, s.cracks()))
+            .collect(),
+        steps: r.steps,
+        seconds: r.seconds,
+    })
+}
+
+/// Runs the study at the chosen scale; runs live in `<out>/<runs>-<scale>/`, the figure in `dir`.
+pub fn run(study: &StrengthStudy, opts: &StudyOptions, out: &Path, dir: &Path) -> Result<(), String> {
+    let scale = study
+        .scales
+        .get(&opts.scale)
+        .ok_or_else(|| format!("study {} has no scale '{}'", study.name, opts.scale))?;
+    let seeds: Vec<u64> = match opts.seeds {
+        Some(k) => (1..=k as u64).collect(),
+        None => scale.seeds.clone(),
+    };
+    let runs_dir = out.join(format!("{}-{}", study.runs, opts.scale));
+    std::fs::create_dir_all(runs_dir.join("specimens")).map_err(|e| e.to_string())?;
+    std::fs::create_dir_all(dir).map_err(|e| e.to_string())?;
+    eprintln!(
+        "study {} at scale '{}': {} seed(s), specimen {:.1} x {:.1} mm at resolution {}; runs in {}",
+        study.name,
+        opts.scale,
+        seeds.len(),
+        scale.specimen.width * 1e3,
+        scale.specimen.height * 1e3,
+        scale.specimen.resolution,
+        runs_dir.display()
+    );
+    let mut jobs: Vec<Job<StrengthRun>> = Vec::new();
+    for &seed in &seeds {
+        let asm = Arc::new(specimen(scale, seed, &runs_dir.join("specimens"))?);
+        let test = study.test;
+        let a0 = asm.clone();
+        jobs.push(Job {
+            id: format!("s{seed}-intact"),
+            work: Box::new(move || measure(&a0, &[], test, (seed, 0.0, 0, 0, 0.0))),
+        });
+        for (ai, &ar) in study.aspect_ratios.iter().enumerate() {
+            for &n in &scale.counts {
+                for &b2 in &scale.b2_um {
+                    let asm = asm.clone();
+                    let count = ((n as f64 * scale.count_scale).round() as usize).max(1);
+                    let b = equal_content_semi_minor(b2 * 1e-6, 0.5, ar).map_err(|e| e.to_string())?;
+                    let pore_seed = seed * 1_000_003 + ai as u64 * 10_007 + n as u64 * 101 + b2 as u64;
+                    let r_min = asm.world.particles().min_radius();
+                    let policy = study.pores.clone();
+                    jobs.push(Job {
+                        id: format!("s{seed}-ar{ar}-n{n}-b{b2}"),
+                        work: Box::new(move || {
+                            let pores = place_for(&asm, count, ar, b, pore_seed, &policy, r_min)?;
+                            measure(&asm, &pores, test, (seed, ar, count, n, b))
+                        }),
+                    });
+                }
+            }
+        }
+    }
+    let total = jobs.len();
+    eprintln!("{total} UCS runs on {} job thread(s); finished runs are reused", opts.jobs);
+    let results = run_jobs(&runs_dir, jobs, opts.jobs, opts.shard)?;
+    let failed: Vec<String> = results.iter().filter(|r| r.1.is_err()).map(|r| r.0.clone()).collect();
+    let runs: Vec<StrengthRun> = results.into_iter().filter_map(|r| r.1.ok()).collect();
+    if opts.shard.1 > 1 {
+        return Ok(());
+    }
+    summarise(study, opts, &runs, dir)?;
+    if failed.is_empty() {
+        Ok(())
+    } else {
+        Err(format!("{} of {total} runs failed: {failed:?}", failed.len()))
+    }
+}
+
+fn summarise(
+    study: &StrengthStudy,
+    opts: &StudyOptions,
+    runs: &[StrengthRun],
+    dir: &Path,
+) -> Result<(), String> {
+    let value = |r: &StrengthRun| -> Option<f64> {
+        match study.plot.as_str() {
+            "crack_initiation" => r.crack_initiation.map(|v| v / 1e6),
+            _ => Some(r.ucs / 1e6),
+        }
+    };
+    let label = if study.plot == "crack_initiation" {
+        "crack-initiation stress (MPa)"
+    } else {
+        "compressive strength (MPa)"
+    };
+    let intact: Vec<f64> = runs.iter().filter(|r| r.count == 0).filter_map(value).collect();
+    let (i_mean, i_sd) = if intact.is_empty() { (f64::NAN, 0.0) } else { mean_sd(&intact) };
+    let mut csv = String::from("aspect_ratio,paper_N,N,b_um,p,q,mean_MPa,sd_MPa,seeds\n");
+    csv.push_str(&format!("0,0,0,0,0,0,{i_mean:.2},{i_sd:.2},{}\n", intact.len()));
+    let mut rows = Vec::new();
+    let mut series = Vec::new();
+    let mut pmax: f64 = 0.01;
+    let mut ymax: f64 = 1.0;
+    for (k, &ar) in study.aspect_ratios.iter().enumerate() {
+        let mut groups: BTreeMap<(usize, String), Vec<&StrengthRun>> = BTreeMap::new();
+        for r in runs.iter().filter(|r| r.count > 0 && r.aspect_ratio == ar) {
+            groups.entry((r.paper_count, format!("{:.2}", r.semi_minor * 1e6))).or_default().push(r);
+        }
+        let mut pts = vec![(0.0, i_mean, i_sd)];
+        for ((n, b), g) in &groups {
+            let v: Vec<f64> = g.iter().filter_map(|r| value(r)).collect();
+            if v.is_empty() {
+                continue;
+            }
+            let (m, sd) = mean_sd(&v);
+            let p = g.iter().map(|r| r.p).sum::<f64>() / g.len() as f64;
+            pmax = pmax.max(p);
+            ymax = ymax.max(m + sd);
+            pts.push((p, m, sd));
+            csv.push_str(&format!(
+                "{ar},{n},{},{b},{p:.5},{:.5},{m:.2},{sd:.2},{}\n",
+                g[0].count,
+                g[0].q,
+                v.len()
+            ));
+            rows.push(
+                serde_json::json!({"aspect_ratio": ar, "paper_N": n, "N": g[0].count, "b_um": b, "p": p,
+                "value_MPa": {"mean": m, "sd": sd, "seeds": v.len()}}),
+            );
+        }
+        pts.sort_by(|a, b| a.0.total_cmp(&b.0));
+        series.push(Series {
+            label: format!("Ar = {ar}"),
+            points: pts.clone(),
+            kind: Kind::Points,
+            colour: k,
+        });
+        series.push(Series { label: String::new(), points: pts, kind: Kind::ThinLine, colour: k });
+    }
+    let summary = serde_json::json!({
+        "study": study.name, "scale": opts.scale, "property": study.plot,
+        "intact_MPa": {"mean": i_mean, "sd": i_sd, "seeds": intact.len()}, "rows": rows,
+    });
+    write_atomic(
+        &dir.join("summary.json"),
+        &serde_json::to_string_pretty(&summary).map_err(|e| e.to_string())?,
+    )?;
+    write_atomic(&dir.join(format!("{}.csv", study.name)), &csv)?;
+    let fig = Figure {
+        title: format!("{} ({} scale)", study.title, opts.scale),
+        x_label: "pore content p".into(),
+        y_label: label.into(),
+        x_range: (0.0, pmax * 1.1),
+        y_range: (0.0, ymax * 1.1),
+        series,
+    };
+    match plot::write(&fig, &dir.join(&study.name)) {
+        Ok(files) => files.iter().for_each(|f| eprintln!("wrote {}", f.display())),
+        Err(e) => eprintln!("figure skipped: {e}"),
+    }
+    print!("{csv}");
+    Ok(())
+}
