@@ -82,8 +82,13 @@ fn font() -> Result<(), String> {
 /// Writes `<stem>.svg` and `<stem>.png`; returns the files written.
 pub fn write(fig: &Figure, stem: &Path) -> Result<Vec<std::path::PathBuf>, String> {
     font()?;
-    let svg = stem.with_extension("svg");
-    let png = stem.with_extension("png");
+    // Append (not replace) the extension: stems like `fig9_stress_ar0.5` contain dots.
+    let with = |ext: &str| {
+        let mut name = stem.as_os_str().to_owned();
+        name.push(ext);
+        std::path::PathBuf::from(name)
+    };
+    let (svg, png) = (with(".svg"), with(".png"));
     draw(fig, SVGBackend::new(&svg, (900, 640)).into_drawing_area())?;
     draw(fig, BitMapBackend::new(&png, (900, 640)).into_drawing_area())?;
     Ok(vec![svg, png])

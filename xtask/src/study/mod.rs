@@ -97,7 +97,7 @@ pub fn run(args: StudyArgs) -> CmdResult {
             let study: table1::Table1Study = spec::load(&file)?;
             table1::run(&study, &opts, &out.join("table1"))
         }
-        "fig11" | "fig12" => {
+        "fig9" | "fig11" | "fig12" => {
             let file = crate::project_root().join(format!("studies/{}.json", args.name));
             let study: strength::StrengthStudy = spec::load(&file)?;
             strength::run(&study, &opts, &out, &out.join(&study.name))

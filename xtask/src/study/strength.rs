@@ -1,7 +1,8 @@
 //! Strength studies (paper Figs 9, 11, 12): UCS tests to 80 % post-peak on the intact
 //! specimen and on every pore setting carved from it; compressive strength (Fig 11) and
 //! crack-initiation stress (Fig 12) against the pore content p for each aspect ratio, mean
-//! and s.d. over seeds. Fig 11 and Fig 12 share their runs (`runs` in the study file).
+//! and s.d. over seeds; stress-strain and crack-count curves (Fig 9). The three share their
+//! runs (`runs` in the study file).
 
 use super::modulus::{mean_sd, place_for, specimen};
 use super::runner::{run_jobs, write_atomic, Job};
@@ -36,7 +37,7 @@ pub struct StrengthStudy {
     pub name: String,
     /// Figure title.
     pub title: String,
-    /// Which property to plot: `"ucs"` or `"crack_initiation"`.
+    /// What to plot: `"ucs"` (Fig 11), `"crack_initiation"` (Fig 12) or `"curves"` (Fig 9).
     pub plot: String,
     /// Name of the shared run directory (studies with the same runs reuse each other's).
     pub runs: String,
@@ -196,12 +197,73 @@ pub fn run(study: &StrengthStudy, opts: &StudyOptions, out: &Path, dir: &Path) -
     }
 }
 
+/// Fig 9: per aspect ratio, the stress-strain curves and the crack-count curves of the first
+/// seed at every pore setting beside the intact specimen.
+fn curves(
+    study: &StrengthStudy,
+    opts: &StudyOptions,
+    runs: &[StrengthRun],
+    dir: &Path,
+) -> Result<(), String> {
+    let seed = runs.iter().map(|r| r.seed).min().ok_or("no finished runs")?;
+    let intact = runs.iter().find(|r| r.count == 0 && r.seed == seed);
+    for &ar in &study.aspect_ratios {
+        let mut chosen: Vec<&StrengthRun> =
+            runs.iter().filter(|r| r.seed == seed && r.count > 0 && r.aspect_ratio == ar).collect();
+        chosen.sort_by(|a, b| a.p.total_cmp(&b.p));
+        let all: Vec<&StrengthRun> = intact.into_iter().chain(chosen).collect();
+        let (mut smax, mut emax, mut cmax) = (1.0f64, 1e-4f64, 1.0f64);
+        let (mut stress, mut cracks) = (Vec::new(), Vec::new());
+        for (k, r) in all.iter().enumerate() {
+            let label = if r.count == 0 { "intact".to_string() } else { format!("p = {:.4}", r.p) };
+            for &(e, s, c) in &r.curve {
+                smax = smax.max(s);
+                emax = emax.max(e);
+                cmax = cmax.max(c as f64);
+            }
+            stress.push(Series {
+                label: label.clone(),
+                points: r.curve.iter().map(|&(e, s, _)| (e * 100.0, s, 0.0)).collect(),
+                kind: Kind::Line,
+                colour: k,
+            });
+            cracks.push(Series {
+                label,
+                points: r.curve.iter().map(|&(e, _, c)| (e * 100.0, c as f64, 0.0)).collect(),
+                kind: Kind::Line,
+                colour: k,
+            });
+        }
+        for (what, series, ylabel, ymax) in [
+            ("stress", stress, "axial stress (MPa)", smax),
+            ("cracks", cracks, "microcracks (broken bonds)", cmax),
+        ] {
+            let fig = Figure {
+                title: format!("Ar = {ar}: {what} vs axial strain ({} scale, seed {seed})", opts.scale),
+                x_label: "axial strain (%)".into(),
+                y_label: ylabel.into(),
+                x_range: (0.0, emax * 100.0 * 1.05),
+                y_range: (0.0, ymax * 1.1),
+                series,
+            };
+            match plot::write(&fig, &dir.join(format!("{}_{what}_ar{ar}", study.name))) {
+                Ok(files) => files.iter().for_each(|f| eprintln!("wrote {}", f.display())),
+                Err(e) => eprintln!("figure skipped: {e}"),
+            }
+        }
+    }
+    Ok(())
+}
+
 fn summarise(
     study: &StrengthStudy,
     opts: &StudyOptions,
     runs: &[StrengthRun],
     dir: &Path,
 ) -> Result<(), String> {
+    if study.plot == "curves" {
+        return curves(study, opts, runs, dir);
+    }
     let value = |r: &StrengthRun| -> Option<f64> {
         match study.plot.as_str() {
             "crack_initiation" => r.crack_initiation.map(|v| v / 1e6),
