@@ -22,7 +22,7 @@ fn pipeline(n: usize) -> (UcsResult, f64, f64) {
     let mut a =
         pack(&PackSpec { width: 1e-3, height: 2e-3, resolution: 4.0, seed: 21, ..Default::default() })
             .unwrap();
-    let region = Rect::new(a.specimen.min, a.specimen.max).unwrap();
+    let region = Rect::try_new(a.specimen.min, a.specimen.max).unwrap();
     let pores = if n == 0 {
         Vec::new()
     } else {
@@ -69,7 +69,7 @@ fn carving_a_packed_specimen_removes_the_pore_area_times_the_solid_fraction() {
         pack(&PackSpec { width: 1e-3, height: 2e-3, resolution: 4.0, seed: 22, ..Default::default() })
             .unwrap();
     let solid_fraction = 1.0 - a.report.porosity;
-    let region = Rect::new(a.specimen.min, a.specimen.max).unwrap();
+    let region = Rect::try_new(a.specimen.min, a.specimen.max).unwrap();
     let spec = PoreSpec::new(8, 0.5, 50e-6).unwrap();
     let placement = Placement::new(region)
         .with_overlap(OverlapPolicy::Reject { min_gap: 60e-6 })

@@ -108,7 +108,7 @@ pub fn run(a: LabArgs) -> CmdResult {
     if let Some(p) = &a.pores {
         let (n, ar, b) = parse_pores(p)?;
         let pore_spec = PoreSpec::new(n, ar, b).map_err(|e| e.to_string())?;
-        let region = dem_defects::Rect::new(specimen.specimen.min, specimen.specimen.max)
+        let region = dem_defects::Rect::try_new(specimen.specimen.min, specimen.specimen.max)
             .map_err(|e| e.to_string())?;
         let pores = place(&pore_spec, &Placement::new(region), a.seed).map_err(|e| e.to_string())?;
         let area = specimen.specimen.area();

@@ -18,9 +18,39 @@ pub struct Rect {
 }
 
 impl Rect {
-    /// Rectangle from its corners.
+    /// Rectangle from its corners (not checked; see [`Rect::try_new`]).
     pub fn new(min: DVec2, max: DVec2) -> Rect {
         Rect { min, max }
+    }
+    /// Rectangle from its corners; errors unless every coordinate is finite and
+    /// `min < max` on both axes.
+    pub fn try_new(min: DVec2, max: DVec2) -> crate::Result<Rect> {
+        for (field, v) in
+            [("rect.min.x", min.x), ("rect.min.y", min.y), ("rect.max.x", max.x), ("rect.max.y", max.y)]
+        {
+            if !v.is_finite() {
+                return Err(crate::CoreError::InvalidParameter { field, value: v, allowed: "finite" });
+            }
+        }
+        if max.x <= min.x {
+            return Err(crate::CoreError::InvalidParameter {
+                field: "rect.max.x",
+                value: max.x,
+                allowed: "> rect.min.x",
+            });
+        }
+        if max.y <= min.y {
+            return Err(crate::CoreError::InvalidParameter {
+                field: "rect.max.y",
+                value: max.y,
+                allowed: "> rect.min.y",
+            });
+        }
+        Ok(Rect { min, max })
+    }
+    /// The rectangle `[0, width] x [0, height]`, validated as [`Rect::try_new`].
+    pub fn from_size(width: f64, height: f64) -> crate::Result<Rect> {
+        Rect::try_new(DVec2::ZERO, DVec2::new(width, height))
     }
     /// Width (m).
     pub fn width(&self) -> f64 {

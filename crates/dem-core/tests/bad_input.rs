@@ -175,3 +175,17 @@ fn truncated_or_inconsistent_checkpoints_are_refused() {
     let e = World::load(missing).unwrap_err().to_string();
     assert!(e.contains("/nonexistent/dir/state.json"), "{e}");
 }
+
+#[test]
+fn degenerate_rectangles_are_refused() {
+    use dem_core::Rect;
+    let field = |r: dem_core::Result<Rect>| match r {
+        Err(CoreError::InvalidParameter { field, .. }) => field,
+        other => panic!("expected InvalidParameter, got {other:?}"),
+    };
+    assert_eq!(field(Rect::try_new(DVec2::ZERO, DVec2::new(0.0, 1.0))), "rect.max.x");
+    assert_eq!(field(Rect::try_new(DVec2::ZERO, DVec2::new(1.0, -1.0))), "rect.max.y");
+    assert_eq!(field(Rect::try_new(DVec2::new(f64::NAN, 0.0), DVec2::ONE)), "rect.min.x");
+    assert_eq!(field(Rect::from_size(1.0, f64::INFINITY)), "rect.max.y");
+    assert_eq!(Rect::from_size(2.0, 3.0).unwrap().area(), 6.0);
+}

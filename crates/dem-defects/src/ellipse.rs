@@ -3,7 +3,7 @@
 //! separating axes.
 
 use crate::error::{finite, positive, DefectError, Result};
-use crate::rect::Rect;
+use dem_core::Rect;
 use glam::DVec2;
 use serde::{Deserialize, Serialize};
 use std::f64::consts::PI;
@@ -156,7 +156,7 @@ impl Ellipse {
     /// half-extents).
     pub fn inside_rect(&self, rect: &Rect) -> bool {
         let (lo, hi) = self.bounding_box();
-        lo.x >= rect.min().x && lo.y >= rect.min().y && hi.x <= rect.max().x && hi.y <= rect.max().y
+        lo.x >= rect.min.x && lo.y >= rect.min.y && hi.x <= rect.max.x && hi.y <= rect.max.y
     }
 
     /// Support radius `max_{x in E} n.(x - centre) = sqrt(a^2 (n.u)^2 + b^2 (n.v)^2)` along the

@@ -54,15 +54,14 @@ pub mod ellipse;
 pub mod error;
 pub mod place;
 pub mod poreset;
-pub mod rect;
 pub mod table4;
 pub mod union;
 
 pub use carve::{carve, carve_mask, CarveReport};
+pub use dem_core::Rect;
 pub use ellipse::Ellipse;
 pub use error::{DefectError, Result};
 pub use place::{place, BoundaryPolicy, OverlapPolicy, Placement};
 pub use poreset::{equal_content_semi_minor, PoreSpec};
-pub use rect::Rect;
 pub use table4::{table4, Table4Row};
 pub use union::{overlapping_pairs, union_area};

@@ -5,7 +5,7 @@
 use crate::ellipse::Ellipse;
 use crate::error::{non_negative, DefectError, Result};
 use crate::poreset::PoreSpec;
-use crate::rect::Rect;
+use dem_core::Rect;
 use glam::DVec2;
 use rand::{Rng, SeedableRng};
 use rand_pcg::Pcg64;
@@ -84,6 +84,7 @@ impl Placement {
 
     /// Checks the policies and the try budget (the region is valid by construction).
     pub fn validate(&self) -> Result<()> {
+        Rect::try_new(self.region.min, self.region.max)?;
         if let OverlapPolicy::Reject { min_gap } = self.overlap {
             non_negative("placement.overlap.min_gap", min_gap)?;
         }
@@ -134,11 +135,11 @@ pub fn place(spec: &PoreSpec, placement: &Placement, seed: u64) -> Result<Vec<El
         let (mut boundary_rejections, mut overlap_rejections) = (0u64, 0u64);
         let mut accepted = None;
         for _ in 0..placement.max_tries_per_pore {
-            let x = region.min().x + region.width() * rng.random::<f64>();
-            let y = region.min().y + region.height() * rng.random::<f64>();
+            let x = region.min.x + region.width() * rng.random::<f64>();
+            let y = region.min.y + region.height() * rng.random::<f64>();
             let theta = PI * rng.random_range(-1.0..=1.0);
             // The centre is in the region up to rounding of the last ulp; clamp to be exact.
-            let centre = DVec2::new(x.min(region.max().x), y.min(region.max().y));
+            let centre = DVec2::new(x.min(region.max.x), y.min(region.max.y));
             let pore = spec.pore(centre, theta)?;
             if placement.boundary == BoundaryPolicy::FullyInside && !pore.inside_rect(&region) {
                 boundary_rejections += 1;
@@ -176,7 +177,7 @@ mod tests {
     use proptest::prelude::*;
 
     fn region() -> Rect {
-        Rect::new(DVec2::new(-1e-3, -2e-3), DVec2::new(1e-3, 2e-3)).unwrap()
+        Rect::try_new(DVec2::new(-1e-3, -2e-3), DVec2::new(1e-3, 2e-3)).unwrap()
     }
 
     fn policy() -> impl Strategy<Value = (OverlapPolicy, BoundaryPolicy)> {

@@ -42,7 +42,7 @@ fn carving_removes_the_pores_and_everything_attached() {
     let n0 = world.particles().len();
     assert_eq!(n0, COLS * ROWS);
     let spec = PoreSpec::new(5, 0.5, 4e-5).unwrap();
-    let inner = Rect::new(rect.min() + DVec2::splat(2.0 * S), rect.max() - DVec2::splat(2.0 * S)).unwrap();
+    let inner = Rect::try_new(rect.min + DVec2::splat(2.0 * S), rect.max - DVec2::splat(2.0 * S)).unwrap();
     let placement = Placement::new(inner)
         .with_overlap(OverlapPolicy::Reject { min_gap: 2.0 * S })
         .with_boundary(BoundaryPolicy::FullyInside);

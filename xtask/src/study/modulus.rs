@@ -3,7 +3,7 @@
 //! from it and loaded elastically; E/E0 against the pore density 3p + q beside the
 //! homogenisation schemes.
 
-use super::runner::{run_jobs, write_atomic, Job};
+use super::runner::{fingerprint, run_jobs, write_atomic, Job};
 use super::spec::{ModulusStudy, PoreScale};
 use super::StudyOptions;
 use crate::plot::{self, Figure, Kind, Series};
@@ -57,7 +57,9 @@ pub fn run(study: &ModulusStudy, opts: &StudyOptions, dir: &Path) -> Result<(), 
         Some(k) => (1..=k as u64).collect(),
         None => scale.seeds.clone(),
     };
-    std::fs::create_dir_all(dir.join("specimens")).map_err(|e| e.to_string())?;
+    let fp = fingerprint(&(scale, &study.aspect_ratios, &study.pores, &study.test));
+    let cache = dir.join(format!("cache-{}-{fp}", opts.scale));
+    std::fs::create_dir_all(cache.join("specimens")).map_err(|e| e.to_string())?;
     eprintln!(
         "study {} at scale '{}': {} seed(s), specimen {:.1} x {:.1} mm at resolution {}",
         study.name,
@@ -69,7 +71,7 @@ pub fn run(study: &ModulusStudy, opts: &StudyOptions, dir: &Path) -> Result<(), 
     );
     let mut specimens: BTreeMap<u64, Arc<Assembly>> = BTreeMap::new();
     for &seed in &seeds {
-        specimens.insert(seed, Arc::new(specimen(scale, seed, &dir.join("specimens"))?));
+        specimens.insert(seed, Arc::new(specimen(scale, seed, &cache.join("specimens"))?));
     }
     let mut jobs: Vec<Job<ModulusRun>> = Vec::new();
     for &seed in &seeds {
@@ -79,29 +81,24 @@ pub fn run(study: &ModulusStudy, opts: &StudyOptions, dir: &Path) -> Result<(), 
             id: format!("s{seed}-intact"),
             work: Box::new(move || measure(&asm, &[], test, seed, 0.0, 0, 0, 0.0)),
         });
-        for (ai, &ar) in study.aspect_ratios.iter().enumerate() {
-            for &n in &scale.counts {
-                for &b2 in &scale.b2_um {
-                    let asm = specimens[&seed].clone();
-                    let count = ((n as f64 * scale.count_scale).round() as usize).max(1);
-                    let b = equal_content_semi_minor(b2 * 1e-6, 0.5, ar).map_err(|e| e.to_string())?;
-                    let pore_seed = seed * 1_000_003 + ai as u64 * 10_007 + n as u64 * 101 + b2 as u64;
-                    let r_min = asm.world.particles().min_radius();
-                    let policy = study.pores.clone();
-                    jobs.push(Job {
-                        id: format!("s{seed}-ar{ar}-n{n}-b{b2}"),
-                        work: Box::new(move || {
-                            let pores = place_for(&asm, count, ar, b, pore_seed, &policy, r_min)?;
-                            measure(&asm, &pores, test, seed, ar, count, n, b)
-                        }),
-                    });
-                }
-            }
+        for setting in pore_settings(&study.aspect_ratios, scale, seed)? {
+            let asm = specimens[&seed].clone();
+            let r_min = asm.world.particles().min_radius();
+            let policy = study.pores.clone();
+            let s = setting.clone();
+            jobs.push(Job {
+                id: setting.id,
+                work: Box::new(move || {
+                    let pores =
+                        place_for(&asm, s.count, s.aspect_ratio, s.semi_minor, s.pore_seed, &policy, r_min)?;
+                    measure(&asm, &pores, test, seed, s.aspect_ratio, s.count, s.paper_count, s.semi_minor)
+                }),
+            });
         }
     }
     let total = jobs.len();
     eprintln!("{total} elastic runs on {} job thread(s); finished runs are reused", opts.jobs);
-    let results = run_jobs(dir, jobs, opts.jobs, opts.shard)?;
+    let results = run_jobs(&cache, jobs, opts.jobs, opts.shard)?;
     let failed: Vec<String> = results.iter().filter(|r| r.1.is_err()).map(|r| r.0.clone()).collect();
     let runs: Vec<ModulusRun> = results.into_iter().filter_map(|r| r.1.ok()).collect();
     if opts.shard.1 > 1 {
@@ -116,6 +113,48 @@ pub fn run(study: &ModulusStudy, opts: &StudyOptions, dir: &Path) -> Result<(), 
     }
 }
 
+/// One pore setting of a study: Table 4's (N, b2) mapped to an aspect ratio by eq 10 and to
+/// the scale's pore count.
+#[derive(Debug, Clone)]
+pub(super) struct PoreSetting {
+    /// Job id.
+    pub id: String,
+    /// Aspect ratio b/a.
+    pub aspect_ratio: f64,
+    /// Table 4 count N.
+    pub paper_count: usize,
+    /// Count placed at this scale (`N * count_scale`, at least 1).
+    pub count: usize,
+    /// Semi-minor axis at this aspect ratio (m), equal content with b2 at Ar = 0.5.
+    pub semi_minor: f64,
+    /// Seed of the pore draw.
+    pub pore_seed: u64,
+}
+
+/// The pore settings of a scale for one specimen seed, in a fixed order.
+pub(super) fn pore_settings(
+    aspect_ratios: &[f64],
+    scale: &PoreScale,
+    seed: u64,
+) -> Result<Vec<PoreSetting>, String> {
+    let mut out = Vec::new();
+    for (ai, &ar) in aspect_ratios.iter().enumerate() {
+        for &n in &scale.counts {
+            for &b2 in &scale.b2_um {
+                out.push(PoreSetting {
+                    id: format!("s{seed}-ar{ar}-n{n}-b{b2}"),
+                    aspect_ratio: ar,
+                    paper_count: n,
+                    count: ((n as f64 * scale.count_scale).round() as usize).max(1),
+                    semi_minor: equal_content_semi_minor(b2 * 1e-6, 0.5, ar).map_err(|e| e.to_string())?,
+                    pore_seed: seed * 1_000_003 + ai as u64 * 10_007 + n as u64 * 101 + b2 as u64,
+                });
+            }
+        }
+    }
+    Ok(out)
+}
+
 /// Places `count` pores of aspect ratio `ar` and semi-minor axis `b` in the specimen, by the
 /// study's overlap and boundary policy.
 pub(super) fn place_for(
@@ -128,7 +167,7 @@ pub(super) fn place_for(
     r_min: f64,
 ) -> Result<Vec<dem_defects::Ellipse>, String> {
     let spec = PoreSpec::new(count, ar, b).map_err(|e| e.to_string())?;
-    let region = dem_defects::Rect::new(asm.specimen.min, asm.specimen.max).map_err(|e| e.to_string())?;
+    let region = dem_defects::Rect::try_new(asm.specimen.min, asm.specimen.max).map_err(|e| e.to_string())?;
     let overlap = match policy.overlap.as_str() {
         "allow" => OverlapPolicy::Allow,
         _ => OverlapPolicy::Reject { min_gap: policy.min_gap_radii * r_min },

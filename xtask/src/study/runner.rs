@@ -1,6 +1,7 @@
 //! Runs a study's jobs in parallel, each finished run written atomically to
 //! `<dir>/runs/<id>.json`; a rerun loads finished runs instead of recomputing them, so a
-//! killed study resumes where it stopped. A job that fails or panics is recorded as failed
+//! killed study resumes where it stopped. Callers put a [`fingerprint`] of the settings into
+//! `dir`, so changed settings start a fresh cache. A job that fails or panics is recorded as failed
 //! (`<id>.failed.txt`) without stopping the others.
 
 use serde::{de::DeserializeOwned, Serialize};
@@ -15,6 +16,18 @@ pub struct Job<T> {
     pub id: String,
     /// The computation.
     pub work: Box<dyn Fn() -> Result<T, String> + Send + Sync>,
+}
+
+/// A short, stable fingerprint of a run configuration (FNV-1a 64 of its JSON): run caches are
+/// kept per fingerprint, so editing a study file never reuses runs made with other settings.
+pub fn fingerprint<T: Serialize>(config: &T) -> String {
+    let text = serde_json::to_string(config).unwrap_or_default();
+    let mut h: u64 = 0xcbf2_9ce4_8422_2325;
+    for b in text.bytes() {
+        h ^= b as u64;
+        h = h.wrapping_mul(0x0000_0100_0000_01b3);
+    }
+    format!("{h:016x}")
 }
 
 /// The outcome of each job: its id and its result or error message.

@@ -4,12 +4,12 @@
 //! and s.d. over seeds; stress-strain and crack-count curves (Fig 9). The three share their
 //! runs (`runs` in the study file).
 
-use super::modulus::{mean_sd, place_for, specimen};
-use super::runner::{run_jobs, write_atomic, Job};
+use super::modulus::{mean_sd, place_for, pore_settings, specimen};
+use super::runner::{fingerprint, run_jobs, write_atomic, Job};
 use super::spec::{PorePolicy, PoreScale};
 use super::StudyOptions;
 use crate::plot::{self, Figure, Kind, Series};
-use dem_defects::{carve, equal_content_semi_minor};
+use dem_defects::carve;
 use dem_pack::Assembly;
 use dem_tests::ucs::{run_ucs, UcsConfig};
 use serde::{Deserialize, Serialize};
@@ -129,7 +129,8 @@ fn measure(
     })
 }
 
-/// Runs the study at the chosen scale; runs live in `<out>/<runs>-<scale>/`, the figure in `dir`.
+/// Runs the study at the chosen scale; runs live in `<out>/<runs>-<scale>-<fingerprint>/`, the
+/// figure in `dir`.
 pub fn run(study: &StrengthStudy, opts: &StudyOptions, out: &Path, dir: &Path) -> Result<(), String> {
     let scale = study
         .scales
@@ -139,7 +140,8 @@ pub fn run(study: &StrengthStudy, opts: &StudyOptions, out: &Path, dir: &Path) -
         Some(k) => (1..=k as u64).collect(),
         None => scale.seeds.clone(),
     };
-    let runs_dir = out.join(format!("{}-{}", study.runs, opts.scale));
+    let fp = fingerprint(&(scale, &study.aspect_ratios, &study.pores, &study.test));
+    let runs_dir = out.join(format!("{}-{}-{fp}", study.runs, opts.scale));
     std::fs::create_dir_all(runs_dir.join("specimens")).map_err(|e| e.to_string())?;
     std::fs::create_dir_all(dir).map_err(|e| e.to_string())?;
     eprintln!(
@@ -161,24 +163,19 @@ pub fn run(study: &StrengthStudy, opts: &StudyOptions, out: &Path, dir: &Path) -
             id: format!("s{seed}-intact"),
             work: Box::new(move || measure(&a0, &[], test, (seed, 0.0, 0, 0, 0.0))),
         });
-        for (ai, &ar) in study.aspect_ratios.iter().enumerate() {
-            for &n in &scale.counts {
-                for &b2 in &scale.b2_um {
-                    let asm = asm.clone();
-                    let count = ((n as f64 * scale.count_scale).round() as usize).max(1);
-                    let b = equal_content_semi_minor(b2 * 1e-6, 0.5, ar).map_err(|e| e.to_string())?;
-                    let pore_seed = seed * 1_000_003 + ai as u64 * 10_007 + n as u64 * 101 + b2 as u64;
-                    let r_min = asm.world.particles().min_radius();
-                    let policy = study.pores.clone();
-                    jobs.push(Job {
-                        id: format!("s{seed}-ar{ar}-n{n}-b{b2}"),
-                        work: Box::new(move || {
-                            let pores = place_for(&asm, count, ar, b, pore_seed, &policy, r_min)?;
-                            measure(&asm, &pores, test, (seed, ar, count, n, b))
-                        }),
-                    });
-                }
-            }
+        for setting in pore_settings(&study.aspect_ratios, scale, seed)? {
+            let asm = asm.clone();
+            let r_min = asm.world.particles().min_radius();
+            let policy = study.pores.clone();
+            let s = setting.clone();
+            jobs.push(Job {
+                id: setting.id,
+                work: Box::new(move || {
+                    let pores =
+                        place_for(&asm, s.count, s.aspect_ratio, s.semi_minor, s.pore_seed, &policy, r_min)?;
+                    measure(&asm, &pores, test, (seed, s.aspect_ratio, s.count, s.paper_count, s.semi_minor))
+                }),
+            });
         }
     }
     let total = jobs.len();

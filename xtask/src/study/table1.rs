@@ -3,7 +3,7 @@
 //! test on the 3.6 x 0.75 mm beam (bending strength) and a SENB test on the same beam with the
 //! 0.375 mm notch (K_IC). Mean and s.d. over seeds beside the paper's DEM column.
 
-use super::runner::{run_jobs, write_atomic, Job};
+use super::runner::{fingerprint, run_jobs, write_atomic, Job};
 use super::StudyOptions;
 use crate::plot::{self, Figure, Kind, Series};
 use dem_core::Material;
@@ -176,7 +176,8 @@ pub fn run(study: &Table1Study, opts: &StudyOptions, dir: &Path) -> Result<(), S
         study.materials.len(),
         seeds.len()
     );
-    let results = run_jobs(dir, jobs, opts.jobs, opts.shard)?;
+    let fp = fingerprint(&(scale, &study.materials, &study.ucs, &study.bending));
+    let results = run_jobs(&dir.join(format!("cache-{}-{fp}", opts.scale)), jobs, opts.jobs, opts.shard)?;
     let failed: Vec<String> = results.iter().filter(|r| r.1.is_err()).map(|r| r.0.clone()).collect();
     let runs: Vec<Table1Run> = results.into_iter().filter_map(|r| r.1.ok()).collect();
     if opts.shard.1 > 1 {
