@@ -136,7 +136,7 @@ pub fn pack_with_progress(spec: &PackSpec, mut progress: impl FnMut(&StageReport
     let bonds = world.install_bonds();
     world.clear_walls();
     world.zero_velocities();
-    let goal = 0.02 * spec.isotropic_stress.max(1e-4 * spec.material.contact.emod);
+    let goal = 0.05 * spec.isotropic_stress.max(1e-4 * spec.material.contact.emod);
     let s = relax(&mut world, &mut stepper, spec, "release", Some(goal))?;
     let release = StageReport { seconds: t0.elapsed().as_secs_f64(), ..s };
     finish(&mut stages, release);
@@ -278,7 +278,7 @@ fn servo(world: &mut World, stepper: &mut Stepper, spec: &PackSpec) -> Result<(u
             return Ok((steps, format!("mean stress {mean:.3e} Pa (sx {sx:.3e}, sy {sy:.3e})")));
         }
         // Shrinking is fast (it only unloads contacts), growing is gentle.
-        let factor = (1.0 + (target - mean) / (4.0 * emod)).clamp(0.998, 1.001);
+        let factor = (1.0 + (target - mean) / (4.0 * emod)).clamp(0.995, 1.001);
         let grown = if factor >= 1.0 { world.grow_radii(factor) } else { world.scale_radii(factor) };
         grown.map_err(engine(stage))?;
     }

@@ -42,12 +42,12 @@ impl Default for GenesisControl {
     fn default() -> Self {
         GenesisControl {
             initial_fraction: 0.4,
-            growth_steps: 2000,
+            growth_steps: 1000,
             equilibrium_ratio: 1e-2,
             max_relax_steps: 10_000,
             max_servo_steps: 6000,
             stress_tolerance: 0.05,
-            max_floater_rounds: 40,
+            max_floater_rounds: 20,
             friction: 0.0,
             overcompression: 0.04,
             hold_steps: 1000,

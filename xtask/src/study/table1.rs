@@ -3,6 +3,7 @@
 //! test on the 3.6 x 0.75 mm beam (bending strength) and a SENB test on the same beam with the
 //! 0.375 mm notch (K_IC). Mean and s.d. over seeds beside the paper's DEM column.
 
+use super::modulus::mean_sd;
 use super::runner::{fingerprint, run_jobs, write_atomic, Job};
 use super::StudyOptions;
 use crate::plot::{self, Figure, Kind, Series};
@@ -204,13 +205,7 @@ pub fn run(study: &Table1Study, opts: &StudyOptions, dir: &Path) -> Result<(), S
             if v.is_empty() {
                 continue;
             }
-            let n = v.len() as f64;
-            let mean = v.iter().sum::<f64>() / n;
-            let sd = if v.len() > 1 {
-                (v.iter().map(|x| (x - mean).powi(2)).sum::<f64>() / (n - 1.0)).sqrt()
-            } else {
-                0.0
-            };
+            let (mean, sd) = mean_sd(&v);
             props.insert(key.into(), serde_json::json!({"mean": mean, "sd": sd, "seeds": v.len()}));
             cells.insert((key, m.name.clone()), format!("{mean:.3} +- {sd:.3}"));
         }
