@@ -17,8 +17,10 @@ use std::path::{Path, PathBuf};
 /// Arguments of `cargo xtask study`.
 #[derive(Args, Debug)]
 pub struct StudyArgs {
-    /// Study name (`list` shows them) or path to a study file.
+    /// Study name (`list` shows them), `all`, `merge <name>`, or the path of a study file.
     name: String,
+    /// With `merge`: the study whose shards to merge.
+    target: Option<String>,
     /// `quick` (coarse, minutes) or `paper` (Table 2 resolution, all seeds).
     #[arg(long, default_value = "quick")]
     scale: String,
@@ -47,16 +49,18 @@ pub struct StudyOptions {
     pub jobs: usize,
     /// `(i, n)`.
     pub shard: (usize, usize),
+    /// Only read finished runs from the cache (after sharded runs) and summarise.
+    pub merge: bool,
 }
 
 /// The studies available now, with one line each.
 const STUDIES: &[(&str, &str)] = &[
     ("table1", "Table 1: E, nu, UCS, bending strength, K_IC from UCS/3PB/SENB per material set (studies/table1.json)"),
     ("table4", "Table 4: pore content p2 over pore number N and semi-minor axis b2 (Ar = 0.5)"),
-    (
-        "fig13",
-        "Fig 13: E/E0 against pore density 3p+q beside Mori-Tanaka and self-consistent (studies/fig13.json)",
-    ),
+    ("fig9", "Fig 9: stress-strain and crack-count curves per aspect ratio (studies/fig9.json, runs of fig11)"),
+    ("fig11", "Fig 11: compressive strength against pore content for Ar = 1, 0.5, 0.2 (studies/fig11.json)"),
+    ("fig12", "Fig 12: crack-initiation stress against pore content (studies/fig12.json, runs of fig11)"),
+    ("fig13", "Fig 13: E/E0 against pore density 3p+q beside Mori-Tanaka and self-consistent (studies/fig13.json)"),
 ];
 
 fn parse_shard(s: &str) -> Result<(usize, usize), String> {
@@ -78,13 +82,36 @@ pub fn run(args: StudyArgs) -> CmdResult {
     if !matches!(args.scale.as_str(), "quick" | "paper") {
         return Err(format!("--scale must be quick or paper, got '{}'", args.scale));
     }
-    let opts = StudyOptions {
+    let mut opts = StudyOptions {
         scale: args.scale.clone(),
         seeds: args.seeds,
         jobs: args.jobs,
         shard: parse_shard(&args.shard)?,
+        merge: false,
     };
-    match args.name.as_str() {
+    let name = match (args.name.as_str(), &args.target) {
+        ("merge", Some(t)) => {
+            opts.merge = true;
+            t.clone()
+        }
+        ("merge", None) => return Err("usage: cargo xtask study merge <name>".into()),
+        (n, None) => n.to_string(),
+        (n, Some(t)) => return Err(format!("unexpected argument '{t}' after study '{n}'")),
+    };
+    run_named(&name, &opts, &out)
+}
+
+/// Runs one study by name (or every study for `all`).
+fn run_named(name: &str, opts: &StudyOptions, out: &Path) -> CmdResult {
+    let opts = opts.clone();
+    match name {
+        "all" => {
+            for (study, _) in STUDIES {
+                eprintln!("== study {study}");
+                run_named(study, &opts, out)?;
+            }
+            Ok(())
+        }
         "list" => {
             for (name, what) in STUDIES {
                 println!("{name:<10} {what}");
@@ -98,9 +125,9 @@ pub fn run(args: StudyArgs) -> CmdResult {
             table1::run(&study, &opts, &out.join("table1"))
         }
         "fig9" | "fig11" | "fig12" => {
-            let file = crate::project_root().join(format!("studies/{}.json", args.name));
+            let file = crate::project_root().join(format!("studies/{name}.json"));
             let study: strength::StrengthStudy = spec::load(&file)?;
-            strength::run(&study, &opts, &out, &out.join(&study.name))
+            strength::run(&study, &opts, out, &out.join(&study.name))
         }
         "fig13" => {
             let file = crate::project_root().join("studies/fig13.json");

@@ -98,11 +98,14 @@ pub fn run(study: &ModulusStudy, opts: &StudyOptions, dir: &Path) -> Result<(), 
     }
     let total = jobs.len();
     eprintln!("{total} elastic runs on {} job thread(s); finished runs are reused", opts.jobs);
-    let results = run_jobs(&cache, jobs, opts.jobs, opts.shard)?;
+    let results = run_jobs(&cache, jobs, opts)?;
     let failed: Vec<String> = results.iter().filter(|r| r.1.is_err()).map(|r| r.0.clone()).collect();
     let runs: Vec<ModulusRun> = results.into_iter().filter_map(|r| r.1.ok()).collect();
-    if opts.shard.1 > 1 {
-        eprintln!("shard {}/{} done; run `merge` when every shard has finished", opts.shard.0, opts.shard.1);
+    if opts.shard.1 > 1 && !opts.merge {
+        eprintln!(
+            "shard {}/{} done; `cargo xtask study merge {}` when every shard has finished",
+            opts.shard.0, opts.shard.1, study.name
+        );
         return Ok(());
     }
     summarise(study, opts, scale, &runs, dir)?;

@@ -40,14 +40,16 @@ pub fn write_atomic(path: &Path, text: &str) -> Result<(), String> {
     std::fs::rename(&tmp, path).map_err(|e| format!("{}: {e}", path.display()))
 }
 
-/// Runs the jobs of shard `shard.0` of `shard.1` (job k belongs to shard `k % n`) on `threads`
-/// threads; returns `(id, result)` in job order for the jobs of this shard.
+/// Runs the jobs of shard `i` of `n` (`opts.shard`; job k belongs to shard `k % n`) on
+/// `opts.jobs` threads; returns `(id, result)` in job order for the jobs of this shard. With
+/// `opts.merge` nothing is computed: every job is read from the cache (all shards) and the
+/// missing ones are reported as failed.
 pub fn run_jobs<T: Serialize + DeserializeOwned + Send>(
     dir: &Path,
     jobs: Vec<Job<T>>,
-    threads: usize,
-    shard: (usize, usize),
+    opts: &super::StudyOptions,
 ) -> Result<Outcomes<T>, String> {
+    let (threads, shard) = (opts.jobs, if opts.merge { (0, 1) } else { opts.shard });
     let runs = dir.join("runs");
     std::fs::create_dir_all(&runs).map_err(|e| format!("{}: {e}", runs.display()))?;
     let mine: Vec<Job<T>> =
@@ -68,6 +70,12 @@ pub fn run_jobs<T: Serialize + DeserializeOwned + Send>(
                         done.fetch_add(1, Ordering::SeqCst);
                         return (job.id.clone(), Ok(v));
                     }
+                }
+                if opts.merge {
+                    return (
+                        job.id.clone(),
+                        Err("not in the cache: run the study (or its shards) first".into()),
+                    );
                 }
                 let t0 = Instant::now();
                 let outcome = std::panic::catch_unwind(std::panic::AssertUnwindSafe(|| (job.work)()))

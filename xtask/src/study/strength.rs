@@ -180,10 +180,10 @@ pub fn run(study: &StrengthStudy, opts: &StudyOptions, out: &Path, dir: &Path) -
     }
     let total = jobs.len();
     eprintln!("{total} UCS runs on {} job thread(s); finished runs are reused", opts.jobs);
-    let results = run_jobs(&runs_dir, jobs, opts.jobs, opts.shard)?;
+    let results = run_jobs(&runs_dir, jobs, opts)?;
     let failed: Vec<String> = results.iter().filter(|r| r.1.is_err()).map(|r| r.0.clone()).collect();
     let runs: Vec<StrengthRun> = results.into_iter().filter_map(|r| r.1.ok()).collect();
-    if opts.shard.1 > 1 {
+    if opts.shard.1 > 1 && !opts.merge {
         return Ok(());
     }
     summarise(study, opts, &runs, dir)?;

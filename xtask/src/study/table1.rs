@@ -178,10 +178,10 @@ pub fn run(study: &Table1Study, opts: &StudyOptions, dir: &Path) -> Result<(), S
         seeds.len()
     );
     let fp = fingerprint(&(scale, &study.materials, &study.ucs, &study.bending));
-    let results = run_jobs(&dir.join(format!("cache-{}-{fp}", opts.scale)), jobs, opts.jobs, opts.shard)?;
+    let results = run_jobs(&dir.join(format!("cache-{}-{fp}", opts.scale)), jobs, opts)?;
     let failed: Vec<String> = results.iter().filter(|r| r.1.is_err()).map(|r| r.0.clone()).collect();
     let runs: Vec<Table1Run> = results.into_iter().filter_map(|r| r.1.ok()).collect();
-    if opts.shard.1 > 1 {
+    if opts.shard.1 > 1 && !opts.merge {
         return Ok(());
     }
     let keys = ["E_GPa", "nu", "UCS_MPa", "bending_MPa", "KIC_MPa_sqrt_m"];
