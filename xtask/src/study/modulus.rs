@@ -17,9 +17,10 @@ use std::collections::BTreeMap;
 use std::path::Path;
 use std::sync::Arc;
 
-/// One elastic run.
+/// What identifies a run of a pore study: the specimen seed and the pore setting carved into
+/// it, with the nominal pore measures. Shared by the modulus and the strength runs.
 #[derive(Debug, Clone, Serialize, Deserialize)]
-pub struct ModulusRun {
+pub struct PoreRunKey {
     /// Seed of the specimen (and of the pore draw with the setting).
     pub seed: u64,
     /// Aspect ratio, 0 for the intact specimen.
@@ -34,6 +35,14 @@ pub struct ModulusRun {
     pub p: f64,
     /// Eccentricity q (eq 13).
     pub q: f64,
+}
+
+/// One elastic run.
+#[derive(Debug, Clone, Serialize, Deserialize)]
+pub struct ModulusRun {
+    /// Seed and pore setting.
+    #[serde(flatten)]
+    pub key: PoreRunKey,
     /// Removed solid area over specimen area.
     pub removed_fraction: f64,
     /// Young's modulus from the platen strain (Pa).
@@ -234,13 +243,15 @@ fn measure(
     let e = r.properties.youngs_modulus.ok_or("too few samples in the modulus window")?;
     let eg = r.properties.youngs_modulus_gauge.ok_or("too few samples in the modulus window")?;
     Ok(ModulusRun {
-        seed,
-        aspect_ratio,
-        count,
-        paper_count,
-        semi_minor,
-        p: report.content,
-        q: report.eccentricity,
+        key: PoreRunKey {
+            seed,
+            aspect_ratio,
+            count,
+            paper_count,
+            semi_minor,
+            p: report.content,
+            q: report.eccentricity,
+        },
         removed_fraction: report.removed_solid_fraction,
         youngs_modulus: e,
         youngs_modulus_gauge: eg,
@@ -267,31 +278,35 @@ fn summarise(
     dir: &Path,
 ) -> Result<(), String> {
     let e0: BTreeMap<u64, f64> =
-        runs.iter().filter(|r| r.count == 0).map(|r| (r.seed, r.youngs_modulus)).collect();
+        runs.iter().filter(|r| r.key.count == 0).map(|r| (r.key.seed, r.youngs_modulus)).collect();
     // Group the pore runs by setting over seeds.
     let mut groups: BTreeMap<(String, usize, String), Vec<&ModulusRun>> = BTreeMap::new();
-    for r in runs.iter().filter(|r| r.count > 0 && e0.contains_key(&r.seed)) {
+    for r in runs.iter().filter(|r| r.key.count > 0 && e0.contains_key(&r.key.seed)) {
         groups
-            .entry((format!("{}", r.aspect_ratio), r.paper_count, format!("{:.1}", r.semi_minor * 1e6)))
+            .entry((
+                format!("{}", r.key.aspect_ratio),
+                r.key.paper_count,
+                format!("{:.1}", r.key.semi_minor * 1e6),
+            ))
             .or_default()
             .push(r);
     }
     let mut csv = String::from("aspect_ratio,paper_N,N,b_um,p,q,density,E_over_E0_mean,E_over_E0_sd,seeds,mori_tanaka,self_consistent\n");
     let mut rows = Vec::new();
     for ((ar, n, b), g) in &groups {
-        let ratio: Vec<f64> = g.iter().map(|r| r.youngs_modulus / e0[&r.seed]).collect();
+        let ratio: Vec<f64> = g.iter().map(|r| r.youngs_modulus / e0[&r.key.seed]).collect();
         let (m, sd) = mean_sd(&ratio);
-        let (p, q) = (g[0].p, g[0].q);
+        let (p, q) = (g[0].key.p, g[0].key.q);
         let density = 3.0 * p + q;
         let mt = homog::mori_tanaka(p, q).unwrap_or(f64::NAN);
         let sc = homog::self_consistent(p, q).unwrap_or(f64::NAN);
         csv.push_str(&format!(
             "{ar},{n},{},{b},{p:.6},{q:.6},{density:.6},{m:.5},{sd:.5},{},{mt:.5},{sc:.5}\n",
-            g[0].count,
+            g[0].key.count,
             g.len()
         ));
         rows.push(serde_json::json!({
-            "aspect_ratio": g[0].aspect_ratio, "paper_N": n, "N": g[0].count, "b_um": g[0].semi_minor * 1e6,
+            "aspect_ratio": g[0].key.aspect_ratio, "paper_N": n, "N": g[0].key.count, "b_um": g[0].key.semi_minor * 1e6,
             "p": p, "q": q, "density": density,
             "E_over_E0": {"mean": m, "sd": sd, "seeds": g.len()},
             "mori_tanaka": mt, "self_consistent": sc,

@@ -4,7 +4,7 @@
 //! and s.d. over seeds; stress-strain and crack-count curves (Fig 9). The three share their
 //! runs (`runs` in the study file).
 
-use super::modulus::{mean_sd, place_for, pore_settings, specimen};
+use super::modulus::{mean_sd, place_for, pore_settings, specimen, PoreRunKey};
 use super::runner::{fingerprint, run_jobs, write_atomic, Job};
 use super::spec::{PorePolicy, PoreScale};
 use super::StudyOptions;
@@ -54,20 +54,9 @@ pub struct StrengthStudy {
 /// One UCS run of a strength study.
 #[derive(Debug, Clone, Serialize, Deserialize)]
 pub struct StrengthRun {
-    /// Seed.
-    pub seed: u64,
-    /// Aspect ratio (0 for intact).
-    pub aspect_ratio: f64,
-    /// Pores placed.
-    pub count: usize,
-    /// Table 4 count represented.
-    pub paper_count: usize,
-    /// Semi-minor axis (m).
-    pub semi_minor: f64,
-    /// Pore content p (eq 9).
-    pub p: f64,
-    /// Eccentricity q (eq 13).
-    pub q: f64,
+    /// Seed and pore setting.
+    #[serde(flatten)]
+    pub key: PoreRunKey,
     /// Young's modulus (Pa), 10-50 % of peak.
     pub youngs_modulus: Option<f64>,
     /// Compressive strength (Pa).
@@ -106,13 +95,15 @@ fn measure(
     let p = r.properties;
     let every = (r.samples.len() / 300).max(1);
     Ok(StrengthRun {
-        seed,
-        aspect_ratio,
-        count,
-        paper_count,
-        semi_minor,
-        p: report.content,
-        q: report.eccentricity,
+        key: PoreRunKey {
+            seed,
+            aspect_ratio,
+            count,
+            paper_count,
+            semi_minor,
+            p: report.content,
+            q: report.eccentricity,
+        },
         youngs_modulus: p.youngs_modulus,
         ucs: p.peak_stress,
         crack_initiation: p.crack_initiation_stress,
@@ -202,17 +193,19 @@ fn curves(
     runs: &[StrengthRun],
     dir: &Path,
 ) -> Result<(), String> {
-    let seed = runs.iter().map(|r| r.seed).min().ok_or("no finished runs")?;
-    let intact = runs.iter().find(|r| r.count == 0 && r.seed == seed);
+    let seed = runs.iter().map(|r| r.key.seed).min().ok_or("no finished runs")?;
+    let intact = runs.iter().find(|r| r.key.count == 0 && r.key.seed == seed);
     for &ar in &study.aspect_ratios {
-        let mut chosen: Vec<&StrengthRun> =
-            runs.iter().filter(|r| r.seed == seed && r.count > 0 && r.aspect_ratio == ar).collect();
-        chosen.sort_by(|a, b| a.p.total_cmp(&b.p));
+        let mut chosen: Vec<&StrengthRun> = runs
+            .iter()
+            .filter(|r| r.key.seed == seed && r.key.count > 0 && r.key.aspect_ratio == ar)
+            .collect();
+        chosen.sort_by(|a, b| a.key.p.total_cmp(&b.key.p));
         let all: Vec<&StrengthRun> = intact.into_iter().chain(chosen).collect();
         let (mut smax, mut emax, mut cmax) = (1.0f64, 1e-4f64, 1.0f64);
         let (mut stress, mut cracks) = (Vec::new(), Vec::new());
         for (k, r) in all.iter().enumerate() {
-            let label = if r.count == 0 { "intact".to_string() } else { format!("p = {:.4}", r.p) };
+            let label = if r.key.count == 0 { "intact".to_string() } else { format!("p = {:.4}", r.key.p) };
             for &(e, s, c) in &r.curve {
                 smax = smax.max(s);
                 emax = emax.max(e);
@@ -272,7 +265,7 @@ fn summarise(
     } else {
         "compressive strength (MPa)"
     };
-    let intact: Vec<f64> = runs.iter().filter(|r| r.count == 0).filter_map(value).collect();
+    let intact: Vec<f64> = runs.iter().filter(|r| r.key.count == 0).filter_map(value).collect();
     let (i_mean, i_sd) = if intact.is_empty() { (f64::NAN, 0.0) } else { mean_sd(&intact) };
     let mut csv = String::from("aspect_ratio,paper_N,N,b_um,p,q,mean_MPa,sd_MPa,seeds\n");
     csv.push_str(&format!("0,0,0,0,0,0,{i_mean:.2},{i_sd:.2},{}\n", intact.len()));
@@ -282,8 +275,8 @@ fn summarise(
     let mut ymax: f64 = 1.0;
     for (k, &ar) in study.aspect_ratios.iter().enumerate() {
         let mut groups: BTreeMap<(usize, String), Vec<&StrengthRun>> = BTreeMap::new();
-        for r in runs.iter().filter(|r| r.count > 0 && r.aspect_ratio == ar) {
-            groups.entry((r.paper_count, format!("{:.2}", r.semi_minor * 1e6))).or_default().push(r);
+        for r in runs.iter().filter(|r| r.key.count > 0 && r.key.aspect_ratio == ar) {
+            groups.entry((r.key.paper_count, format!("{:.2}", r.key.semi_minor * 1e6))).or_default().push(r);
         }
         let mut pts = vec![(0.0, i_mean, i_sd)];
         for ((n, b), g) in &groups {
@@ -292,18 +285,18 @@ fn summarise(
                 continue;
             }
             let (m, sd) = mean_sd(&v);
-            let p = g.iter().map(|r| r.p).sum::<f64>() / g.len() as f64;
+            let p = g.iter().map(|r| r.key.p).sum::<f64>() / g.len() as f64;
             pmax = pmax.max(p);
             ymax = ymax.max(m + sd);
             pts.push((p, m, sd));
             csv.push_str(&format!(
                 "{ar},{n},{},{b},{p:.5},{:.5},{m:.2},{sd:.2},{}\n",
-                g[0].count,
-                g[0].q,
+                g[0].key.count,
+                g[0].key.q,
                 v.len()
             ));
             rows.push(
-                serde_json::json!({"aspect_ratio": ar, "paper_N": n, "N": g[0].count, "b_um": b, "p": p,
+                serde_json::json!({"aspect_ratio": ar, "paper_N": n, "N": g[0].key.count, "b_um": b, "p": p,
                 "value_MPa": {"mean": m, "sd": sd, "seeds": v.len()}}),
             );
         }
