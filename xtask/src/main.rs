@@ -5,8 +5,10 @@
 //! - `cargo xtask pack [--width W --height H --resolution F --seed S --out FILE]`: one specimen
 //! - `cargo xtask lab <ucs|3pb|senb> [--resolution F --seed S --pores N,AR,B --speed V]`: one test
 //! - `cargo xtask study <name|list> [--out DIR]`: reproduce a table or figure of the paper
+//! - `cargo xtask calibrate --targets FILE [--scale quick|paper]`: fit micro-parameters
 
 mod bench;
+mod calibrate;
 mod lab;
 mod pack;
 mod plot;
@@ -42,6 +44,8 @@ enum Command {
     Pack(pack::PackArgs),
     /// Run one virtual lab test (UCS, 3PB, SENB) and print its properties as one JSON line.
     Lab(lab::LabArgs),
+    /// Find micro-parameters that give target macro-properties (`--targets FILE`).
+    Calibrate(calibrate::CalibrateArgs),
     /// Reproduce a table or figure of the paper (`cargo xtask study list` lists them).
     Study(study::StudyArgs),
 }
@@ -53,6 +57,7 @@ fn main() -> ExitCode {
         Command::Pack(args) => pack::run(args),
         Command::Lab(args) => lab::run(args),
         Command::Study(args) => study::run(args),
+        Command::Calibrate(args) => calibrate::run(args),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,

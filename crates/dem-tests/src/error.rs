@@ -19,6 +19,9 @@ pub enum LabError {
     /// The specimen cannot be tested as asked (e.g. empty, or no gauge particles).
     #[error("specimen: {0}")]
     Specimen(String),
+    /// A calibration problem is ill-posed (bad bounds, unknown target, no free variable).
+    #[error("calibration: {0}")]
+    Calibration(String),
     /// The engine stopped with an error.
     #[error("engine: {0}")]
     Engine(#[from] dem_core::CoreError),

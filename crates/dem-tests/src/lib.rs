@@ -28,6 +28,7 @@
 #![warn(missing_docs)]
 
 pub mod bending;
+pub mod calibrate;
 pub mod error;
 pub mod fit;
 pub mod ucs;

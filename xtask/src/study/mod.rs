@@ -3,11 +3,11 @@
 //! file in `studies/` take their grids and settings from it; `<name>` may also be the path
 //! of a study file of your own.
 
-mod modulus;
+pub(crate) mod modulus;
 pub mod runner;
 mod spec;
 mod strength;
-mod table1;
+pub(crate) mod table1;
 mod table4;
 
 use crate::CmdResult;

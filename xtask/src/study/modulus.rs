@@ -262,7 +262,7 @@ fn measure(
 }
 
 /// Mean and sample standard deviation.
-pub(super) fn mean_sd(v: &[f64]) -> (f64, f64) {
+pub(crate) fn mean_sd(v: &[f64]) -> (f64, f64) {
     let n = v.len() as f64;
     let m = v.iter().sum::<f64>() / n;
     let sd =

@@ -94,14 +94,23 @@ pub struct Table1Run {
     pub seconds: f64,
 }
 
-fn one(set: &MaterialSet, seed: u64, test: &str, f: f64, study: &Table1Study) -> Result<Table1Run, String> {
+/// One lab test (`ucs`, `3pb` or `senb`) of material set `set` on a specimen of seed `seed`
+/// at resolution `f`, with the study's loading speeds.
+pub(crate) fn one(
+    set: &MaterialSet,
+    seed: u64,
+    test: &str,
+    f: f64,
+    ucs: UcsSpeed,
+    bending: BendSpeed,
+) -> Result<Table1Run, String> {
     let base = if test == "ucs" { PackSpec::default() } else { PackSpec::beam() };
     let spec = PackSpec { resolution: f, seed, material: set.material, ..base };
     let specimen = pack(&spec).map_err(|e| e.to_string())?;
     let mut values = BTreeMap::new();
     let (particles, steps, seconds, curve) = match test {
         "ucs" => {
-            let cfg = UcsConfig { platen_speed: study.ucs.platen_speed, ..UcsConfig::default() };
+            let cfg = UcsConfig { platen_speed: ucs.platen_speed, ..UcsConfig::default() };
             let r = run_ucs(&specimen, &cfg).map_err(|e| e.to_string())?;
             let p = r.properties;
             if let Some(e) = p.youngs_modulus {
@@ -125,7 +134,7 @@ fn one(set: &MaterialSet, seed: u64, test: &str, f: f64, study: &Table1Study) ->
         }
         _ => {
             let base = if test == "senb" { BendConfig::senb() } else { BendConfig::default() };
-            let cfg = BendConfig { pin_speed: study.bending.pin_speed, ..base };
+            let cfg = BendConfig { pin_speed: bending.pin_speed, ..base };
             let r = run_bend(&specimen, &cfg).map_err(|e| e.to_string())?;
             if test == "senb" {
                 values.insert("KIC_MPa_sqrt_m".into(), r.fracture_toughness.unwrap_or(f64::NAN) / 1e6);
@@ -165,7 +174,7 @@ pub fn run(study: &Table1Study, opts: &StudyOptions, dir: &Path) -> Result<(), S
                 let (set, s, f) = (set.clone(), study.clone(), scale.resolution);
                 jobs.push(Job {
                     id: format!("{}-s{seed}-{test}", set.name),
-                    work: Box::new(move || one(&set, seed, test, f, &s)),
+                    work: Box::new(move || one(&set, seed, test, f, s.ucs, s.bending)),
                 });
             }
         }

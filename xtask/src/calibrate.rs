@@ -1,0 +1,369 @@
+//! `cargo xtask calibrate --targets FILE`: finds micro-parameters that give target
+//! macro-properties, by the search of `dem_tests::calibrate` over seed-averaged lab tests.
+//! Every lab run is cached under `<out>/calibrate-<name>/<scale>/` (atomic writes), so a
+//! killed calibration rerun with the same settings replays the finished runs and continues.
+
+use crate::plot::{self, Figure, Kind, Series};
+use crate::study::modulus::mean_sd;
+use crate::study::runner::{fingerprint, run_jobs, write_atomic, Job};
+use crate::study::table1::{one, BendSpeed, MaterialSet, Table1Run, Table1Scale, UcsSpeed};
+use crate::study::StudyOptions;
+use crate::CmdResult;
+use clap::Args;
+use dem_core::Material;
+use dem_tests::calibrate::{
+    calibrate, targets_from_specs, CalibrationReport, Evaluation, FreeVariable, LabTest, MacroProperty,
+    Problem, TargetSpec,
+};
+use serde::{Deserialize, Serialize};
+use std::collections::{BTreeMap, BTreeSet};
+use std::path::{Path, PathBuf};
+
+/// Arguments of `cargo xtask calibrate`.
+#[derive(Args, Debug)]
+pub struct CalibrateArgs {
+    /// Targets file (JSON; see `studies/targets/table1.json`).
+    #[arg(long)]
+    targets: PathBuf,
+    /// `quick` or `paper` (scales defined in the targets file).
+    #[arg(long, default_value = "quick")]
+    scale: String,
+    /// Use seeds 1..=K instead of the scale's seed list.
+    #[arg(long)]
+    seeds: Option<usize>,
+    /// Most evaluations (overrides the file's budget).
+    #[arg(long)]
+    budget: Option<usize>,
+    /// Lab runs in parallel.
+    #[arg(long, default_value_t = 2)]
+    jobs: usize,
+    /// Output directory; the calibration writes into `<out>/calibrate-<name>/<scale>/`.
+    #[arg(long, default_value = "results")]
+    out: PathBuf,
+}
+
+/// The starting material: a named set or an inline one.
+#[derive(Debug, Clone, Serialize, Deserialize)]
+#[serde(untagged)]
+pub enum Start {
+    /// `"table2"`.
+    Named(String),
+    /// A full material.
+    Inline(Material),
+}
+
+/// A targets file.
+#[derive(Debug, Clone, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct TargetsFile {
+    /// Name (file-name safe).
+    pub name: String,
+    /// What the targets are.
+    #[serde(default)]
+    pub note: String,
+    /// Starting material.
+    pub start: Start,
+    /// Targets by property key, in the key's unit.
+    pub targets: BTreeMap<MacroProperty, TargetSpec>,
+    /// Free variables with bounds.
+    pub free: Vec<FreeVariable>,
+    /// Most evaluations.
+    pub budget: usize,
+    /// Resolution and seeds per scale.
+    pub scales: BTreeMap<String, Table1Scale>,
+    /// UCS loading.
+    pub ucs: UcsSpeed,
+    /// Bending loading.
+    pub bending: BendSpeed,
+}
+
+impl TargetsFile {
+    /// Reads and checks a targets file; errors name the file.
+    pub fn load(path: &Path) -> Result<TargetsFile, String> {
+        let text = std::fs::read_to_string(path).map_err(|e| format!("{}: {e}", path.display()))?;
+        let f: TargetsFile = serde_json::from_str(&text).map_err(|e| format!("{}: {e}", path.display()))?;
+        let start = f.start_material().map_err(|e| format!("{}: {e}", path.display()))?;
+        for v in &f.free {
+            v.validate(&start).map_err(|e| format!("{}: {e}", path.display()))?;
+        }
+        targets_from_specs(&f.targets).map_err(|e| format!("{}: {e}", path.display()))?;
+        if f.name.is_empty() || !f.name.chars().all(|c| c.is_ascii_alphanumeric() || c == '-' || c == '_') {
+            return Err(format!("{}: name '{}' must be non-empty [A-Za-z0-9_-]", path.display(), f.name));
+        }
+        Ok(f)
+    }
+
+    /// The starting material.
+    pub fn start_material(&self) -> Result<Material, String> {
+        let m = match &self.start {
+            Start::Named(n) if n == "table2" => Material::table2(),
+            Start::Named(n) => {
+                return Err(format!("start: unknown material '{n}' (allowed: table2, or inline)"))
+            }
+            Start::Inline(m) => *m,
+        };
+        m.validate().map_err(|e| format!("start: {e}"))?;
+        Ok(m)
+    }
+}
+
+/// The lab-test evaluation of one material: the needed tests x seeds as cached jobs, then
+/// the seed means of every measured property (SI).
+pub fn measure(
+    material: &Material,
+    tests: &BTreeSet<LabTest>,
+    seeds: &[u64],
+    scale: &Table1Scale,
+    file: &TargetsFile,
+    cache: &Path,
+    opts: &StudyOptions,
+) -> Result<BTreeMap<MacroProperty, f64>, String> {
+    let set = MaterialSet { name: "candidate".into(), note: String::new(), material: *material };
+    let mut jobs: Vec<Job<Table1Run>> = Vec::new();
+    for &test in tests {
+        let name = match test {
+            LabTest::Ucs => "ucs",
+            LabTest::ThreePointBending => "3pb",
+            LabTest::Senb => "senb",
+        };
+        for &seed in seeds {
+            let fp = fingerprint(&(material, name, seed, scale.resolution, file.ucs, file.bending));
+            let (set, f, ucs, bending) = (set.clone(), scale.resolution, file.ucs, file.bending);
+            jobs.push(Job {
+                id: format!("{name}-s{seed}-{fp}"),
+                work: Box::new(move || one(&set, seed, name, f, ucs, bending)),
+            });
+        }
+    }
+    let results = run_jobs(cache, jobs, opts)?;
+    let mut values: BTreeMap<MacroProperty, Vec<f64>> = BTreeMap::new();
+    for (id, r) in results {
+        let run = r.map_err(|e| format!("{id}: {e}"))?;
+        for (key, v) in run.values {
+            if let Ok(p) = serde_json::from_value::<MacroProperty>(serde_json::Value::String(key)) {
+                values.entry(p).or_default().push(v * p.unit_to_si());
+            }
+        }
+    }
+    Ok(values.into_iter().map(|(p, v)| (p, mean_sd(&v).0)).collect())
+}
+
+/// Runs `cargo xtask calibrate`.
+pub fn run(a: CalibrateArgs) -> CmdResult {
+    let file = TargetsFile::load(&a.targets)?;
+    if a.jobs == 0 {
+        return Err("--jobs must be >= 1".into());
+    }
+    let scale = file.scales.get(&a.scale).ok_or_else(|| {
+        format!(
+            "{}: no scale '{}' (has: {})",
+            a.targets.display(),
+            a.scale,
+            file.scales.keys().cloned().collect::<Vec<_>>().join(", ")
+        )
+    })?;
+    let seeds: Vec<u64> = match a.seeds {
+        Some(0) => return Err("--seeds must be >= 1".into()),
+        Some(k) => (1..=k as u64).collect(),
+        None => scale.seeds.clone(),
+    };
+    let out = if a.out.is_absolute() { a.out.clone() } else { crate::project_root().join(&a.out) };
+    let dir = out.join(format!("calibrate-{}", file.name)).join(&a.scale);
+    std::fs::create_dir_all(&dir).map_err(|e| format!("{}: {e}", dir.display()))?;
+    let problem = Problem {
+        start: file.start_material()?,
+        variables: file.free.clone(),
+        targets: targets_from_specs(&file.targets).map_err(|e| e.to_string())?,
+        budget: a.budget.unwrap_or(file.budget),
+    };
+    let tests: BTreeSet<LabTest> = problem.targets.iter().map(|t| t.property.test()).collect();
+    let opts =
+        StudyOptions { scale: a.scale.clone(), seeds: a.seeds, jobs: a.jobs, shard: (0, 1), merge: false };
+    eprintln!(
+        "calibrate '{}' at scale '{}' (resolution {}, seeds {:?}): {} target(s), {} free variable(s), budget {}",
+        file.name,
+        a.scale,
+        scale.resolution,
+        seeds,
+        problem.targets.len(),
+        problem.variables.len(),
+        problem.budget
+    );
+    let t0 = std::time::Instant::now();
+    let cache = dir.join("cache");
+    let report =
+        calibrate(&problem, &mut |m| measure(m, &tests, &seeds, scale, &file, &cache, &opts), &mut |e| {
+            eprintln!("{}", describe(e))
+        })
+        .map_err(|e| e.to_string())?;
+    let seconds = t0.elapsed().as_secs_f64();
+    write_outputs(&report, &file, &a.scale, &seeds, seconds, &dir)?;
+    let best = &report.evaluations[report.best];
+    println!(
+        "{}",
+        serde_json::json!({
+            "calibrate": file.name, "scale": a.scale, "status": report.status,
+            "evaluations": report.evaluations.len(), "best": report.best, "unmet": report.unmet,
+            "variables": best.variables, "residuals": best.residuals, "seconds": seconds,
+            "material": dir.join("material.json"),
+        })
+    );
+    Ok(())
+}
+
+/// One progress line per evaluation.
+fn describe(e: &Evaluation) -> String {
+    let vars: Vec<String> = e.variables.iter().map(|(k, v)| format!("{k}={v:.4e}")).collect();
+    match &e.error {
+        Some(err) => format!("  eval {:>2} {:?}: {}  FAILED: {err}", e.index, e.kind, vars.join(" ")),
+        None => {
+            let res: Vec<String> = e.residuals.iter().map(|(k, r)| format!("{k}:{r:+.2}")).collect();
+            format!("  eval {:>2} {:?}: {}  residuals {}", e.index, e.kind, vars.join(" "), res.join(" "))
+        }
+    }
+}
+
+/// `material.json` (loadable with `--material FILE`), `report.json` and the convergence plot.
+fn write_outputs(
+    report: &CalibrationReport,
+    file: &TargetsFile,
+    scale: &str,
+    seeds: &[u64],
+    seconds: f64,
+    dir: &Path,
+) -> Result<(), String> {
+    let material = serde_json::to_string_pretty(&report.material).map_err(|e| e.to_string())?;
+    write_atomic(&dir.join("material.json"), &material)?;
+    let full = serde_json::json!({
+        "targets_file": file, "scale": scale, "seeds": seeds, "seconds": seconds, "report": report,
+    });
+    write_atomic(&dir.join("report.json"), &serde_json::to_string_pretty(&full).map_err(|e| e.to_string())?)?;
+    let keys: Vec<String> = file.targets.keys().map(|p| p.key().to_string()).collect();
+    let mut series: Vec<Series> = keys
+        .iter()
+        .enumerate()
+        .map(|(c, key)| Series {
+            label: key.clone(),
+            points: report
+                .evaluations
+                .iter()
+                .filter_map(|e| e.residuals.get(key).map(|r| (e.index as f64, r.abs().min(20.0), 0.0)))
+                .collect(),
+            kind: Kind::Line,
+            colour: c,
+        })
+        .collect();
+    let n = report.evaluations.len().max(2) as f64;
+    series.push(Series {
+        label: "tolerance".into(),
+        points: vec![(0.0, 1.0, 0.0), (n - 1.0, 1.0, 0.0)],
+        kind: Kind::ThinLine,
+        colour: keys.len(),
+    });
+    let ymax = series.iter().flat_map(|s| s.points.iter().map(|p| p.1)).fold(2.0, f64::max);
+    let fig = Figure {
+        title: format!("calibration '{}' ({scale} scale): |residual| per evaluation", file.name),
+        x_label: "evaluation".into(),
+        y_label: "|residual| (tolerance units, capped at 20)".into(),
+        x_range: (0.0, n - 1.0),
+        y_range: (0.0, ymax * 1.05),
+        series,
+    };
+    for f in plot::write(&fig, &dir.join("convergence"))? {
+        eprintln!("wrote {}", f.display());
+    }
+    eprintln!("wrote {}", dir.join("material.json").display());
+    Ok(())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use dem_tests::calibrate::{CalibrationStatus, MicroParam};
+
+    fn file(targets: BTreeMap<MacroProperty, TargetSpec>, free: Vec<FreeVariable>) -> TargetsFile {
+        TargetsFile {
+            name: "recover".into(),
+            note: String::new(),
+            start: Start::Named("table2".into()),
+            targets,
+            free,
+            budget: 15,
+            scales: BTreeMap::from([("tiny".to_string(), Table1Scale { resolution: 8.0, seeds: vec![1] })]),
+            ucs: UcsSpeed { platen_speed: 0.5 },
+            bending: BendSpeed { pin_speed: 0.1 },
+        }
+    }
+
+    /// Targets measured on a known material are found again from Table 2, through the real
+    /// lab tests on a coarse specimen (about 1,000 disks).
+    #[test]
+    fn recovers_known_parameters_through_the_lab_tests() {
+        let dir = std::env::temp_dir().join(format!("xtask-calibrate-{}", std::process::id()));
+        let cache = dir.join("cache");
+        let opts = StudyOptions { scale: "tiny".into(), seeds: None, jobs: 2, shard: (0, 1), merge: false };
+        let mut truth = Material::table2();
+        truth.contact.emod *= 1.3;
+        truth.bond.emod *= 1.3;
+        truth.contact.kratio = 1.8;
+        truth.bond.kratio = 1.8;
+        truth.bond.tensile_strength *= 1.25;
+        let free = vec![
+            FreeVariable {
+                name: "moduli".into(),
+                params: vec![MicroParam::ContactModulus, MicroParam::BondModulus],
+                min: 5e10,
+                max: 2e12,
+            },
+            FreeVariable {
+                name: "kratio".into(),
+                params: vec![MicroParam::ContactStiffnessRatio, MicroParam::BondStiffnessRatio],
+                min: 1.0,
+                max: 4.0,
+            },
+            FreeVariable {
+                name: "sigma_c".into(),
+                params: vec![MicroParam::TensileStrength],
+                min: 1e8,
+                max: 1e10,
+            },
+        ];
+        let probe = file(BTreeMap::new(), free.clone());
+        let scale = probe.scales["tiny"].clone();
+        let tests = BTreeSet::from([LabTest::Ucs]);
+        let y = measure(&truth, &tests, &[1], &scale, &probe, &cache, &opts).unwrap();
+        // E and nu are smooth in the parameters: the issue's +-5 % and +-0.02. The peak stress
+        // of a 1,000-disk specimen is not: parameter changes of ~5 % moved it by +-12 % in
+        // trial runs (which microcrack path wins changes), so it gets +-15 %.
+        let spec = |p: MacroProperty| {
+            let v = y[&p] / p.unit_to_si();
+            let rel = if p == MacroProperty::CompressiveStrength { 0.15 } else { 0.05 };
+            if p.logarithmic() {
+                TargetSpec { value: v, rel_tol: Some(rel), abs_tol: None }
+            } else {
+                TargetSpec { value: v, rel_tol: None, abs_tol: Some(0.02) }
+            }
+        };
+        let props =
+            [MacroProperty::YoungsModulus, MacroProperty::PoissonRatio, MacroProperty::CompressiveStrength];
+        let f = file(props.iter().map(|&p| (p, spec(p))).collect(), free);
+        let problem = Problem {
+            start: f.start_material().unwrap(),
+            variables: f.free.clone(),
+            targets: targets_from_specs(&f.targets).unwrap(),
+            budget: f.budget,
+        };
+        let mut log = Vec::new();
+        let report =
+            calibrate(&problem, &mut |m| measure(m, &tests, &[1], &scale, &f, &cache, &opts), &mut |e| {
+                log.push(describe(e))
+            })
+            .unwrap();
+        std::fs::remove_dir_all(&dir).ok();
+        assert_eq!(report.status, CalibrationStatus::Converged, "{}", log.join("\n"));
+        let best = &report.evaluations[report.best];
+        let e = best.variables["moduli"] / truth.contact.emod;
+        assert!((e - 1.0).abs() < 0.1, "moduli found {e} x the truth\n{}", log.join("\n"));
+        eprintln!("{}", log.join("\n"));
+    }
+}
