@@ -30,6 +30,7 @@
 pub mod bending;
 pub mod error;
 pub mod fit;
+pub mod modes;
 pub mod ucs;
 
 pub use error::{LabError, Result};
