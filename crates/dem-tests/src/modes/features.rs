@@ -1,6 +1,6 @@
 //! Specimen-level measures of a crack field: the orientation histogram (rose diagram), the
 //! tensile fraction, the spanning macrocracks and the shear-band and axial-splitting
-//! measures the classification reads.
+//! measures the classification reads, plus local-path diagnostics.
 
 use super::macrocrack::{window, Window};
 use super::{tensile_shares, Macrocrack, Microcrack, ModeConfig};
@@ -71,23 +71,24 @@ pub struct SpecimenFeatures {
     pub macro_tensile_length_share: f64,
     /// The spanning macrocracks.
     pub spanning: Vec<SpanningCrack>,
-    /// Shear-band measure: the macrocracks' shear shares (local path direction in the
-    /// shear-band window) averaged with their lengths as weights.
+    /// Shear-band measure `S`: share of the macrocrack length (extent) in macrocracks whose
+    /// principal axis lies in the shear-band window.
     pub shear_band_share: f64,
-    /// Axial-splitting measure: the same average of the axial shares.
+    /// Axial-splitting measure `V`: share in macrocracks whose principal axis is axial.
     pub axial_share: f64,
-    /// Share with a coherent direction flatter than the shear window.
+    /// Share in macrocracks flatter than the shear window.
     pub other_share: f64,
-    /// Share without a coherent local direction.
-    pub diffuse_share: f64,
-    /// `axial_share / (shear_band_share + axial_share)`, `None` if both are zero: the
-    /// quantity the classification thresholds.
+    /// `V / (S + V)`, `None` if both are zero: the quantity the classification thresholds.
     pub axial_fraction: Option<f64>,
-    /// Macrocrack-level variant of the shear-band measure: share of the macrocrack length
-    /// (extent) whose whole principal axis lies in the shear window.
-    pub shear_band_share_axes: f64,
-    /// Macrocrack-level variant of the axial measure (whole principal axis axial).
-    pub axial_share_axes: f64,
+    /// Diagnostic: the macrocracks' local-path shear shares, averaged with their lengths as
+    /// weights (see [`Macrocrack::shear_share`]).
+    pub local_shear_share: f64,
+    /// Diagnostic: the same average of the local-path axial shares.
+    pub local_axial_share: f64,
+    /// Diagnostic: the same average of the local-path shares flatter than the shear window.
+    pub local_other_share: f64,
+    /// Diagnostic: the same average of the diffuse shares.
+    pub local_diffuse_share: f64,
 }
 
 impl SpecimenFeatures {
@@ -111,18 +112,18 @@ impl SpecimenFeatures {
                 0.0
             }
         };
-        let shear_band_share = share(|m| m.shear_share);
-        let axial_share = share(|m| m.axial_share);
-        let axial_fraction =
-            (shear_band_share + axial_share > 0.0).then(|| axial_share / (shear_band_share + axial_share));
         let by_axis = |w: Window| -> f64 {
             if macrocrack_length > 0.0 {
-                macrocracks.iter().filter(|m| window(m.angle_deg, config) == w).map(|m| m.length).sum::<f64>()
+                // fold from +0.0: an empty f64 sum is -0.0
+                macrocracks.iter().filter(|m| window(m.angle_deg, config) == w).fold(0.0, |s, m| s + m.length)
                     / macrocrack_length
             } else {
                 0.0
             }
         };
+        let (shear_band_share, axial_share) = (by_axis(Window::Shear), by_axis(Window::Axial));
+        let axial_fraction =
+            (shear_band_share + axial_share > 0.0).then(|| axial_share / (shear_band_share + axial_share));
         SpecimenFeatures {
             microcracks: cracks.len(),
             tensile_fraction,
@@ -146,11 +147,12 @@ impl SpecimenFeatures {
                 .collect(),
             shear_band_share,
             axial_share,
-            other_share: share(|m| m.other_share),
-            diffuse_share: share(|m| m.diffuse_share),
+            other_share: by_axis(Window::Other),
             axial_fraction,
-            shear_band_share_axes: by_axis(Window::Shear),
-            axial_share_axes: by_axis(Window::Axial),
+            local_shear_share: share(|m| m.shear_share),
+            local_axial_share: share(|m| m.axial_share),
+            local_other_share: share(|m| m.other_share),
+            local_diffuse_share: share(|m| m.diffuse_share),
         }
     }
 }

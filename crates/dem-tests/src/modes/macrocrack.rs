@@ -40,8 +40,8 @@ pub struct Macrocrack {
     pub spans_axial: bool,
     /// Pores it touches (indices into the pore list).
     pub pores: Vec<usize>,
-    /// Length share of its microcracks whose local path direction lies in the shear-band
-    /// window.
+    /// Diagnostic: length share of its microcracks whose local path direction lies in the
+    /// shear-band window (the classification reads the principal axis, `angle_deg`).
     pub shear_share: f64,
     /// Length share whose local path direction is axial (near the loading axis).
     pub axial_share: f64,
