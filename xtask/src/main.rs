@@ -7,6 +7,7 @@
 //! - `cargo xtask study <name|list> [--out DIR]`: reproduce a table or figure of the paper
 
 mod bench;
+mod crackmap;
 mod lab;
 mod pack;
 mod plot;

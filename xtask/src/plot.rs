@@ -58,7 +58,7 @@ const PALETTE: [RGBColor; 6] = [
 ];
 
 /// Registers a sans-serif font once; `Err` says why figures cannot carry text.
-fn font() -> Result<(), String> {
+pub fn font() -> Result<(), String> {
     static FONT: OnceLock<Result<(), String>> = OnceLock::new();
     FONT.get_or_init(|| {
         let candidates = [
@@ -79,8 +79,35 @@ fn font() -> Result<(), String> {
     .clone()
 }
 
+/// A picture that can be drawn on any plotters backend (SVG and PNG).
+pub trait Render {
+    /// Image size in pixels.
+    fn size(&self) -> (u32, u32);
+    /// Draws onto `root`.
+    fn render<DB: DrawingBackend>(&self, root: DrawingArea<DB, plotters::coord::Shift>) -> Result<(), String>
+    where
+        DB::ErrorType: 'static;
+}
+
+impl Render for Figure {
+    fn size(&self) -> (u32, u32) {
+        (900, 640)
+    }
+    fn render<DB: DrawingBackend>(&self, root: DrawingArea<DB, plotters::coord::Shift>) -> Result<(), String>
+    where
+        DB::ErrorType: 'static,
+    {
+        draw(self, root)
+    }
+}
+
 /// Writes `<stem>.svg` and `<stem>.png`; returns the files written.
 pub fn write(fig: &Figure, stem: &Path) -> Result<Vec<std::path::PathBuf>, String> {
+    write_render(fig, stem)
+}
+
+/// Writes any [`Render`] as `<stem>.svg` and `<stem>.png`; returns the files written.
+pub fn write_render<R: Render>(item: &R, stem: &Path) -> Result<Vec<std::path::PathBuf>, String> {
     font()?;
     // Append (not replace) the extension: stems like `fig9_stress_ar0.5` contain dots.
     let with = |ext: &str| {
@@ -89,8 +116,9 @@ pub fn write(fig: &Figure, stem: &Path) -> Result<Vec<std::path::PathBuf>, Strin
         std::path::PathBuf::from(name)
     };
     let (svg, png) = (with(".svg"), with(".png"));
-    draw(fig, SVGBackend::new(&svg, (900, 640)).into_drawing_area())?;
-    draw(fig, BitMapBackend::new(&png, (900, 640)).into_drawing_area())?;
+    let size = item.size();
+    item.render(SVGBackend::new(&svg, size).into_drawing_area())?;
+    item.render(BitMapBackend::new(&png, size).into_drawing_area())?;
     Ok(vec![svg, png])
 }
 

@@ -3,6 +3,7 @@
 //! file in `studies/` take their grids and settings from it; `<name>` may also be the path
 //! of a study file of your own.
 
+mod failure;
 mod modulus;
 pub mod runner;
 mod spec;
@@ -57,6 +58,9 @@ pub struct StudyOptions {
 const STUDIES: &[(&str, &str)] = &[
     ("table1", "Table 1: E, nu, UCS, bending strength, K_IC from UCS/3PB/SENB per material set (studies/table1.json)"),
     ("table4", "Table 4: pore content p2 over pore number N and semi-minor axis b2 (Ar = 0.5)"),
+    ("fig5", "Fig 5: crack maps at failure over pore content, Ar = 0.5, with the failure mode (studies/fig5.json, runs of fig11)"),
+    ("fig7", "Fig 7: crack maps for Ar = 1, 0.5, 0.2 at N = 30, p = 0.0212, with the failure mode (studies/fig7.json)"),
+    ("fig8", "Fig 8: failure-mode map over 1/Ar and p, regions A/B/C with the seed spread (studies/fig8.json)"),
     ("fig9", "Fig 9: stress-strain and crack-count curves per aspect ratio (studies/fig9.json, runs of fig11)"),
     ("fig11", "Fig 11: compressive strength against pore content for Ar = 1, 0.5, 0.2 (studies/fig11.json)"),
     ("fig12", "Fig 12: crack-initiation stress against pore content (studies/fig12.json, runs of fig11)"),
@@ -124,7 +128,7 @@ fn run_named(name: &str, opts: &StudyOptions, out: &Path) -> CmdResult {
             let study: table1::Table1Study = spec::load(&file)?;
             table1::run(&study, &opts, &out.join("table1"))
         }
-        "fig9" | "fig11" | "fig12" => {
+        "fig5" | "fig7" | "fig8" | "fig9" | "fig11" | "fig12" => {
             let file = crate::project_root().join(format!("studies/{name}.json"));
             let study: strength::StrengthStudy = spec::load(&file)?;
             strength::run(&study, &opts, out, &out.join(&study.name))

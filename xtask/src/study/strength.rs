@@ -9,8 +9,10 @@ use super::runner::{fingerprint, run_jobs, write_atomic, Job};
 use super::spec::{PorePolicy, PoreScale};
 use super::StudyOptions;
 use crate::plot::{self, Figure, Kind, Series};
+use dem_core::Rect;
 use dem_defects::carve;
 use dem_pack::Assembly;
+use dem_tests::modes::Microcrack;
 use dem_tests::ucs::{run_ucs, UcsConfig};
 use serde::{Deserialize, Serialize};
 use std::collections::BTreeMap;
@@ -37,7 +39,8 @@ pub struct StrengthStudy {
     pub name: String,
     /// Figure title.
     pub title: String,
-    /// What to plot: `"ucs"` (Fig 11), `"crack_initiation"` (Fig 12) or `"curves"` (Fig 9).
+    /// What to plot: `"ucs"` (Fig 11), `"crack_initiation"` (Fig 12), `"curves"` (Fig 9),
+    /// `"crack_maps"` (Figs 5, 7) or `"mode_map"` (Fig 8).
     pub plot: String,
     /// Name of the shared run directory (studies with the same runs reuse each other's).
     pub runs: String,
@@ -49,6 +52,10 @@ pub struct StrengthStudy {
     pub pores: PorePolicy,
     /// UCS settings.
     pub test: UcsTest,
+    /// Run only the settings of these aspect ratios (pore draws stay those of the full
+    /// `aspect_ratios` list, so the runs are shared with studies over the full list).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub only_aspect_ratios: Option<Vec<f64>>,
 }
 
 /// One UCS run of a strength study.
@@ -73,6 +80,14 @@ pub struct StrengthRun {
     pub steps: u64,
     /// Wall-clock seconds.
     pub seconds: f64,
+    /// Specimen rectangle before loading (m).
+    pub specimen: Rect,
+    /// Mean particle radius of the tested specimen (m), the length scale of the crack analysis.
+    pub mean_radius: f64,
+    /// The pores carved (empty for the intact specimen).
+    pub pores: Vec<dem_defects::Ellipse>,
+    /// Every microcrack at the end of the test, in the order they formed.
+    pub microcracks: Vec<Microcrack>,
 }
 
 fn measure(
@@ -91,6 +106,8 @@ fn measure(
         sample_every: test.sample_every,
         ..UcsConfig::default()
     };
+    let radii = a.world.particles().radius();
+    let mean_radius = radii.iter().sum::<f64>() / radii.len().max(1) as f64;
     let r = run_ucs(&a, &cfg).map_err(|e| e.to_string())?;
     let p = r.properties;
     let every = (r.samples.len() / 300).max(1);
@@ -117,11 +134,17 @@ fn measure(
             .collect(),
         steps: r.steps,
         seconds: r.seconds,
+        specimen: a.specimen,
+        mean_radius,
+        pores: pores.to_vec(),
+        microcracks: r.cracks.iter().map(Microcrack::from).collect(),
     })
 }
 
 /// Runs the study at the chosen scale; runs live in `<out>/<runs>-<scale>-<fingerprint>/`, the
-/// figure in `dir`.
+/// figure in `dir`. The fingerprint covers what every run of the directory shares (specimen,
+/// count scale, placement policy, test); a run's id names its seed and setting and the seed of
+/// its pore draw, so studies over different grids share the runs they have in common.
 pub fn run(study: &StrengthStudy, opts: &StudyOptions, out: &Path, dir: &Path) -> Result<(), String> {
     let scale = study
         .scales
@@ -131,7 +154,7 @@ pub fn run(study: &StrengthStudy, opts: &StudyOptions, out: &Path, dir: &Path) -
         Some(k) => (1..=k as u64).collect(),
         None => scale.seeds.clone(),
     };
-    let fp = fingerprint(&(scale, &study.aspect_ratios, &study.pores, &study.test));
+    let fp = fingerprint(&(scale.specimen, scale.count_scale, &study.pores, &study.test));
     let runs_dir = out.join(format!("{}-{}-{fp}", study.runs, opts.scale));
     std::fs::create_dir_all(runs_dir.join("specimens")).map_err(|e| e.to_string())?;
     std::fs::create_dir_all(dir).map_err(|e| e.to_string())?;
@@ -155,12 +178,17 @@ pub fn run(study: &StrengthStudy, opts: &StudyOptions, out: &Path, dir: &Path) -
             work: Box::new(move || measure(&a0, &[], test, (seed, 0.0, 0, 0, 0.0))),
         });
         for setting in pore_settings(&study.aspect_ratios, scale, seed)? {
+            if let Some(only) = &study.only_aspect_ratios {
+                if !only.contains(&setting.aspect_ratio) {
+                    continue;
+                }
+            }
             let asm = asm.clone();
             let r_min = asm.world.particles().min_radius();
             let policy = study.pores.clone();
             let s = setting.clone();
             jobs.push(Job {
-                id: setting.id,
+                id: format!("{}-d{}", setting.id, setting.pore_seed),
                 work: Box::new(move || {
                     let pores =
                         place_for(&asm, s.count, s.aspect_ratio, s.semi_minor, s.pore_seed, &policy, r_min)?;
@@ -251,8 +279,11 @@ fn summarise(
     runs: &[StrengthRun],
     dir: &Path,
 ) -> Result<(), String> {
-    if study.plot == "curves" {
-        return curves(study, opts, runs, dir);
+    match study.plot.as_str() {
+        "curves" => return curves(study, opts, runs, dir),
+        "crack_maps" => return super::failure::crack_maps(study, opts, runs, dir),
+        "mode_map" => return super::failure::mode_map(study, opts, runs, dir),
+        _ => {}
     }
     let value = |r: &StrengthRun| -> Option<f64> {
         match study.plot.as_str() {

@@ -1,0 +1,343 @@
+//! Failure-mode studies (paper Figs 5, 7, 8 and Table 5) on the pore-UCS runs: every run's
+//! crack list is analysed by `dem_tests::modes` (rules in `docs/modes.md`); Figs 5 and 7 draw
+//! the crack maps and rose diagrams annotated with the mode, Fig 8 maps the modes over 1/Ar and p.
+
+use super::modulus::mean_sd;
+use super::runner::write_atomic;
+use super::strength::{StrengthRun, StrengthStudy};
+use super::StudyOptions;
+use crate::crackmap::{CrackMap, RoseDiagram};
+use crate::plot::{self, Figure, Kind, Series};
+use dem_tests::modes::{analyse_microcracks, FailureAnalysis, FailureMode, ModeConfig};
+use serde::Serialize;
+use std::collections::BTreeMap;
+use std::path::Path;
+
+/// The failure measures of one run, as written to the CSV and summary.
+#[derive(Debug, Clone, Serialize)]
+pub struct ModeRow {
+    /// Specimen seed.
+    pub seed: u64,
+    /// Aspect ratio (0: intact).
+    pub aspect_ratio: f64,
+    /// Table 4 pore count N.
+    pub paper_count: usize,
+    /// Pores placed.
+    pub count: usize,
+    /// Semi-minor axis (um).
+    pub b_um: f64,
+    /// Pore content p (eq 9).
+    pub p: f64,
+    /// Compressive strength (MPa).
+    pub ucs_mpa: f64,
+    /// Microcracks at the end.
+    pub microcracks: usize,
+    /// Tensile share of the microcracks (count).
+    pub tensile_fraction: f64,
+    /// Macrocracks.
+    pub macrocracks: usize,
+    /// Share of the microcracks in macrocracks.
+    pub in_macrocracks: f64,
+    /// Inclinations (deg from horizontal) of the spanning macrocracks.
+    pub spanning_deg: Vec<f64>,
+    /// Shear-band measure S.
+    pub shear_band_share: f64,
+    /// Axial-splitting measure V.
+    pub axial_share: f64,
+    /// V / (S + V).
+    pub axial_fraction: Option<f64>,
+    /// Tensile share of the macrocrack microcrack length.
+    pub macro_tensile_length_share: f64,
+    /// Region letter A, B, C or `-`.
+    pub mode: String,
+    /// Mode name.
+    pub mode_label: String,
+}
+
+fn analyse(r: &StrengthRun) -> Result<FailureAnalysis, String> {
+    analyse_microcracks(&r.microcracks, &r.specimen, &r.pores, r.mean_radius, &ModeConfig::default())
+        .map_err(|e| e.to_string())
+}
+
+fn row(r: &StrengthRun, a: &FailureAnalysis) -> ModeRow {
+    let f = &a.features;
+    ModeRow {
+        seed: r.key.seed,
+        aspect_ratio: r.key.aspect_ratio,
+        paper_count: r.key.paper_count,
+        count: r.key.count,
+        b_um: r.key.semi_minor * 1e6,
+        p: r.key.p + 0.0, // the intact specimen's empty sum is -0.0
+        ucs_mpa: r.ucs / 1e6,
+        microcracks: f.microcracks,
+        tensile_fraction: f.tensile_fraction,
+        macrocracks: f.macrocracks,
+        in_macrocracks: f.in_macrocracks,
+        spanning_deg: f.spanning.iter().map(|s| s.angle_deg).collect(),
+        shear_band_share: f.shear_band_share,
+        axial_share: f.axial_share,
+        axial_fraction: f.axial_fraction,
+        macro_tensile_length_share: f.macro_tensile_length_share,
+        mode: a.mode.letter().into(),
+        mode_label: a.mode.label().into(),
+    }
+}
+
+/// Runs sorted by aspect ratio (intact first), pore content and seed, with their analyses.
+fn analysed(runs: &[StrengthRun]) -> Result<Vec<(&StrengthRun, FailureAnalysis)>, String> {
+    let mut out: Vec<(&StrengthRun, FailureAnalysis)> =
+        runs.iter().map(|r| analyse(r).map(|a| (r, a))).collect::<Result<_, _>>()?;
+    out.sort_by(|a, b| {
+        (a.0.key.aspect_ratio, a.0.key.p, a.0.key.seed)
+            .partial_cmp(&(b.0.key.aspect_ratio, b.0.key.p, b.0.key.seed))
+            .unwrap_or(std::cmp::Ordering::Equal)
+    });
+    Ok(out)
+}
+
+const CSV_HEADER: &str = "seed,aspect_ratio,paper_N,N,b_um,p,ucs_MPa,microcracks,tensile_fraction,macrocracks,in_macrocracks,spanning_deg,shear_band_S,axial_V,axial_fraction,macro_tensile_length_share,mode,mode_label\n";
+
+fn csv_line(r: &ModeRow) -> String {
+    format!(
+        "{},{},{},{},{:.2},{:.5},{:.1},{},{:.3},{},{:.3},{},{:.3},{:.3},{},{:.3},{},{}\n",
+        r.seed,
+        r.aspect_ratio,
+        r.paper_count,
+        r.count,
+        r.b_um,
+        r.p,
+        r.ucs_mpa,
+        r.microcracks,
+        r.tensile_fraction,
+        r.macrocracks,
+        r.in_macrocracks,
+        r.spanning_deg.iter().map(|a| format!("{a:.0}")).collect::<Vec<_>>().join(";"),
+        r.shear_band_share,
+        r.axial_share,
+        r.axial_fraction.map(|v| format!("{v:.3}")).unwrap_or_default(),
+        r.macro_tensile_length_share,
+        r.mode,
+        r.mode_label
+    )
+}
+
+/// Table 5 in our terms: per aspect ratio and mode, the range of p over the runs with that
+/// mode (all seeds), and the run count.
+fn table5(rows: &[ModeRow]) -> serde_json::Value {
+    let mut t: BTreeMap<String, BTreeMap<String, (f64, f64, usize)>> = BTreeMap::new();
+    for r in rows {
+        let ar = if r.paper_count == 0 { "intact".to_string() } else { format!("{}", r.aspect_ratio) };
+        let e = t.entry(ar).or_default().entry(r.mode_label.clone()).or_insert((f64::INFINITY, 0.0, 0));
+        e.0 = e.0.min(r.p);
+        e.1 = e.1.max(r.p);
+        e.2 += 1;
+    }
+    serde_json::to_value(
+        t.into_iter()
+            .map(|(ar, m)| {
+                let modes: BTreeMap<String, serde_json::Value> = m
+                    .into_iter()
+                    .map(|(k, (lo, hi, n))| (k, serde_json::json!({"p_min": lo, "p_max": hi, "runs": n})))
+                    .collect();
+                (ar, modes)
+            })
+            .collect::<BTreeMap<_, _>>(),
+    )
+    .unwrap_or_default()
+}
+
+fn write_outputs(
+    study: &StrengthStudy,
+    opts: &StudyOptions,
+    rows: &[ModeRow],
+    extra: serde_json::Value,
+    dir: &Path,
+) -> Result<(), String> {
+    let mut csv = String::from(CSV_HEADER);
+    rows.iter().for_each(|r| csv.push_str(&csv_line(r)));
+    write_atomic(&dir.join(format!("{}.csv", study.name)), &csv)?;
+    let summary = serde_json::json!({
+        "study": study.name, "scale": opts.scale, "version": env!("CARGO_PKG_VERSION"),
+        "seeds": rows.iter().map(|r| r.seed).collect::<std::collections::BTreeSet<_>>(),
+        "rule": "docs/modes.md", "settings": ModeConfig::default(),
+        "points": rows, "table5": table5(rows), "extra": extra,
+    });
+    write_atomic(
+        &dir.join("summary.json"),
+        &serde_json::to_string_pretty(&summary).map_err(|e| e.to_string())?,
+    )?;
+    print!("{csv}");
+    Ok(())
+}
+
+fn report(result: Result<Vec<std::path::PathBuf>, String>) {
+    match result {
+        Ok(files) => files.iter().for_each(|f| eprintln!("wrote {}", f.display())),
+        Err(e) => eprintln!("figure skipped: {e}"),
+    }
+}
+
+/// Figs 5 and 7: a crack map and a rose diagram per run, titled with the setting and the mode.
+pub fn crack_maps(
+    study: &StrengthStudy,
+    opts: &StudyOptions,
+    runs: &[StrengthRun],
+    dir: &Path,
+) -> Result<(), String> {
+    let maps = dir.join("maps");
+    std::fs::create_dir_all(&maps).map_err(|e| e.to_string())?;
+    let all = analysed(runs)?;
+    let mut rows = Vec::new();
+    for (r, a) in &all {
+        let k = &r.key;
+        let (stem, title) = if k.count == 0 {
+            (format!("{}_s{}_intact", study.name, k.seed), format!("intact, seed {}", k.seed))
+        } else {
+            (
+                format!(
+                    "{}_s{}_ar{}_n{}_b{:.1}",
+                    study.name,
+                    k.seed,
+                    k.aspect_ratio,
+                    k.paper_count,
+                    k.semi_minor * 1e6
+                ),
+                format!(
+                    "Ar = {}, N = {} ({} placed), p = {:.4}, seed {}",
+                    k.aspect_ratio, k.paper_count, k.count, k.p, k.seed
+                ),
+            )
+        };
+        let map = CrackMap {
+            title: format!("{title} [{}]", opts.scale),
+            specimen: r.specimen,
+            pores: &r.pores,
+            cracks: &r.microcracks,
+            analysis: a,
+        };
+        report(plot::write_render(&map, &maps.join(&stem)));
+        let rose = RoseDiagram {
+            title: format!("{title}: {}", a.mode.label()),
+            cracks: &r.microcracks,
+            bins: a.config.rose_bins,
+        };
+        report(plot::write_render(&rose, &maps.join(format!("{stem}_rose"))));
+        rows.push(row(r, a));
+    }
+    write_outputs(study, opts, &rows, serde_json::Value::Null, dir)
+}
+
+/// Critical pore content of a transition for one seed and aspect ratio: with the runs in
+/// ascending p (the intact specimen at p = 0), the midpoint between the first p whose mode is
+/// at least `to` (A < B < C; undetermined runs skipped) and the p before it.
+fn critical(seq: &[(f64, FailureMode)], to: FailureMode) -> Option<f64> {
+    let seq: Vec<&(f64, FailureMode)> = seq.iter().filter(|s| s.1 != FailureMode::Undetermined).collect();
+    let k = seq.iter().position(|s| s.1 >= to)?;
+    Some(if k == 0 { seq[0].0 } else { 0.5 * (seq[k - 1].0 + seq[k].0) })
+}
+
+/// Fig 8: the mode of every run over (1/Ar, p), the seeds side by side, with the critical
+/// pore contents of the A-B and B-C transitions (mean +- s.d. over the seeds that reach them).
+pub fn mode_map(
+    study: &StrengthStudy,
+    opts: &StudyOptions,
+    runs: &[StrengthRun],
+    dir: &Path,
+) -> Result<(), String> {
+    let all = analysed(runs)?;
+    let rows: Vec<ModeRow> = all.iter().map(|(r, a)| row(r, a)).collect();
+    let seeds: Vec<u64> =
+        rows.iter().map(|r| r.seed).collect::<std::collections::BTreeSet<_>>().into_iter().collect();
+    let offset = |seed: u64| {
+        let k = seeds.iter().position(|&s| s == seed).unwrap_or(0) as f64;
+        0.08 * (k - 0.5 * (seeds.len() as f64 - 1.0))
+    };
+    let modes = [
+        (FailureMode::BrittleFracture, 2),
+        (FailureMode::TensileShearMix, 4),
+        (FailureMode::AxialSplitting, 1),
+        (FailureMode::Undetermined, 5),
+    ];
+    let mut points: BTreeMap<FailureMode, Vec<(f64, f64, f64)>> = BTreeMap::new();
+    let mut boundaries = Vec::new();
+    let (mut ab, mut bc) = (Vec::new(), Vec::new());
+    let mut pmax: f64 = 0.01;
+    for &ar in &study.aspect_ratios {
+        let x = 1.0 / ar;
+        let mut per_seed: BTreeMap<u64, Vec<(f64, FailureMode)>> = BTreeMap::new();
+        for (r, a) in &all {
+            let k = &r.key;
+            if k.count == 0 || k.aspect_ratio == ar {
+                per_seed.entry(k.seed).or_default().push((k.p, a.mode));
+                points.entry(a.mode).or_default().push((x + offset(k.seed), k.p, 0.0));
+                pmax = pmax.max(k.p);
+            }
+        }
+        let mut crit = |to: FailureMode, out: &mut Vec<(f64, f64, f64)>, name: &str| {
+            let v: Vec<f64> = per_seed.values().filter_map(|s| critical(s, to)).collect();
+            if !v.is_empty() {
+                let (m, sd) = mean_sd(&v);
+                out.push((x, m, sd));
+            }
+            boundaries.push(serde_json::json!({"aspect_ratio": ar, "inverse_aspect_ratio": x,
+                "transition": name, "p_critical": v, "seeds_reaching": v.len(), "seeds": per_seed.len()}));
+        };
+        crit(FailureMode::TensileShearMix, &mut ab, "A-B");
+        crit(FailureMode::AxialSplitting, &mut bc, "B-C");
+    }
+    let mut series = Vec::new();
+    for (mode, colour) in modes {
+        if let Some(p) = points.remove(&mode) {
+            series.push(Series {
+                label: format!("{} {}", mode.letter(), mode.label()),
+                points: p,
+                kind: Kind::Points,
+                colour,
+            });
+        }
+    }
+    for (label, pts, colour) in
+        [("A|B critical p (mean +- sd)", ab, 0), ("B|C critical p (mean +- sd)", bc, 3)]
+    {
+        if pts.is_empty() {
+            continue;
+        }
+        let mut pts = pts;
+        pts.sort_by(|a, b| a.0.total_cmp(&b.0));
+        series.push(Series { label: String::new(), points: pts.clone(), kind: Kind::ThinLine, colour });
+        series.push(Series { label: label.into(), points: pts, kind: Kind::Points, colour });
+    }
+    let xmax = study.aspect_ratios.iter().map(|a| 1.0 / a).fold(1.0, f64::max);
+    let fig = Figure {
+        title: format!("{} ({} scale, {} seed(s))", study.title, opts.scale, seeds.len()),
+        x_label: "1 / Ar".into(),
+        y_label: "pore content p".into(),
+        x_range: (0.5, xmax + 0.5),
+        y_range: (-0.003, pmax * 1.15),
+        series,
+    };
+    report(plot::write(&fig, &dir.join(&study.name)));
+    write_outputs(study, opts, &rows, serde_json::json!({ "boundaries": boundaries }), dir)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use FailureMode::*;
+
+    #[test]
+    fn critical_pore_content_is_the_midpoint_before_the_first_change() {
+        let seq = [
+            (0.0, BrittleFracture),
+            (0.01, BrittleFracture),
+            (0.02, TensileShearMix),
+            (0.04, AxialSplitting),
+        ];
+        assert_eq!(critical(&seq, TensileShearMix), Some(0.015));
+        assert_eq!(critical(&seq, AxialSplitting), Some(0.03));
+        // Undetermined runs are skipped; a jump from A straight to C is also the A-B change.
+        let seq = [(0.0, BrittleFracture), (0.01, Undetermined), (0.02, AxialSplitting)];
+        assert_eq!(critical(&seq, TensileShearMix), Some(0.01));
+        assert_eq!(critical(&[(0.0, BrittleFracture)], AxialSplitting), None);
+    }
+}
