@@ -268,7 +268,7 @@ pub fn mode_map(
         for (r, a) in &all {
             let k = &r.key;
             if k.count == 0 || k.aspect_ratio == ar {
-                per_seed.entry(k.seed).or_default().push((k.p, a.mode));
+                per_seed.entry(k.seed).or_default().push((k.p + 0.0, a.mode));
                 points.entry(a.mode).or_default().push((x + offset(k.seed), k.p, 0.0));
                 pmax = pmax.max(k.p);
             }
