@@ -9,6 +9,7 @@
 
 mod bench;
 mod calibrate;
+mod crackmap;
 mod lab;
 mod pack;
 mod plot;

@@ -31,6 +31,7 @@ pub mod bending;
 pub mod calibrate;
 pub mod error;
 pub mod fit;
+pub mod modes;
 pub mod ucs;
 
 pub use error::{LabError, Result};
