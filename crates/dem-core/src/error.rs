@@ -72,6 +72,14 @@ pub enum CoreError {
     /// A checkpoint could not be read or written.
     #[error("checkpoint: {0}")]
     Checkpoint(String),
+    /// A file could not be written or read, or its content is damaged.
+    #[error("{path}: {reason}")]
+    File {
+        /// The file.
+        path: String,
+        /// What went wrong.
+        reason: String,
+    },
 }
 
 /// Result alias of the crate.

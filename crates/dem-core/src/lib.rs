@@ -39,6 +39,7 @@
 pub mod bond;
 pub mod contact;
 pub mod error;
+pub mod files;
 pub mod fire;
 pub mod grid;
 pub mod integrate;
@@ -47,9 +48,11 @@ pub mod measure;
 pub mod pairs;
 pub mod par;
 pub mod params;
+pub mod particle_stress;
 pub mod particles;
 pub mod stepper;
 pub mod timestep;
+pub mod vtk;
 pub mod wall;
 pub mod world;
 

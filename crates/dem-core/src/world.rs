@@ -729,13 +729,10 @@ impl World {
         Ok(w)
     }
 
-    /// Writes the JSON state atomically: to `path.tmp`, then renamed over `path`.
+    /// Writes the JSON state atomically: to `<path>.tmp`, then renamed over `path`.
     pub fn save(&self, path: &Path) -> Result<()> {
         let text = self.to_json()?;
-        let tmp = path.with_extension("tmp");
-        let io = |e: std::io::Error| CoreError::Checkpoint(format!("{}: {e}", path.display()));
-        std::fs::write(&tmp, text).map_err(io)?;
-        std::fs::rename(&tmp, path).map_err(io)
+        crate::files::write_atomic(path, text.as_bytes()).map_err(|e| CoreError::Checkpoint(e.to_string()))
     }
 
     /// Loads a state saved by [`World::save`]; the error names the file and the problem.
@@ -769,6 +766,10 @@ impl World {
         }
         if let Some(c) = self.pairs.iter().find(|c| bad(c.i, c.j)) {
             return Err(CoreError::IndexOutOfRange { what: "pair particle", index: c.j as usize, len: n });
+        }
+        let nb = self.bonds.len();
+        if let Some(c) = self.pairs.iter().find(|c| c.bond != pairs::NO_BOND && c.bond as usize >= nb) {
+            return Err(CoreError::IndexOutOfRange { what: "pair bond", index: c.bond as usize, len: nb });
         }
         if self.wall_contacts.len() != self.walls.len() {
             return Err(CoreError::Checkpoint("wall contact lists do not match walls".into()));
