@@ -742,6 +742,14 @@ impl World {
         World::from_json(&text).map_err(|e| CoreError::Checkpoint(format!("{}: {e}", path.display())))
     }
 
+    /// Checks a state deserialised by other means than [`World::from_json`] (e.g. inside a
+    /// larger checkpoint): material, configuration, array lengths, indices, radii and masses.
+    pub fn check(&self) -> Result<()> {
+        self.material.validate()?;
+        self.config.validate()?;
+        self.check_consistency()
+    }
+
     /// Checks array lengths and indices of a deserialised state.
     fn check_consistency(&self) -> Result<()> {
         let p = &self.particles;

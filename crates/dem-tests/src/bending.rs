@@ -6,6 +6,7 @@
 //! `K_IC = P S / (B W^1.5) f(a/W)`.
 
 use crate::error::{check, LabError, Result};
+use crate::lab_run::{LabRun, Tick};
 use dem_core::{BreakEvent, DVec2, DampingParams, Stepper, Wall, World};
 use dem_pack::Assembly;
 use serde::{Deserialize, Serialize};
@@ -128,118 +129,218 @@ pub fn senb_toughness(load: f64, span: f64, thickness: f64, depth: f64, notch: f
 /// Runs a 3PB test (or SENB if `config.notch_depth > 0`) on a copy of the beam.
 pub fn run_bend(assembly: &Assembly, config: &BendConfig) -> Result<BendResult> {
     let start = Instant::now();
-    check("pin_speed", config.pin_speed, config.pin_speed > 0.0, "> 0 m/s")?;
-    check("span", config.span, config.span > 0.0, "> 0 m")?;
-    check("contact_friction", config.contact_friction, config.contact_friction >= 0.0, ">= 0")?;
-    check(
-        "post_peak_fraction",
-        config.post_peak_fraction,
-        config.post_peak_fraction > 0.0 && config.post_peak_fraction < 1.0,
-        "in (0, 1)",
-    )?;
-    check("deflection_cap", config.deflection_cap, config.deflection_cap > 0.0, "> 0")?;
-    check("sample_every", config.sample_every as f64, config.sample_every >= 1, ">= 1")?;
-    check("notch_depth", config.notch_depth, config.notch_depth >= 0.0, ">= 0 m")?;
-    check("notch_width", config.notch_width, config.notch_width >= 0.0, ">= 0 m")?;
-    let mut world = assembly.world.clone();
-    if world.particles().is_empty() {
-        return Err(LabError::Specimen("the beam has no particles".into()));
-    }
-    let mut cfg = *world.config();
-    cfg.damping = config.damping;
-    world.set_config(cfg)?;
-    world.clear_walls();
-    world.reset_history();
-    let (lo, hi) = extent(&world);
-    let (length, depth) = (hi.x - lo.x, hi.y - lo.y);
-    if config.span >= length {
-        return Err(LabError::InvalidParameter {
-            field: "span",
-            value: config.span,
-            allowed: "< beam length",
-        });
-    }
-    if config.notch_depth >= depth {
-        return Err(LabError::InvalidParameter {
-            field: "notch_depth",
-            value: config.notch_depth,
-            allowed: "< beam depth",
-        });
-    }
-    let xc = 0.5 * (lo.x + hi.x);
-    let p = world.particles();
-    let rmax = p.max_radius();
-    let r_mean = p.radius().iter().sum::<f64>() / p.len() as f64;
-    // Notch on the lower (tension) face at mid-span: delete particles whose centres lie in it.
-    let notch = if config.notch_depth > 0.0 {
-        let width = if config.notch_width > 0.0 { config.notch_width } else { 4.0 * r_mean };
-        let mask: Vec<bool> = p
-            .pos()
-            .iter()
-            .map(|x| (x.x - xc).abs() < 0.5 * width && x.y < lo.y + config.notch_depth)
-            .collect();
-        let removed = mask.iter().filter(|&&m| m).count();
-        world.remove_particles(&mask)?;
-        Some((config.notch_depth, width, removed))
-    } else {
-        None
-    };
-    let half = 2.0 * rmax;
-    let seg = |a: DVec2, b: DVec2| -> Result<Wall> {
-        Ok(Wall::segment(a, b)?.with_friction(config.contact_friction)?)
-    };
-    let s2 = 0.5 * config.span;
-    let left = world.add_wall(seg(DVec2::new(xc - s2 - half, lo.y), DVec2::new(xc - s2 + half, lo.y))?);
-    let right = world.add_wall(seg(DVec2::new(xc + s2 - half, lo.y), DVec2::new(xc + s2 + half, lo.y))?);
-    let pin = world.add_wall(seg(DVec2::new(xc + half, hi.y), DVec2::new(xc - half, hi.y))?);
-    let t = world.config().thickness;
+    let mut run = BendRun::new(assembly, config)?;
     let mut stepper = Stepper::new();
-    let (mut samples, mut peak, mut step, mut post_peak_stop) = (Vec::new(), 0.0f64, 0u64, false);
-    while step < config.max_steps {
+    while !run.is_done() {
+        run.step(&mut stepper)?;
+    }
+    Ok(run.finish(start.elapsed().as_secs_f64()))
+}
+
+/// A bending test in progress: the (notched) beam on its supports under the pin and the
+/// loop's state; serialises completely, so it can be checkpointed and resumed bit-identically.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct BendRun {
+    /// Settings.
+    pub config: BendConfig,
+    /// The beam with its supports and pin.
+    pub world: World,
+    /// Particle positions after notching (m), the reference of displacements.
+    pub reference: Vec<DVec2>,
+    /// Beam length and depth (m).
+    pub size: (f64, f64),
+    /// Notch cut: depth, width (m), particles removed.
+    pub notch: Option<(f64, f64, usize)>,
+    /// Wall indices of the left support, right support and pin.
+    pub walls: (usize, usize, usize),
+    /// Steps taken.
+    pub steps: u64,
+    /// Samples so far.
+    pub samples: Vec<BendSample>,
+    /// Peak load so far (N per thickness).
+    pub peak: f64,
+    /// Whether and how it stopped: `Some(true)` by the post-peak rule, `Some(false)` by a cap.
+    pub stopped: Option<bool>,
+}
+
+impl BendRun {
+    /// Validates the settings, notches a copy of the beam and places supports and pin.
+    pub fn new(assembly: &Assembly, config: &BendConfig) -> Result<BendRun> {
+        check("pin_speed", config.pin_speed, config.pin_speed > 0.0, "> 0 m/s")?;
+        check("span", config.span, config.span > 0.0, "> 0 m")?;
+        check("contact_friction", config.contact_friction, config.contact_friction >= 0.0, ">= 0")?;
+        check(
+            "post_peak_fraction",
+            config.post_peak_fraction,
+            config.post_peak_fraction > 0.0 && config.post_peak_fraction < 1.0,
+            "in (0, 1)",
+        )?;
+        check("deflection_cap", config.deflection_cap, config.deflection_cap > 0.0, "> 0")?;
+        check("sample_every", config.sample_every as f64, config.sample_every >= 1, ">= 1")?;
+        check("notch_depth", config.notch_depth, config.notch_depth >= 0.0, ">= 0 m")?;
+        check("notch_width", config.notch_width, config.notch_width >= 0.0, ">= 0 m")?;
+        let mut world = assembly.world.clone();
+        if world.particles().is_empty() {
+            return Err(LabError::Specimen("the beam has no particles".into()));
+        }
+        let mut cfg = *world.config();
+        cfg.damping = config.damping;
+        world.set_config(cfg)?;
+        world.clear_walls();
+        world.reset_history();
+        let (lo, hi) = extent(&world);
+        let (length, depth) = (hi.x - lo.x, hi.y - lo.y);
+        if config.span >= length {
+            return Err(LabError::InvalidParameter {
+                field: "span",
+                value: config.span,
+                allowed: "< beam length",
+            });
+        }
+        if config.notch_depth >= depth {
+            return Err(LabError::InvalidParameter {
+                field: "notch_depth",
+                value: config.notch_depth,
+                allowed: "< beam depth",
+            });
+        }
+        let xc = 0.5 * (lo.x + hi.x);
+        let p = world.particles();
+        let rmax = p.max_radius();
+        let r_mean = p.radius().iter().sum::<f64>() / p.len() as f64;
+        // Notch on the lower (tension) face at mid-span: delete particles whose centres lie in it.
+        let notch = if config.notch_depth > 0.0 {
+            let width = if config.notch_width > 0.0 { config.notch_width } else { 4.0 * r_mean };
+            let mask: Vec<bool> = p
+                .pos()
+                .iter()
+                .map(|x| (x.x - xc).abs() < 0.5 * width && x.y < lo.y + config.notch_depth)
+                .collect();
+            let removed = mask.iter().filter(|&&m| m).count();
+            world.remove_particles(&mask)?;
+            Some((config.notch_depth, width, removed))
+        } else {
+            None
+        };
+        let half = 2.0 * rmax;
+        let seg = |a: DVec2, b: DVec2| -> Result<Wall> {
+            Ok(Wall::segment(a, b)?.with_friction(config.contact_friction)?)
+        };
+        let s2 = 0.5 * config.span;
+        let left = world.add_wall(seg(DVec2::new(xc - s2 - half, lo.y), DVec2::new(xc - s2 + half, lo.y))?);
+        let right = world.add_wall(seg(DVec2::new(xc + s2 - half, lo.y), DVec2::new(xc + s2 + half, lo.y))?);
+        let pin = world.add_wall(seg(DVec2::new(xc + half, hi.y), DVec2::new(xc - half, hi.y))?);
+        Ok(BendRun {
+            config: *config,
+            reference: world.particles().pos().to_vec(),
+            world,
+            size: (length, depth),
+            notch,
+            walls: (left, right, pin),
+            steps: 0,
+            samples: Vec::new(),
+            peak: 0.0,
+            stopped: None,
+        })
+    }
+
+    /// True once the run has stopped.
+    pub fn is_done(&self) -> bool {
+        self.stopped.is_some()
+    }
+
+    /// Advances one step (a no-op once done), sampling and applying the stop rules.
+    pub fn step(&mut self, stepper: &mut Stepper) -> Result<Tick> {
+        let config = &self.config;
+        if self.stopped.is_some() {
+            return Ok(Tick { done: true, ..Tick::default() });
+        }
+        if self.steps >= config.max_steps {
+            self.stopped = Some(false);
+            return Ok(Tick { done: true, ..Tick::default() });
+        }
+        let (left, right, pin) = self.walls;
+        let step = self.steps;
         let ramp = if config.ramp_steps == 0 {
             1.0
         } else {
             ((step + 1) as f64 / config.ramp_steps as f64).min(1.0)
         };
-        world.set_wall_velocity(pin, DVec2::new(0.0, -config.pin_speed * ramp))?;
-        stepper.step(&mut world)?;
-        step += 1;
-        if step % config.sample_every != 0 {
-            continue;
+        self.world.set_wall_velocity(pin, DVec2::new(0.0, -config.pin_speed * ramp))?;
+        stepper.step(&mut self.world)?;
+        self.steps += 1;
+        let mut tick = Tick::default();
+        if self.steps % config.sample_every == 0 {
+            let w = self.world.walls();
+            let s = BendSample {
+                step: self.steps,
+                deflection: -w[pin].displacement.y,
+                load: w[pin].force.y,
+                reaction: -(w[left].force.y + w[right].force.y),
+                cracks: self.world.broken_counts(),
+            };
+            self.samples.push(s);
+            tick.sampled = true;
+            tick.new_peak = s.load > self.peak;
+            self.peak = self.peak.max(s.load);
+            if self.peak > 0.0
+                && s.load < config.post_peak_fraction * self.peak
+                && s.cracks.0 + s.cracks.1 > 0
+            {
+                self.stopped = Some(true);
+                tick.post_peak = true;
+            } else if s.deflection > config.deflection_cap * self.size.1 {
+                self.stopped = Some(false);
+            }
         }
-        let w = world.walls();
-        let s = BendSample {
-            step,
-            deflection: -w[pin].displacement.y,
-            load: w[pin].force.y,
-            reaction: -(w[left].force.y + w[right].force.y),
-            cracks: world.broken_counts(),
-        };
-        samples.push(s);
-        peak = peak.max(s.load);
-        if peak > 0.0 && s.load < config.post_peak_fraction * peak && s.cracks.0 + s.cracks.1 > 0 {
-            post_peak_stop = true;
-            break;
+        if self.stopped.is_none() && self.steps >= config.max_steps {
+            self.stopped = Some(false);
         }
-        if s.deflection > config.deflection_cap * depth {
-            break;
+        tick.done = self.stopped.is_some();
+        Ok(tick)
+    }
+
+    /// The result, with `seconds` of wall-clock time.
+    pub fn finish(self, seconds: f64) -> BendResult {
+        let config = self.config;
+        let t = self.world.config().thickness;
+        let (length, depth) = self.size;
+        let peak = self.peak;
+        let fracture_toughness = self.notch.map(|(a, _, _)| senb_toughness(peak, config.span, t, depth, a));
+        BendResult {
+            config,
+            particles: self.world.particles().len(),
+            size: (length, depth),
+            notch: self.notch,
+            peak_load: peak,
+            bending_strength: bending_strength(peak, config.span, t, depth),
+            fracture_toughness,
+            steps: self.steps,
+            seconds,
+            post_peak_stop: self.stopped == Some(true),
+            samples: self.samples,
+            cracks: self.world.cracks().to_vec(),
         }
     }
-    let fracture_toughness = notch.map(|(a, _, _)| senb_toughness(peak, config.span, t, depth, a));
-    Ok(BendResult {
-        config: *config,
-        particles: world.particles().len(),
-        size: (length, depth),
-        notch,
-        peak_load: peak,
-        bending_strength: bending_strength(peak, config.span, t, depth),
-        fracture_toughness,
-        steps: step,
-        seconds: start.elapsed().as_secs_f64(),
-        post_peak_stop,
-        samples,
-        cracks: world.cracks().to_vec(),
-    })
+}
+
+impl LabRun for BendRun {
+    const KIND: &'static str = "bend";
+    fn world(&self) -> &World {
+        &self.world
+    }
+    fn reference(&self) -> &[DVec2] {
+        &self.reference
+    }
+    fn steps(&self) -> u64 {
+        self.steps
+    }
+    fn is_done(&self) -> bool {
+        BendRun::is_done(self)
+    }
+    fn step(&mut self, stepper: &mut Stepper) -> Result<Tick> {
+        BendRun::step(self, stepper)
+    }
 }
 
 /// Bounding box of the disks (surfaces included).

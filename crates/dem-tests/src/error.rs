@@ -19,6 +19,14 @@ pub enum LabError {
     /// The specimen cannot be tested as asked (e.g. empty, or no gauge particles).
     #[error("specimen: {0}")]
     Specimen(String),
+    /// A checkpoint or output file could not be written or read, or is damaged.
+    #[error("{path}: {reason}")]
+    File {
+        /// The file.
+        path: String,
+        /// What is wrong.
+        reason: String,
+    },
     /// The engine stopped with an error.
     #[error("engine: {0}")]
     Engine(#[from] dem_core::CoreError),
@@ -26,6 +34,15 @@ pub enum LabError {
 
 /// Result alias of the crate.
 pub type Result<T> = std::result::Result<T, LabError>;
+
+/// Turns an engine file error into [`LabError::File`], other engine errors into
+/// [`LabError::Engine`].
+pub(crate) fn file_error(e: dem_core::CoreError) -> LabError {
+    match e {
+        dem_core::CoreError::File { path, reason } => LabError::File { path, reason },
+        other => LabError::Engine(other),
+    }
+}
 
 pub(crate) fn check(field: &'static str, value: f64, ok: bool, allowed: &'static str) -> Result<()> {
     if ok && value.is_finite() {

@@ -30,6 +30,10 @@
 pub mod bending;
 pub mod error;
 pub mod fit;
+pub mod lab_run;
+pub mod session;
 pub mod ucs;
 
 pub use error::{LabError, Result};
+pub use lab_run::{LabRun, Tick};
+pub use session::{Session, SessionOptions};

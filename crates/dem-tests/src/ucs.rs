@@ -5,6 +5,7 @@
 
 use crate::error::{check, LabError, Result};
 use crate::fit::slope;
+use crate::lab_run::{LabRun, Tick};
 use dem_core::{BreakEvent, DVec2, DampingParams, Stepper, Wall, World};
 use dem_pack::Assembly;
 use serde::{Deserialize, Serialize};
@@ -217,65 +218,139 @@ pub fn run_ucs_with_progress(
     config: &UcsConfig,
     mut progress: impl FnMut(&UcsSample),
 ) -> Result<(UcsResult, World)> {
-    config.validate()?;
     let start = Instant::now();
-    let mut world = assembly.world.clone();
-    if world.particles().is_empty() {
-        return Err(LabError::Specimen("the specimen has no particles".into()));
-    }
-    let mut cfg = *world.config();
-    cfg.damping = config.damping;
-    world.set_config(cfg)?;
-    world.clear_walls();
-    world.reset_history();
-
-    let p = world.particles();
-    let (mut lo, mut hi) = (DVec2::splat(f64::INFINITY), DVec2::splat(f64::NEG_INFINITY));
-    for (x, r) in p.pos().iter().zip(p.radius()) {
-        lo = lo.min(*x - DVec2::splat(*r));
-        hi = hi.max(*x + DVec2::splat(*r));
-    }
-    let (w0, h0) = (hi.x - lo.x, hi.y - lo.y);
-    let rmax = p.max_radius();
-    // Gauge particles: the outermost layer on each side, over the middle half of the height.
-    let middle = |y: f64| y > lo.y + 0.25 * h0 && y < lo.y + 0.75 * h0;
-    let left: Vec<usize> = (0..p.len())
-        .filter(|&k| p.pos()[k].x - p.radius()[k] < lo.x + rmax && middle(p.pos()[k].y))
-        .collect();
-    let right: Vec<usize> = (0..p.len())
-        .filter(|&k| p.pos()[k].x + p.radius()[k] > hi.x - rmax && middle(p.pos()[k].y))
-        .collect();
-    if left.is_empty() || right.is_empty() {
-        return Err(LabError::Specimen("no gauge particles on the lateral sides".into()));
-    }
-    let band = |a: f64, b: f64| -> Vec<usize> {
-        (0..p.len()).filter(|&k| p.pos()[k].y > lo.y + a * h0 && p.pos()[k].y < lo.y + b * h0).collect()
-    };
-    let (lower, upper) = (band(0.25, 0.4), band(0.6, 0.75));
-    if lower.is_empty() || upper.is_empty() {
-        return Err(LabError::Specimen("no particles in the axial gauge bands".into()));
-    }
-    let mean_y = |set: &[usize], pos: &[DVec2]| set.iter().map(|&k| pos[k].y).sum::<f64>() / set.len() as f64;
-    let gauge0 = mean_y(&upper, p.pos()) - mean_y(&lower, p.pos());
-    let x0_left: Vec<f64> = left.iter().map(|&k| p.pos()[k].x).collect();
-    let x0_right: Vec<f64> = right.iter().map(|&k| p.pos()[k].x).collect();
-    let bonds0 = world.intact_bonds();
-    let n = p.len();
-
-    let overhang = 0.5 * w0;
-    let bottom = Wall::segment(DVec2::new(lo.x - overhang, lo.y), DVec2::new(hi.x + overhang, lo.y))?
-        .with_friction(config.platen_friction)?;
-    let top = Wall::segment(DVec2::new(hi.x + overhang, hi.y), DVec2::new(lo.x - overhang, hi.y))?
-        .with_friction(config.platen_friction)?;
-    let (ib, it) = (world.add_wall(bottom), world.add_wall(top));
-    let t = world.config().thickness;
-
+    let mut run = UcsRun::new(assembly, config)?;
     let mut stepper = Stepper::new();
-    let mut samples = Vec::new();
-    let mut peak = 0.0f64;
-    let mut stop = UcsStop::StepCap;
-    let mut step = 0u64;
-    while step < config.max_steps {
+    while !run.is_done() {
+        if run.step(&mut stepper)?.sampled {
+            progress(run.samples.last().expect("a sample was just taken"));
+        }
+    }
+    Ok(run.finish(start.elapsed().as_secs_f64()))
+}
+
+/// A UCS test in progress: the world with its platens and everything the loop keeps, so
+/// that it can be checkpointed (it serialises completely) and resumed bit-identically.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct UcsRun {
+    /// The settings.
+    pub config: UcsConfig,
+    /// The specimen between its platens.
+    pub world: World,
+    /// Particle positions at the start of the test (m), the reference of displacements.
+    pub reference: Vec<DVec2>,
+    /// Initial specimen width and height (m).
+    pub size: (f64, f64),
+    /// Particles and intact bonds at the start.
+    pub initial: (usize, usize),
+    /// Wall indices of the bottom and top platens.
+    pub platens: (usize, usize),
+    /// Lateral gauge particles (left, right) and their initial x (m).
+    pub lateral_gauges: (Vec<usize>, Vec<usize>, Vec<f64>, Vec<f64>),
+    /// Axial gauge bands (lower, upper) and their initial mean-height distance (m).
+    pub axial_gauges: (Vec<usize>, Vec<usize>, f64),
+    /// Steps taken.
+    pub steps: u64,
+    /// Samples so far.
+    pub samples: Vec<UcsSample>,
+    /// Peak axial stress so far (Pa).
+    pub peak: f64,
+    /// Why it stopped, once it has.
+    pub stop: Option<UcsStop>,
+}
+
+fn mean_y(set: &[usize], pos: &[DVec2]) -> f64 {
+    set.iter().map(|&k| pos[k].y).sum::<f64>() / set.len() as f64
+}
+
+impl UcsRun {
+    /// Prepares a UCS test on a copy of `assembly`'s world: platens added, gauges chosen.
+    pub fn new(assembly: &Assembly, config: &UcsConfig) -> Result<UcsRun> {
+        config.validate()?;
+        let mut world = assembly.world.clone();
+        if world.particles().is_empty() {
+            return Err(LabError::Specimen("the specimen has no particles".into()));
+        }
+        let mut cfg = *world.config();
+        cfg.damping = config.damping;
+        world.set_config(cfg)?;
+        world.clear_walls();
+        world.reset_history();
+
+        let p = world.particles();
+        let (mut lo, mut hi) = (DVec2::splat(f64::INFINITY), DVec2::splat(f64::NEG_INFINITY));
+        for (x, r) in p.pos().iter().zip(p.radius()) {
+            lo = lo.min(*x - DVec2::splat(*r));
+            hi = hi.max(*x + DVec2::splat(*r));
+        }
+        let (w0, h0) = (hi.x - lo.x, hi.y - lo.y);
+        let rmax = p.max_radius();
+        // Gauge particles: the outermost layer on each side, over the middle half of the height.
+        let middle = |y: f64| y > lo.y + 0.25 * h0 && y < lo.y + 0.75 * h0;
+        let left: Vec<usize> = (0..p.len())
+            .filter(|&k| p.pos()[k].x - p.radius()[k] < lo.x + rmax && middle(p.pos()[k].y))
+            .collect();
+        let right: Vec<usize> = (0..p.len())
+            .filter(|&k| p.pos()[k].x + p.radius()[k] > hi.x - rmax && middle(p.pos()[k].y))
+            .collect();
+        if left.is_empty() || right.is_empty() {
+            return Err(LabError::Specimen("no gauge particles on the lateral sides".into()));
+        }
+        let band = |a: f64, b: f64| -> Vec<usize> {
+            (0..p.len()).filter(|&k| p.pos()[k].y > lo.y + a * h0 && p.pos()[k].y < lo.y + b * h0).collect()
+        };
+        let (lower, upper) = (band(0.25, 0.4), band(0.6, 0.75));
+        if lower.is_empty() || upper.is_empty() {
+            return Err(LabError::Specimen("no particles in the axial gauge bands".into()));
+        }
+        let gauge0 = mean_y(&upper, p.pos()) - mean_y(&lower, p.pos());
+        let x0_left: Vec<f64> = left.iter().map(|&k| p.pos()[k].x).collect();
+        let x0_right: Vec<f64> = right.iter().map(|&k| p.pos()[k].x).collect();
+        let bonds0 = world.intact_bonds();
+        let n = p.len();
+        let reference = p.pos().to_vec();
+
+        let overhang = 0.5 * w0;
+        let bottom = Wall::segment(DVec2::new(lo.x - overhang, lo.y), DVec2::new(hi.x + overhang, lo.y))?
+            .with_friction(config.platen_friction)?;
+        let top = Wall::segment(DVec2::new(hi.x + overhang, hi.y), DVec2::new(lo.x - overhang, hi.y))?
+            .with_friction(config.platen_friction)?;
+        let (ib, it) = (world.add_wall(bottom), world.add_wall(top));
+        Ok(UcsRun {
+            config: *config,
+            world,
+            reference,
+            size: (w0, h0),
+            initial: (n, bonds0),
+            platens: (ib, it),
+            lateral_gauges: (left, right, x0_left, x0_right),
+            axial_gauges: (lower, upper, gauge0),
+            steps: 0,
+            samples: Vec::new(),
+            peak: 0.0,
+            stop: None,
+        })
+    }
+
+    /// True once the run has stopped (by its stop rule or the step cap).
+    pub fn is_done(&self) -> bool {
+        self.stop.is_some()
+    }
+
+    /// Advances one step (a no-op once done), sampling every `sample_every` steps and
+    /// applying the stop rule.
+    pub fn step(&mut self, stepper: &mut Stepper) -> Result<Tick> {
+        let config = &self.config;
+        if self.stop.is_some() {
+            return Ok(Tick { done: true, ..Tick::default() });
+        }
+        if self.steps >= config.max_steps {
+            self.stop = Some(UcsStop::StepCap);
+            return Ok(Tick { done: true, ..Tick::default() });
+        }
+        let (ib, it) = self.platens;
+        let world = &mut self.world;
+        let step = self.steps;
         let ramp = if config.ramp_steps == 0 {
             1.0
         } else {
@@ -284,71 +359,84 @@ pub fn run_ucs_with_progress(
         let v = config.platen_speed * ramp;
         world.set_wall_velocity(ib, DVec2::new(0.0, v))?;
         world.set_wall_velocity(it, DVec2::new(0.0, -v))?;
-        stepper.step(&mut world)?;
-        step += 1;
-        if step % config.sample_every != 0 {
-            continue;
-        }
-        let walls = world.walls();
-        let gap = walls[it].p0.y - walls[ib].p0.y;
-        let top_stress = walls[it].force.y / (w0 * t);
-        let bottom_stress = -walls[ib].force.y / (w0 * t);
-        let pos = world.particles().pos();
-        let mean_dx = |set: &[usize], x0: &[f64]| {
-            set.iter().zip(x0).map(|(&k, x)| pos[k].x - x).sum::<f64>() / set.len() as f64
-        };
-        let lateral = (mean_dx(&right, &x0_right) - mean_dx(&left, &x0_left)) / w0;
-        let (ct, cs) = world.broken_counts();
-        let s = UcsSample {
-            step,
-            time: world.clock().time,
-            axial_strain: (h0 - gap) / h0,
-            axial_stress: 0.5 * (top_stress + bottom_stress),
-            top_stress,
-            bottom_stress,
-            lateral_strain: lateral,
-            gauge_axial_strain: (gauge0 - (mean_y(&upper, pos) - mean_y(&lower, pos))) / gauge0,
-            cracks_tensile: ct,
-            cracks_shear: cs,
-            kinetic_energy: world.energies().kinetic,
-            unbalanced_ratio: dem_core::measure::unbalanced_force_ratio(&world),
-        };
-        progress(&s);
-        samples.push(s);
-        peak = peak.max(s.axial_stress);
-        match config.stop {
-            StopRule::PostPeak { fraction, strain_cap } => {
-                if peak > 0.0 && s.axial_stress < fraction * peak && s.cracks() > 0 {
-                    stop = UcsStop::PostPeak;
-                    break;
+        stepper.step(world)?;
+        self.steps += 1;
+        let step = self.steps;
+        let mut tick = Tick::default();
+        if step % config.sample_every == 0 {
+            let (w0, h0) = self.size;
+            let t = world.config().thickness;
+            let walls = world.walls();
+            let gap = walls[it].p0.y - walls[ib].p0.y;
+            let top_stress = walls[it].force.y / (w0 * t);
+            let bottom_stress = -walls[ib].force.y / (w0 * t);
+            let pos = world.particles().pos();
+            let mean_dx = |set: &[usize], x0: &[f64]| {
+                set.iter().zip(x0).map(|(&k, x)| pos[k].x - x).sum::<f64>() / set.len() as f64
+            };
+            let (left, right, x0_left, x0_right) = &self.lateral_gauges;
+            let (lower, upper, gauge0) = &self.axial_gauges;
+            let lateral = (mean_dx(right, x0_right) - mean_dx(left, x0_left)) / w0;
+            let (ct, cs) = world.broken_counts();
+            let s = UcsSample {
+                step,
+                time: world.clock().time,
+                axial_strain: (h0 - gap) / h0,
+                axial_stress: 0.5 * (top_stress + bottom_stress),
+                top_stress,
+                bottom_stress,
+                lateral_strain: lateral,
+                gauge_axial_strain: (gauge0 - (mean_y(upper, pos) - mean_y(lower, pos))) / gauge0,
+                cracks_tensile: ct,
+                cracks_shear: cs,
+                kinetic_energy: world.energies().kinetic,
+                unbalanced_ratio: dem_core::measure::unbalanced_force_ratio(world),
+            };
+            self.samples.push(s);
+            tick.sampled = true;
+            tick.new_peak = s.axial_stress > self.peak;
+            self.peak = self.peak.max(s.axial_stress);
+            let peak = self.peak;
+            match config.stop {
+                StopRule::PostPeak { fraction, strain_cap } => {
+                    if peak > 0.0 && s.axial_stress < fraction * peak && s.cracks() > 0 {
+                        self.stop = Some(UcsStop::PostPeak);
+                        tick.post_peak = true;
+                    } else if s.axial_strain >= strain_cap {
+                        self.stop = Some(UcsStop::StrainCap);
+                    }
                 }
-                if s.axial_strain >= strain_cap {
-                    stop = UcsStop::StrainCap;
-                    break;
+                StopRule::Strain(e) => {
+                    if s.axial_strain >= e {
+                        self.stop = Some(UcsStop::Strain);
+                    }
                 }
             }
-            StopRule::Strain(e) => {
-                if s.axial_strain >= e {
-                    stop = UcsStop::Strain;
-                    break;
-                }
-            }
         }
+        if self.stop.is_none() && self.steps >= config.max_steps {
+            self.stop = Some(UcsStop::StepCap);
+        }
+        tick.done = self.stop.is_some();
+        Ok(tick)
     }
-    let properties = derive_properties(&samples, config);
-    let result = UcsResult {
-        config: *config,
-        particles: n,
-        bonds: bonds0,
-        size: (w0, h0),
-        steps: step,
-        seconds: start.elapsed().as_secs_f64(),
-        stop,
-        samples,
-        cracks: world.cracks().to_vec(),
-        properties,
-    };
-    Ok((result, world))
+
+    /// The result (with `seconds` of wall-clock time) and the final world.
+    pub fn finish(self, seconds: f64) -> (UcsResult, World) {
+        let properties = derive_properties(&self.samples, &self.config);
+        let result = UcsResult {
+            config: self.config,
+            particles: self.initial.0,
+            bonds: self.initial.1,
+            size: self.size,
+            steps: self.steps,
+            seconds,
+            stop: self.stop.unwrap_or(UcsStop::StepCap),
+            samples: self.samples,
+            cracks: self.world.cracks().to_vec(),
+            properties,
+        };
+        (result, self.world)
+    }
 }
 
 /// Derives E, nu, peak, crack-initiation stresses and the platen mismatch from a curve.
@@ -400,5 +488,24 @@ pub fn derive_properties(samples: &[UcsSample], config: &UcsConfig) -> UcsProper
         first_break_stress,
         window_stress,
         platen_mismatch,
+    }
+}
+
+impl LabRun for UcsRun {
+    const KIND: &'static str = "ucs";
+    fn world(&self) -> &World {
+        &self.world
+    }
+    fn reference(&self) -> &[DVec2] {
+        &self.reference
+    }
+    fn steps(&self) -> u64 {
+        self.steps
+    }
+    fn is_done(&self) -> bool {
+        UcsRun::is_done(self)
+    }
+    fn step(&mut self, stepper: &mut Stepper) -> Result<Tick> {
+        UcsRun::step(self, stepper)
     }
 }
