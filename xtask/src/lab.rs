@@ -1,20 +1,24 @@
-//! `cargo xtask lab <ucs|3pb|senb>`: one virtual test on a freshly packed specimen, with
-//! progress on stderr; writes `<out>/result.json` (the full result) and prints a one-line
-//! JSON summary with the properties in the units named by their keys.
+//! `cargo xtask lab <ucs|3pb|senb>`: one virtual test on a freshly packed (or loaded)
+//! specimen, with progress on stderr, optional VTK snapshots and checkpoints (`--resume`
+//! continues a killed run); writes `<out>/result.json` and prints a one-line JSON summary.
 
 use crate::study::runner::write_atomic;
 use crate::CmdResult;
 use clap::{Args, ValueEnum};
+use dem_core::vtk::Encoding;
 use dem_core::Material;
-use dem_defects::{carve, place, Placement, PoreSpec};
-use dem_pack::{pack, PackSpec};
-use dem_tests::bending::{run_bend, BendConfig};
-use dem_tests::ucs::{run_ucs_with_progress, UcsConfig};
-use std::path::PathBuf;
+use dem_defects::{carve, place, CarveReport, Placement, PoreSpec};
+use dem_pack::{pack, Assembly, GenesisReport, PackSpec};
+use dem_tests::bending::{BendConfig, BendRun};
+use dem_tests::session::{Session, SessionOptions};
+use dem_tests::ucs::{UcsConfig, UcsRun};
+use dem_tests::{LabRun, Tick};
+use serde::{Deserialize, Serialize};
+use std::path::{Path, PathBuf};
 use std::time::Instant;
 
 /// Which test.
-#[derive(Debug, Clone, Copy, ValueEnum)]
+#[derive(Debug, Clone, Copy, PartialEq, ValueEnum, Serialize, Deserialize)]
 pub enum Test {
     /// Uniaxial compression of the 2 x 4 mm specimen.
     Ucs,
@@ -39,15 +43,82 @@ pub struct LabArgs {
     /// Seed of the specimen (and of the pores).
     #[arg(long, default_value_t = 1)]
     seed: u64,
+    /// Specimen width (m); default: the test's (2 mm UCS, 3.6 mm beams).
+    #[arg(long)]
+    width: Option<f64>,
+    /// Specimen height (m); default: the test's (4 mm UCS, 0.75 mm beams).
+    #[arg(long)]
+    height: Option<f64>,
+    /// Load this assembly file (`cargo xtask pack --out`) instead of packing a specimen.
+    #[arg(long)]
+    specimen: Option<PathBuf>,
     /// Pores `N,AR,B_M`: count, aspect ratio b/a, semi-minor axis in metres (UCS only).
     #[arg(long)]
     pores: Option<String>,
     /// Platen (UCS, each) or pin (bending) speed (m/s); default: the test's default.
     #[arg(long)]
     speed: Option<f64>,
+    /// Support span of the bending tests (m); default 3 mm.
+    #[arg(long)]
+    span: Option<f64>,
     /// Output directory.
     #[arg(long, default_value = "results/lab")]
     out: PathBuf,
+    /// Write a VTK snapshot every K steps (and at step 0) to `<out>/vtk/series.pvd`; also
+    /// writes the event snapshots.
+    #[arg(long, default_value_t = 0)]
+    vtk_every: u64,
+    /// Write VTK snapshots at the peak, at the post-peak drop and at the end
+    /// (`<out>/vtk/events.pvd`).
+    #[arg(long)]
+    vtk_events: bool,
+    /// Write VTK arrays as ASCII text instead of base64 binary.
+    #[arg(long)]
+    vtk_ascii: bool,
+    /// Checkpoint the whole run every K steps to `<out>/checkpoint.ckpt` (atomic).
+    #[arg(long, default_value_t = 0)]
+    checkpoint_every: u64,
+    /// Continue from `<out>/checkpoint.ckpt` (a fresh run if there is none).
+    #[arg(long)]
+    resume: bool,
+}
+
+/// What defines a lab run; a checkpoint resumes only under the same settings.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct LabSettings {
+    /// The test.
+    pub test: Test,
+    /// The micro-parameters.
+    pub material: Material,
+    /// Resolution factor.
+    pub resolution: f64,
+    /// Seed.
+    pub seed: u64,
+    /// Specimen width and height (m), if given.
+    pub size: (Option<f64>, Option<f64>),
+    /// Assembly file, if one was loaded.
+    pub specimen: Option<PathBuf>,
+    /// Pore argument.
+    pub pores: Option<String>,
+    /// Speed (m/s).
+    pub speed: Option<f64>,
+    /// Bending span (m).
+    pub span: Option<f64>,
+}
+
+/// What a checkpoint of `cargo xtask lab` carries besides the run.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct LabMeta {
+    /// The settings.
+    pub settings: LabSettings,
+    /// Genesis report of the specimen.
+    pub genesis: GenesisReport,
+    /// Pores carved, if any.
+    pub pores: Option<CarveReport>,
+    /// Seconds spent packing and carving.
+    pub prepare_seconds: f64,
 }
 
 fn material(name: &str) -> Result<Material, String> {
@@ -76,33 +147,42 @@ fn parse_pores(s: &str) -> Result<(usize, f64, f64), String> {
     ))
 }
 
-/// Runs the command.
-pub fn run(a: LabArgs) -> CmdResult {
-    let out = if a.out.is_absolute() { a.out.clone() } else { crate::project_root().join(&a.out) };
-    std::fs::create_dir_all(&out).map_err(|e| format!("{}: {e}", out.display()))?;
-    let m = material(&a.material)?;
-    if let Some(v) = a.speed {
-        if !(v.is_finite() && v > 0.0) {
-            return Err(format!("--speed must be > 0 m/s, got {v}"));
-        }
-    }
-    let base = match a.test {
-        Test::Ucs => PackSpec::default(),
-        _ => PackSpec::beam(),
-    };
-    let spec = PackSpec { resolution: a.resolution, seed: a.seed, material: m, ..base };
+/// Packs (or loads) the specimen and carves the pores.
+fn prepare(a: &LabArgs, s: &LabSettings) -> Result<(Assembly, LabMeta), String> {
     let t0 = Instant::now();
-    eprintln!(
-        "packing {:.2} x {:.2} mm at resolution {} (seed {}) ...",
-        spec.width * 1e3,
-        spec.height * 1e3,
-        spec.resolution,
-        spec.seed
-    );
-    let mut specimen = pack(&spec).map_err(|e| e.to_string())?;
+    let mut specimen = match &a.specimen {
+        Some(path) => {
+            let asm = Assembly::load(path).map_err(|e| e.to_string())?;
+            eprintln!("loaded {} ({} particles)", path.display(), asm.world.particles().len());
+            asm
+        }
+        None => {
+            let base = match a.test {
+                Test::Ucs => PackSpec::default(),
+                _ => PackSpec::beam(),
+            };
+            let spec = PackSpec {
+                resolution: a.resolution,
+                seed: a.seed,
+                material: s.material,
+                width: a.width.unwrap_or(base.width),
+                height: a.height.unwrap_or(base.height),
+                ..base
+            };
+            eprintln!(
+                "packing {:.2} x {:.2} mm at resolution {} (seed {}) ...",
+                spec.width * 1e3,
+                spec.height * 1e3,
+                spec.resolution,
+                spec.seed
+            );
+            pack(&spec).map_err(|e| e.to_string())?
+        }
+    };
+    let r = &specimen.report;
     eprintln!(
         "  {} particles, {} bonds, porosity {:.4}, {:.1} s",
-        specimen.report.particles, specimen.report.bonds, specimen.report.porosity, specimen.report.seconds
+        r.particles, r.bonds, r.porosity, r.seconds
     );
     let mut carve_report = None;
     if let Some(p) = &a.pores {
@@ -119,31 +199,129 @@ pub fn run(a: LabArgs) -> CmdResult {
         );
         carve_report = Some(r);
     }
+    let meta = LabMeta {
+        settings: s.clone(),
+        genesis: specimen.report.clone(),
+        pores: carve_report,
+        prepare_seconds: t0.elapsed().as_secs_f64(),
+    };
+    Ok((specimen, meta))
+}
+
+/// The session of a run: resumed from the checkpoint under `--resume` (refused if it was made
+/// with other settings), otherwise a fresh run from `make`.
+fn session<R: LabRun>(
+    a: &LabArgs,
+    opts: &SessionOptions,
+    settings: &LabSettings,
+    make: impl FnOnce() -> Result<(R, LabMeta), String>,
+) -> Result<Session<R, LabMeta>, String> {
+    let ckpt = opts.checkpoint_path();
+    if a.resume && ckpt.exists() {
+        let s: Session<R, LabMeta> = Session::resume(opts).map_err(|e| e.to_string())?;
+        let was = serde_json::to_value(&s.meta().settings).map_err(|e| e.to_string())?;
+        let now = serde_json::to_value(settings).map_err(|e| e.to_string())?;
+        if was != now {
+            let differ: Vec<String> = now
+                .as_object()
+                .into_iter()
+                .flatten()
+                .filter(|(k, v)| was.get(k.as_str()) != Some(v))
+                .map(|(k, v)| {
+                    format!("{k}: checkpoint {} vs now {v}", was.get(k.as_str()).unwrap_or(&"none".into()))
+                })
+                .collect();
+            return Err(format!(
+                "{}: made with other settings than this command ({}); rerun with the same arguments or \
+                 without --resume",
+                ckpt.display(),
+                differ.join("; ")
+            ));
+        }
+        eprintln!("resuming from {} at step {}", ckpt.display(), s.run_state().steps());
+        return Ok(s);
+    }
+    if a.resume {
+        eprintln!("no checkpoint at {}; starting a fresh run", ckpt.display());
+    }
+    let (run, meta) = make()?;
+    Ok(Session::new(run, meta, opts))
+}
+
+/// A progress printer: at most one line every 2 s.
+fn throttle() -> impl FnMut() -> bool {
+    let mut last = Instant::now();
+    move || {
+        if last.elapsed().as_secs_f64() > 2.0 {
+            last = Instant::now();
+            true
+        } else {
+            false
+        }
+    }
+}
+
+/// Runs the command.
+pub fn run(a: LabArgs) -> CmdResult {
+    let out = if a.out.is_absolute() { a.out.clone() } else { crate::project_root().join(&a.out) };
+    std::fs::create_dir_all(&out).map_err(|e| format!("{}: {e}", out.display()))?;
+    for (name, v) in [("--speed", a.speed), ("--width", a.width), ("--height", a.height), ("--span", a.span)]
+    {
+        if let Some(v) = v {
+            if !(v.is_finite() && v > 0.0) {
+                return Err(format!("{name} must be finite and > 0, got {v}"));
+            }
+        }
+    }
+    let settings = LabSettings {
+        test: a.test,
+        material: material(&a.material)?,
+        resolution: a.resolution,
+        seed: a.seed,
+        size: (a.width, a.height),
+        specimen: a.specimen.clone(),
+        pores: a.pores.clone(),
+        speed: a.speed,
+        span: a.span,
+    };
+    let opts = SessionOptions {
+        dir: out.clone(),
+        vtk_every: a.vtk_every,
+        vtk_events: a.vtk_events || a.vtk_every > 0,
+        encoding: if a.vtk_ascii { Encoding::Ascii } else { Encoding::Base64 },
+        checkpoint_every: a.checkpoint_every,
+    };
     let test_name = match a.test {
         Test::Ucs => "ucs",
         Test::ThreePoint => "3pb",
         Test::Senb => "senb",
     };
-    let (summary, full) = match a.test {
+    let (summary, full, meta, seconds) = match a.test {
         Test::Ucs => {
-            let mut cfg = UcsConfig::default();
-            if let Some(v) = a.speed {
-                cfg.platen_speed = v;
-            }
-            let mut last = Instant::now();
-            let (r, _) = run_ucs_with_progress(&specimen, &cfg, |s| {
-                if last.elapsed().as_secs_f64() > 2.0 {
-                    last = Instant::now();
-                    eprintln!(
-                        "  step {:>8}  strain {:.5}  stress {:>8.1} MPa  cracks {}",
-                        s.step,
-                        s.axial_strain,
-                        s.axial_stress / 1e6,
-                        s.cracks()
-                    );
+            let s = session(&a, &opts, &settings, || {
+                let (specimen, meta) = prepare(&a, &settings)?;
+                let mut cfg = UcsConfig::default();
+                if let Some(v) = a.speed {
+                    cfg.platen_speed = v;
                 }
-            })
-            .map_err(|e| e.to_string())?;
+                Ok((UcsRun::new(&specimen, &cfg).map_err(|e| e.to_string())?, meta))
+            })?;
+            let mut due = throttle();
+            let (run, meta, seconds) = s
+                .run_to_end(&opts, |run: &UcsRun, tick: &Tick| {
+                    if tick.sampled && due() {
+                        let s = run.samples.last().expect("sampled");
+                        eprintln!(
+                            "  step {:>8}  strain {:.5}  stress {:>8.1} MPa  cracks {}",
+                            s.step,
+                            s.axial_strain,
+                            s.axial_stress / 1e6,
+                            s.cracks()
+                        );
+                    }
+                })
+                .map_err(|e| e.to_string())?;
+            let (r, _) = run.finish(seconds);
             let p = r.properties;
             let summary = serde_json::json!({
                 "test": test_name, "particles": r.particles, "steps": r.steps, "seconds": r.seconds,
@@ -154,16 +332,38 @@ pub fn run(a: LabArgs) -> CmdResult {
                 "first_break_MPa": p.first_break_stress.map(|s| s / 1e6),
                 "cracks": r.cracks.len(),
             });
-            (summary, serde_json::to_value(&r).map_err(|e| e.to_string())?)
+            (summary, serde_json::to_value(&r).map_err(|e| e.to_string())?, meta, seconds)
         }
         Test::ThreePoint | Test::Senb => {
-            let mut cfg =
-                if matches!(a.test, Test::Senb) { BendConfig::senb() } else { BendConfig::default() };
-            if let Some(v) = a.speed {
-                cfg.pin_speed = v;
-            }
-            eprintln!("  bending at {} m/s ...", cfg.pin_speed);
-            let r = run_bend(&specimen, &cfg).map_err(|e| e.to_string())?;
+            let s = session(&a, &opts, &settings, || {
+                let (specimen, meta) = prepare(&a, &settings)?;
+                let mut cfg =
+                    if matches!(a.test, Test::Senb) { BendConfig::senb() } else { BendConfig::default() };
+                if let Some(v) = a.speed {
+                    cfg.pin_speed = v;
+                }
+                if let Some(v) = a.span {
+                    cfg.span = v;
+                }
+                eprintln!("  bending at {} m/s ...", cfg.pin_speed);
+                Ok((BendRun::new(&specimen, &cfg).map_err(|e| e.to_string())?, meta))
+            })?;
+            let mut due = throttle();
+            let (run, meta, seconds) = s
+                .run_to_end(&opts, |run: &BendRun, tick: &Tick| {
+                    if tick.sampled && due() {
+                        let s = run.samples.last().expect("sampled");
+                        eprintln!(
+                            "  step {:>8}  deflection {:.3e} m  load {:>8.1} N/m  cracks {}",
+                            s.step,
+                            s.deflection,
+                            s.load,
+                            s.cracks.0 + s.cracks.1
+                        );
+                    }
+                })
+                .map_err(|e| e.to_string())?;
+            let r = run.finish(seconds);
             let summary = serde_json::json!({
                 "test": test_name, "particles": r.particles, "steps": r.steps, "seconds": r.seconds,
                 "post_peak_stop": r.post_peak_stop,
@@ -171,16 +371,29 @@ pub fn run(a: LabArgs) -> CmdResult {
                 "KIC_MPa_sqrt_m": r.fracture_toughness.map(|k| k / 1e6),
                 "cracks": r.cracks.len(),
             });
-            (summary, serde_json::to_value(&r).map_err(|e| e.to_string())?)
+            (summary, serde_json::to_value(&r).map_err(|e| e.to_string())?, meta, seconds)
         }
     };
     let doc = serde_json::json!({
-        "summary": summary, "genesis": specimen.report, "pores": carve_report, "result": full,
-        "total_seconds": t0.elapsed().as_secs_f64(),
+        "summary": summary, "genesis": meta.genesis, "pores": meta.pores, "result": full,
+        "total_seconds": meta.prepare_seconds + seconds,
     });
     let path = out.join("result.json");
     write_atomic(&path, &serde_json::to_string(&doc).map_err(|e| e.to_string())?)?;
+    remove_checkpoint(&opts.checkpoint_path())?;
     eprintln!("wrote {}", path.display());
+    if opts.vtk_events {
+        eprintln!("wrote VTK snapshots to {}", opts.vtk_dir().display());
+    }
     println!("{summary}");
     Ok(())
+}
+
+/// Removes the checkpoint of a finished run (its result is written).
+fn remove_checkpoint(path: &Path) -> CmdResult {
+    match std::fs::remove_file(path) {
+        Ok(()) => Ok(()),
+        Err(e) if e.kind() == std::io::ErrorKind::NotFound => Ok(()),
+        Err(e) => Err(format!("{}: {e}", path.display())),
+    }
 }

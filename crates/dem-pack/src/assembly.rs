@@ -2,7 +2,8 @@
 //! saved and loaded as JSON (every `f64` round-trips exactly).
 
 use crate::error::{PackError, Result};
-use dem_core::{Rect, World};
+use dem_core::files::{is_sealed, read_text, seal, unseal, write_atomic};
+use dem_core::{CoreError, Rect, World};
 use serde::{Deserialize, Serialize};
 use std::path::Path;
 
@@ -66,25 +67,42 @@ pub struct Assembly {
     pub report: GenesisReport,
 }
 
+/// Format name of sealed assembly files.
+pub const ASSEMBLY_FORMAT: &str = "ceramdem-assembly";
+/// Version of the assembly file format.
+pub const ASSEMBLY_VERSION: u32 = 1;
+
 impl Assembly {
-    /// Writes the assembly as JSON, atomically (temporary file, then rename).
+    /// Writes the assembly atomically (temporary file, flush, rename) as a sealed file: a
+    /// header line with the payload's length and checksum, then the JSON.
     pub fn save(&self, path: &Path) -> Result<()> {
         let err = |e: String| PackError::File { path: path.display().to_string(), reason: e };
         let text = serde_json::to_string(self).map_err(|e| err(e.to_string()))?;
-        let tmp = path.with_extension("json.tmp");
-        std::fs::write(&tmp, text).map_err(|e| err(e.to_string()))?;
-        std::fs::rename(&tmp, path).map_err(|e| err(e.to_string()))
+        let sealed = seal(ASSEMBLY_FORMAT, ASSEMBLY_VERSION, &text);
+        write_atomic(path, sealed.as_bytes()).map_err(|e| err(reason(e)))
     }
 
-    /// Reads an assembly written by [`Assembly::save`]; a truncated or inconsistent file gives
-    /// an error naming the file and the problem.
+    /// Reads an assembly written by [`Assembly::save`] (or a plain-JSON assembly of earlier
+    /// versions). A missing, truncated, corrupted or inconsistent file gives an error naming
+    /// the file and the problem.
     pub fn load(path: &Path) -> Result<Assembly> {
         let err = |e: String| PackError::File { path: path.display().to_string(), reason: e };
-        let text = std::fs::read_to_string(path).map_err(|e| err(e.to_string()))?;
-        let a: Assembly = serde_json::from_str(&text).map_err(|e| err(e.to_string()))?;
-        // Re-validate the world through its own checked loader.
-        let world = World::from_json(&a.world.to_json().map_err(|e| err(e.to_string()))?)
-            .map_err(|e| err(e.to_string()))?;
-        Ok(Assembly { world, ..a })
+        let text = read_text(path).map_err(|e| err(reason(e)))?;
+        let json = if is_sealed(&text) {
+            unseal(path, &text, ASSEMBLY_FORMAT, ASSEMBLY_VERSION).map_err(|e| err(reason(e)))?
+        } else {
+            &text[..]
+        };
+        let a: Assembly = serde_json::from_str(json).map_err(|e| err(format!("unreadable assembly: {e}")))?;
+        a.world.check().map_err(|e| err(format!("inconsistent world: {e}")))?;
+        Ok(a)
+    }
+}
+
+/// The reason of a file error without the path (the caller's error names it).
+fn reason(e: CoreError) -> String {
+    match e {
+        CoreError::File { reason, .. } => reason,
+        other => other.to_string(),
     }
 }
