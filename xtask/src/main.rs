@@ -2,8 +2,10 @@
 //! only composition of the library crates, I/O and reports.
 //!
 //! - `cargo xtask bench step --particles N --steps S --threads T`: engine throughput (JSON line)
-//! - `cargo xtask pack [--width W --height H --resolution F --seed S --out FILE]`: one specimen
-//! - `cargo xtask lab <ucs|3pb|senb> [--resolution F --seed S --pores N,AR,B --speed V]`: one test
+//! - `cargo xtask pack [--width W --height H --resolution F --seed S --out FILE --lammps FILE]`:
+//!   one specimen
+//! - `cargo xtask lab <ucs|3pb|senb> [--resolution F --seed S --pores N,AR,B --speed V
+//!   --vtk-every K --checkpoint-every K --resume]`: one test, ParaView snapshots, resumable
 //! - `cargo xtask study <name|list> [--out DIR]`: reproduce a table or figure of the paper
 
 mod bench;

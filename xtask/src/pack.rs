@@ -1,5 +1,6 @@
 //! `cargo xtask pack`: packs one specimen (defaults: the 2 x 4 mm UCS specimen at Table 2
-//! resolution), optionally writes it, and prints the genesis report as one JSON line.
+//! resolution), optionally writes it (and a LAMMPS data file), and prints the genesis report
+//! as one JSON line.
 
 use crate::CmdResult;
 use clap::Args;
@@ -21,9 +22,12 @@ pub struct PackArgs {
     /// Seed of the radius draw and placement.
     #[arg(long, default_value_t = 1)]
     seed: u64,
-    /// Write the assembly (JSON) here.
+    /// Write the assembly (sealed JSON: a checksummed header line, then the JSON) here.
     #[arg(long)]
     out: Option<PathBuf>,
+    /// Also write a LAMMPS data file (`atom_style bpm/sphere`, SI units, 2D; see docs/io.md).
+    #[arg(long)]
+    lammps: Option<PathBuf>,
 }
 
 /// Runs the command.
@@ -41,6 +45,10 @@ pub fn run(args: PackArgs) -> CmdResult {
     .map_err(|e| e.to_string())?;
     if let Some(path) = &args.out {
         asm.save(path).map_err(|e| e.to_string())?;
+        eprintln!("  wrote {}", path.display());
+    }
+    if let Some(path) = &args.lammps {
+        dem_pack::write_lammps_data(&asm, path).map_err(|e| e.to_string())?;
         eprintln!("  wrote {}", path.display());
     }
     let r = &asm.report;

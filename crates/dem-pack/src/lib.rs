@@ -21,6 +21,7 @@
 pub mod assembly;
 pub mod error;
 pub mod genesis;
+pub mod lammps;
 pub mod place;
 pub mod radii;
 pub mod spec;
@@ -28,5 +29,6 @@ pub mod spec;
 pub use assembly::{Assembly, GenesisReport, StageReport};
 pub use error::{PackError, Result};
 pub use genesis::{pack, pack_with_progress};
+pub use lammps::{lammps_data, write_lammps_data};
 pub use radii::RadiusDistribution;
 pub use spec::{GenesisControl, PackSpec};
