@@ -3,6 +3,7 @@
 //! file in `studies/` take their grids and settings from it; `<name>` may also be the path
 //! of a study file of your own.
 
+mod json_path;
 mod modulus;
 pub mod runner;
 mod spec;
@@ -51,6 +52,8 @@ pub struct StudyOptions {
     pub shard: (usize, usize),
     /// Only read finished runs from the cache (after sharded runs) and summarise.
     pub merge: bool,
+    /// The study file (named in errors).
+    pub source: PathBuf,
 }
 
 /// The studies available now, with one line each.
@@ -88,6 +91,7 @@ pub fn run(args: StudyArgs) -> CmdResult {
         jobs: args.jobs,
         shard: parse_shard(&args.shard)?,
         merge: false,
+        source: PathBuf::new(),
     };
     let name = match (args.name.as_str(), &args.target) {
         ("merge", Some(t)) => {
@@ -119,28 +123,74 @@ fn run_named(name: &str, opts: &StudyOptions, out: &Path) -> CmdResult {
             Ok(())
         }
         "table4" => table4::run(&out.join("table4")),
-        "table1" => {
-            let file = crate::project_root().join("studies/table1.json");
-            let study: table1::Table1Study = spec::load(&file)?;
-            table1::run(&study, &opts, &out.join("table1"))
+        "table1" | "fig9" | "fig11" | "fig12" | "fig13" => {
+            run_file(&crate::project_root().join(format!("studies/{name}.json")), &opts, out)
         }
-        "fig9" | "fig11" | "fig12" => {
-            let file = crate::project_root().join(format!("studies/{name}.json"));
-            let study: strength::StrengthStudy = spec::load(&file)?;
-            strength::run(&study, &opts, out, &out.join(&study.name))
-        }
-        "fig13" => {
-            let file = crate::project_root().join("studies/fig13.json");
-            let study: spec::ModulusStudy = spec::load(&file)?;
-            modulus::run(&study, &opts, &out.join(&study.name))
-        }
-        other if Path::new(other).is_file() => {
-            let study: spec::ModulusStudy = spec::load(Path::new(other))?;
-            modulus::run(&study, &opts, &out.join(&study.name))
-        }
+        other if Path::new(other).is_file() => run_file(Path::new(other), &opts, out),
         other => Err(format!(
             "unknown study '{other}'; available: {}",
             STUDIES.iter().map(|s| s.0).collect::<Vec<_>>().join(", ")
         )),
+    }
+}
+
+/// A study file, parsed and checked.
+enum StudyFile {
+    /// Table 1.
+    Table1(table1::Table1Study),
+    /// Figs 9, 11, 12.
+    Strength(strength::StrengthStudy),
+    /// Fig 13.
+    Modulus(spec::ModulusStudy),
+}
+
+/// Reads and checks the study file `file` completely: its kind is told by its fields
+/// (`materials`: a Table 1 study; `plot`: a strength study; otherwise a modulus study).
+fn load_file(file: &Path) -> Result<StudyFile, String> {
+    let text = std::fs::read_to_string(file).map_err(|e| format!("{}: {e}", file.display()))?;
+    let value: serde_json::Value =
+        serde_json::from_str(&text).map_err(|e| format!("{}: not valid JSON: {e}", file.display()))?;
+    let has = |k: &str| value.get(k).is_some();
+    Ok(if has("materials") {
+        let study: table1::Table1Study = spec::load(file)?;
+        study.validate(file)?;
+        StudyFile::Table1(study)
+    } else if has("plot") {
+        let study: strength::StrengthStudy = spec::load(file)?;
+        study.validate(file)?;
+        StudyFile::Strength(study)
+    } else {
+        let study: spec::ModulusStudy = spec::load(file)?;
+        study.validate(file)?;
+        StudyFile::Modulus(study)
+    })
+}
+
+/// Runs the study defined by `file`, checked completely before anything is packed or run.
+fn run_file(file: &Path, opts: &StudyOptions, out: &Path) -> CmdResult {
+    let opts = StudyOptions { source: file.to_path_buf(), ..opts.clone() };
+    match load_file(file)? {
+        StudyFile::Table1(study) => table1::run(&study, &opts, &out.join(&study.name)),
+        StudyFile::Strength(study) => strength::run(&study, &opts, out, &out.join(&study.name)),
+        StudyFile::Modulus(study) => modulus::run(&study, &opts, &out.join(&study.name)),
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    #[test]
+    fn every_shipped_study_file_is_valid() {
+        let dir = crate::project_root().join("studies");
+        let mut n = 0;
+        for entry in std::fs::read_dir(&dir).unwrap() {
+            let path = entry.unwrap().path();
+            if path.extension().is_some_and(|e| e == "json") {
+                if let Err(e) = super::load_file(&path) {
+                    panic!("{e}");
+                }
+                n += 1;
+            }
+        }
+        assert!(n >= 5, "found {n} study files");
     }
 }

@@ -92,14 +92,11 @@ pub fn run(study: &ModulusStudy, opts: &StudyOptions, dir: &Path) -> Result<(), 
         });
         for setting in pore_settings(&study.aspect_ratios, scale, seed)? {
             let asm = specimens[&seed].clone();
-            let r_min = asm.world.particles().min_radius();
-            let policy = study.pores.clone();
+            let pores = placed(&asm, &setting, &study.pores, opts)?;
             let s = setting.clone();
             jobs.push(Job {
                 id: setting.id,
                 work: Box::new(move || {
-                    let pores =
-                        place_for(&asm, s.count, s.aspect_ratio, s.semi_minor, s.pore_seed, &policy, r_min)?;
                     measure(&asm, &pores, test, seed, s.aspect_ratio, s.count, s.paper_count, s.semi_minor)
                 }),
             });
@@ -190,6 +187,32 @@ pub(super) fn place_for(
     };
     let placement = Placement::new(region).with_overlap(overlap).with_boundary(boundary);
     place(&spec, &placement, pore_seed).map_err(|e| e.to_string())
+}
+
+/// The pores of `setting` placed in the packed specimen, before any run starts: a grid that
+/// cannot be placed stops the study with an error naming the study file and the setting.
+pub(super) fn placed(
+    asm: &Assembly,
+    setting: &PoreSetting,
+    policy: &super::spec::PorePolicy,
+    opts: &StudyOptions,
+) -> Result<Vec<dem_defects::Ellipse>, String> {
+    let r_min = asm.world.particles().min_radius();
+    let s = setting;
+    place_for(asm, s.count, s.aspect_ratio, s.semi_minor, s.pore_seed, policy, r_min).map_err(|e| {
+        format!(
+            "{}: the pore grid cannot be placed: setting {} ({} pores of Ar = {}, b = {:.1} um, policy \
+             overlap {:?} with gap {} radii, boundary {:?}) in the packed specimen: {e}",
+            opts.source.display(),
+            s.id,
+            s.count,
+            s.aspect_ratio,
+            s.semi_minor * 1e6,
+            policy.overlap,
+            policy.min_gap_radii,
+            policy.boundary
+        )
+    })
 }
 
 /// Packs (or reloads) the intact specimen of a seed.

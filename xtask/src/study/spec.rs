@@ -79,8 +79,190 @@ pub struct ModulusStudy {
     pub test: ElasticTest,
 }
 
-/// Reads and parses a study file, naming the file in errors.
+/// Reads and parses a study file. Errors name the file and, for a value of the wrong type or
+/// range (e.g. a negative count) or an unknown field, the field's path.
 pub fn load<T: serde::de::DeserializeOwned>(path: &Path) -> Result<T, String> {
     let text = std::fs::read_to_string(path).map_err(|e| format!("{}: {e}", path.display()))?;
-    serde_json::from_str(&text).map_err(|e| format!("{}: {e}", path.display()))
+    serde_json::from_str(&text).map_err(|e| {
+        let field = super::json_path::path_at(&text, e.line(), e.column());
+        if field.is_empty() {
+            format!("{}: {e}", path.display())
+        } else {
+            format!("{}: field `{field}`: {e}", path.display())
+        }
+    })
+}
+
+/// Collects the problems of a study file: each names the field, the value and what is allowed.
+#[derive(Debug, Default)]
+pub struct Problems(pub Vec<String>);
+
+impl Problems {
+    /// Records a problem unless `ok`.
+    pub fn check(&mut self, ok: bool, field: &str, value: impl std::fmt::Display, allowed: &str) {
+        if !ok {
+            self.0.push(format!("field `{field}` = {value}: allowed {allowed}"));
+        }
+    }
+
+    /// `Ok` if nothing was recorded, else every problem, prefixed with the file.
+    pub fn into_result(self, file: &Path) -> Result<(), String> {
+        if self.0.is_empty() {
+            Ok(())
+        } else {
+            Err(format!("{}: {}", file.display(), self.0.join("; ")))
+        }
+    }
+}
+
+fn positive(x: f64) -> bool {
+    x.is_finite() && x > 0.0
+}
+
+impl SpecimenSpec {
+    /// Checks sizes and resolution, and that the specimen can be packed (dem-pack's rules).
+    pub fn validate(&self, at: &str, p: &mut Problems) {
+        p.check(positive(self.width), &format!("{at}.width"), self.width, "> 0 m");
+        p.check(positive(self.height), &format!("{at}.height"), self.height, "> 0 m");
+        p.check(positive(self.resolution), &format!("{at}.resolution"), self.resolution, "> 0");
+        if p.0.is_empty() {
+            let spec = dem_pack::PackSpec {
+                width: self.width,
+                height: self.height,
+                resolution: self.resolution,
+                ..dem_pack::PackSpec::default()
+            };
+            if let Err(e) = spec.validate() {
+                p.0.push(format!("field `{at}`: the specimen cannot be packed: {e}"));
+            }
+        }
+    }
+}
+
+impl PoreScale {
+    /// Checks the specimen, seeds and the pore grid; each setting's nominal pore content
+    /// `p = N pi b^2 / (Ar A)` must stay below 1 (the pores must fit in the specimen).
+    pub fn validate(&self, at: &str, aspect_ratios: &[f64], fully_inside: bool, p: &mut Problems) {
+        self.specimen.validate(&format!("{at}.specimen"), p);
+        p.check(!self.seeds.is_empty(), &format!("{at}.seeds"), "[]", "at least one seed");
+        p.check(positive(self.count_scale), &format!("{at}.count_scale"), self.count_scale, "> 0");
+        p.check(!self.counts.is_empty(), &format!("{at}.counts"), "[]", "at least one pore count");
+        p.check(!self.b2_um.is_empty(), &format!("{at}.b2_um"), "[]", "at least one semi-minor axis");
+        for (k, &n) in self.counts.iter().enumerate() {
+            p.check(n >= 1, &format!("{at}.counts[{k}]"), n, ">= 1 (the intact specimen is always run)");
+        }
+        for (k, &b) in self.b2_um.iter().enumerate() {
+            p.check(positive(b), &format!("{at}.b2_um[{k}]"), b, "> 0 um");
+        }
+        let area = self.specimen.width * self.specimen.height;
+        if !p.0.is_empty() || !positive(area) {
+            return;
+        }
+        for &ar in aspect_ratios.iter().filter(|&&ar| ar > 0.0 && ar <= 1.0) {
+            for &n in &self.counts {
+                for &b2 in &self.b2_um {
+                    let count = ((n as f64 * self.count_scale).round() as usize).max(1);
+                    let b = match dem_defects::equal_content_semi_minor(b2 * 1e-6, 0.5, ar) {
+                        Ok(b) => b,
+                        Err(e) => {
+                            p.0.push(format!("field `{at}.b2_um` = {b2} at Ar = {ar}: {e}"));
+                            continue;
+                        }
+                    };
+                    let small = self.specimen.width.min(self.specimen.height);
+                    p.check(
+                        !fully_inside || 2.0 * b <= small,
+                        &format!("{at}: pore setting b2 = {b2} um at Ar = {ar}"),
+                        format!("semi-minor axis {:.1} um", b * 1e6),
+                        "2 b <= the specimen's smaller side with pores.boundary = \"fully_inside\"",
+                    );
+                    let content = count as f64 * std::f64::consts::PI * b * b / (ar * area);
+                    p.check(
+                        content < 1.0,
+                        &format!("{at}: pore setting N = {n}, b2 = {b2} um at Ar = {ar}"),
+                        format!("{count} pores, content p = {content:.3}"),
+                        "p < 1 (the pores cannot fit in the specimen)",
+                    );
+                }
+            }
+        }
+    }
+}
+
+impl PorePolicy {
+    /// Checks the policy names and the gap.
+    pub fn validate(&self, p: &mut Problems) {
+        p.check(
+            matches!(self.overlap.as_str(), "allow" | "reject"),
+            "pores.overlap",
+            format!("{:?}", self.overlap),
+            "\"allow\" or \"reject\"",
+        );
+        p.check(
+            self.min_gap_radii.is_finite() && self.min_gap_radii >= 0.0,
+            "pores.min_gap_radii",
+            self.min_gap_radii,
+            ">= 0 smallest radii",
+        );
+        p.check(
+            matches!(self.boundary.as_str(), "centre_inside" | "fully_inside"),
+            "pores.boundary",
+            format!("{:?}", self.boundary),
+            "\"centre_inside\" or \"fully_inside\"",
+        );
+    }
+}
+
+/// Checks every aspect ratio is in `(0, 1]` (and that there is one).
+pub fn validate_aspect_ratios(ars: &[f64], p: &mut Problems) {
+    p.check(!ars.is_empty(), "aspect_ratios", "[]", "at least one aspect ratio");
+    for (k, &ar) in ars.iter().enumerate() {
+        p.check(
+            ar.is_finite() && ar > 0.0 && ar <= 1.0,
+            &format!("aspect_ratios[{k}]"),
+            ar,
+            "in (0, 1] (Ar = b/a)",
+        );
+    }
+}
+
+/// Checks the scales of a pore study (all of them, so that a bad paper scale is found at a
+/// quick run too).
+pub fn validate_scales(
+    scales: &BTreeMap<String, PoreScale>,
+    ars: &[f64],
+    pores: &PorePolicy,
+    p: &mut Problems,
+) {
+    p.check(!scales.is_empty(), "scales", "{}", "at least one scale");
+    for (name, scale) in scales {
+        scale.validate(&format!("scales.{name}"), ars, pores.boundary == "fully_inside", p);
+    }
+}
+
+impl ElasticTest {
+    /// Checks the loading and the fit window.
+    pub fn validate(&self, p: &mut Problems) {
+        p.check(positive(self.platen_speed), "test.platen_speed", self.platen_speed, "> 0 m/s");
+        p.check(self.strain > 0.0 && self.strain < 0.5, "test.strain", self.strain, "in (0, 0.5)");
+        p.check(
+            self.window_from >= 0.0 && self.window_from < self.strain,
+            "test.window_from",
+            self.window_from,
+            "in [0, test.strain)",
+        );
+        p.check(self.sample_every >= 1, "test.sample_every", self.sample_every, ">= 1");
+    }
+}
+
+impl ModulusStudy {
+    /// Checks the whole file; the error names the file and every bad field.
+    pub fn validate(&self, file: &Path) -> Result<(), String> {
+        let mut p = Problems::default();
+        validate_aspect_ratios(&self.aspect_ratios, &mut p);
+        validate_scales(&self.scales, &self.aspect_ratios, &self.pores, &mut p);
+        self.pores.validate(&mut p);
+        self.test.validate(&mut p);
+        p.into_result(file)
+    }
 }

@@ -4,9 +4,9 @@
 //! and s.d. over seeds; stress-strain and crack-count curves (Fig 9). The three share their
 //! runs (`runs` in the study file).
 
-use super::modulus::{mean_sd, place_for, pore_settings, specimen, PoreRunKey};
+use super::modulus::{mean_sd, placed, pore_settings, specimen, PoreRunKey};
 use super::runner::{fingerprint, run_jobs, write_atomic, Job};
-use super::spec::{PorePolicy, PoreScale};
+use super::spec::{validate_aspect_ratios, validate_scales, PorePolicy, PoreScale, Problems};
 use super::StudyOptions;
 use crate::plot::{self, Figure, Kind, Series};
 use dem_defects::carve;
@@ -49,6 +49,38 @@ pub struct StrengthStudy {
     pub pores: PorePolicy,
     /// UCS settings.
     pub test: UcsTest,
+}
+
+impl StrengthStudy {
+    /// Checks the whole file; the error names the file and every bad field.
+    pub fn validate(&self, file: &Path) -> Result<(), String> {
+        let mut p = Problems::default();
+        p.check(
+            matches!(self.plot.as_str(), "ucs" | "crack_initiation" | "curves"),
+            "plot",
+            format!("{:?}", self.plot),
+            "\"ucs\", \"crack_initiation\" or \"curves\"",
+        );
+        p.check(
+            !self.runs.is_empty()
+                && self.runs.chars().all(|c| c.is_ascii_alphanumeric() || "-_.".contains(c)),
+            "runs",
+            format!("{:?}", self.runs),
+            "a non-empty file-name-safe name (letters, digits, - _ .)",
+        );
+        validate_aspect_ratios(&self.aspect_ratios, &mut p);
+        validate_scales(&self.scales, &self.aspect_ratios, &self.pores, &mut p);
+        self.pores.validate(&mut p);
+        let t = &self.test;
+        p.check(
+            t.platen_speed.is_finite() && t.platen_speed > 0.0,
+            "test.platen_speed",
+            t.platen_speed,
+            "> 0 m/s",
+        );
+        p.check(t.sample_every >= 1, "test.sample_every", t.sample_every, ">= 1");
+        p.into_result(file)
+    }
 }
 
 /// One UCS run of a strength study.
@@ -156,14 +188,11 @@ pub fn run(study: &StrengthStudy, opts: &StudyOptions, out: &Path, dir: &Path) -
         });
         for setting in pore_settings(&study.aspect_ratios, scale, seed)? {
             let asm = asm.clone();
-            let r_min = asm.world.particles().min_radius();
-            let policy = study.pores.clone();
+            let pores = placed(&asm, &setting, &study.pores, opts)?;
             let s = setting.clone();
             jobs.push(Job {
                 id: setting.id,
                 work: Box::new(move || {
-                    let pores =
-                        place_for(&asm, s.count, s.aspect_ratio, s.semi_minor, s.pore_seed, &policy, r_min)?;
                     measure(&asm, &pores, test, (seed, s.aspect_ratio, s.count, s.paper_count, s.semi_minor))
                 }),
             });

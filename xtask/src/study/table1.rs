@@ -73,6 +73,29 @@ pub struct Table1Study {
     pub paper: BTreeMap<String, f64>,
 }
 
+impl Table1Study {
+    /// Checks the whole file; the error names the file and every bad field.
+    pub fn validate(&self, file: &Path) -> Result<(), String> {
+        let mut p = super::spec::Problems::default();
+        p.check(!self.scales.is_empty(), "scales", "{}", "at least one scale");
+        for (name, s) in &self.scales {
+            let f = s.resolution;
+            p.check(f.is_finite() && f > 0.0, &format!("scales.{name}.resolution"), f, "> 0");
+            p.check(!s.seeds.is_empty(), &format!("scales.{name}.seeds"), "[]", "at least one seed");
+        }
+        p.check(!self.materials.is_empty(), "materials", "[]", "at least one material set");
+        for (k, m) in self.materials.iter().enumerate() {
+            if let Err(e) = m.material.validate() {
+                p.0.push(format!("field `materials[{k}].material` ({}): {e}", m.name));
+            }
+        }
+        let (u, b) = (self.ucs.platen_speed, self.bending.pin_speed);
+        p.check(u.is_finite() && u > 0.0, "ucs.platen_speed", u, "> 0 m/s");
+        p.check(b.is_finite() && b > 0.0, "bending.pin_speed", b, "> 0 m/s");
+        p.into_result(file)
+    }
+}
+
 /// One test's figures.
 #[derive(Debug, Clone, Serialize, Deserialize)]
 pub struct Table1Run {

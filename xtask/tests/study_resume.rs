@@ -1,0 +1,153 @@
+//! `cargo xtask study <file>` with a tiny custom study (`fixtures/tiny-modulus.json`, nine
+//! elastic runs, a few seconds): a study killed with SIGKILL midway and restarted reuses its
+//! finished runs and ends with the same outputs as an uninterrupted study; bad study files
+//! (unknown field, negative N, Ar > 1, a grid that cannot be placed) stop it with an error
+//! naming the file, the field and the problem before any run starts.
+
+use serde_json::Value;
+use std::path::{Path, PathBuf};
+use std::process::{Command, Output, Stdio};
+use std::time::{Duration, Instant};
+
+const XTASK: &str = env!("CARGO_BIN_EXE_xtask");
+
+fn fixture() -> PathBuf {
+    PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("tests/fixtures/tiny-modulus.json")
+}
+
+fn scratch(name: &str) -> PathBuf {
+    let d = PathBuf::from(env!("CARGO_TARGET_TMPDIR")).join(format!("study-{name}-{}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&d);
+    std::fs::create_dir_all(&d).unwrap();
+    d
+}
+
+fn study(file: &Path, out: &Path) -> Command {
+    let mut c = Command::new(XTASK);
+    c.args(["study", file.to_str().unwrap(), "--out", out.to_str().unwrap(), "--jobs", "1"]);
+    c
+}
+
+fn ok(o: Output) -> Output {
+    assert!(o.status.success(), "study failed: {}", String::from_utf8_lossy(&o.stderr));
+    o
+}
+
+/// Every run file under `dir` (name, JSON without the wall-clock `seconds`).
+fn runs(dir: &Path) -> Vec<(String, Value)> {
+    let cache = std::fs::read_dir(dir)
+        .unwrap()
+        .map(|e| e.unwrap().path())
+        .find(|p| p.file_name().unwrap().to_string_lossy().starts_with("cache-"));
+    let Some(cache) = cache else { return Vec::new() };
+    let Ok(entries) = std::fs::read_dir(cache.join("runs")) else { return Vec::new() };
+    let mut v: Vec<(String, Value)> = entries
+        .map(|e| e.unwrap().path())
+        .filter(|p| p.extension().is_some_and(|x| x == "json"))
+        .map(|p| {
+            let mut j: Value = serde_json::from_str(&std::fs::read_to_string(&p).unwrap()).unwrap();
+            j.as_object_mut().unwrap().remove("seconds");
+            (p.file_name().unwrap().to_string_lossy().to_string(), j)
+        })
+        .collect();
+    v.sort_by(|a, b| a.0.cmp(&b.0));
+    v
+}
+
+#[test]
+fn a_study_killed_midway_resumes_to_the_outputs_of_an_uninterrupted_study() {
+    let (a, b) = (scratch("plain"), scratch("killed"));
+    ok(study(&fixture(), &a).output().unwrap());
+    let (da, db) = (a.join("tiny-modulus"), b.join("tiny-modulus"));
+    assert_eq!(runs(&da).len(), 9);
+
+    let mut child = study(&fixture(), &b).stdout(Stdio::null()).stderr(Stdio::null()).spawn().unwrap();
+    let t0 = Instant::now();
+    while runs_or_empty(&db) < 3 {
+        assert!(t0.elapsed() < Duration::from_secs(120), "no runs appeared");
+        assert!(child.try_wait().unwrap().is_none(), "the study ended before it was killed");
+        std::thread::sleep(Duration::from_millis(10));
+    }
+    child.kill().unwrap(); // SIGKILL
+    assert!(!child.wait().unwrap().success());
+    let before = runs(&db);
+    assert!(before.len() >= 3 && before.len() < 9, "killed midway: {} of 9 runs", before.len());
+    assert!(!db.join("summary.json").exists());
+
+    let o = ok(study(&fixture(), &b).output().unwrap());
+    let log = String::from_utf8_lossy(&o.stderr);
+    let computed = log.matches(" done in ").count();
+    assert_eq!(computed, 9 - before.len(), "finished runs are reused, not recomputed: {log}");
+    let after = runs(&db);
+    for (name, run) in &before {
+        assert!(after.iter().any(|(n, r)| n == name && r == run), "{name} kept");
+    }
+    assert_eq!(after, runs(&da), "every run equals the uninterrupted study's (apart from seconds)");
+    for f in ["summary.json", "tiny-modulus.csv"] {
+        assert_eq!(
+            std::fs::read_to_string(db.join(f)).unwrap(),
+            std::fs::read_to_string(da.join(f)).unwrap(),
+            "{f} equals the uninterrupted study's"
+        );
+    }
+}
+
+fn runs_or_empty(dir: &Path) -> usize {
+    if dir.is_dir() {
+        runs(dir).len()
+    } else {
+        0
+    }
+}
+
+/// Runs the study on a copy of the fixture edited by `edit`; returns the error text and
+/// checks that no run was started.
+fn bad_study(name: &str, edit: impl FnOnce(&mut Value)) -> (String, String) {
+    let dir = scratch(name);
+    let mut v: Value = serde_json::from_str(&std::fs::read_to_string(fixture()).unwrap()).unwrap();
+    edit(&mut v);
+    let file = dir.join(format!("{name}.json"));
+    std::fs::write(&file, serde_json::to_string_pretty(&v).unwrap()).unwrap();
+    let out = dir.join("out");
+    let o = study(&file, &out).output().unwrap();
+    assert!(!o.status.success(), "{name}: the bad study was accepted");
+    let e = String::from_utf8_lossy(&o.stderr).to_string();
+    assert!(e.contains(file.to_str().unwrap()), "{name}: the error names the file: {e}");
+    let tiny = out.join("tiny-modulus");
+    assert!(!tiny.is_dir() || runs(&tiny).is_empty(), "{name}: no run started");
+    assert!(!e.contains(" done in "), "{name}: no run started: {e}");
+    (e, file.display().to_string())
+}
+
+#[test]
+fn bad_study_files_name_the_file_the_field_and_the_problem_before_any_run() {
+    let (e, _) = bad_study("unknown-field", |v| v["scales"]["quick"]["countz"] = 3.into());
+    assert!(e.contains("scales.quick.countz") && e.contains("unknown field"), "{e}");
+
+    let (e, _) = bad_study("negative-n", |v| v["scales"]["quick"]["counts"][1] = (-4).into());
+    assert!(e.contains("scales.quick.counts[1]") && e.contains("-4"), "{e}");
+
+    let (e, _) = bad_study("zero-n", |v| v["scales"]["quick"]["counts"][0] = 0.into());
+    assert!(e.contains("scales.quick.counts[0]") && e.contains(">= 1"), "{e}");
+
+    let (e, _) = bad_study("ar-above-one", |v| v["aspect_ratios"][1] = 1.5.into());
+    assert!(e.contains("aspect_ratios[1]") && e.contains("1.5") && e.contains("(0, 1]"), "{e}");
+
+    let (e, _) = bad_study("policy-typo", |v| v["pores"]["overlap"] = "rejekt".into());
+    assert!(e.contains("pores.overlap") && e.contains("rejekt"), "{e}");
+
+    // More pore area than specimen: refused before packing.
+    let (e, _) = bad_study("too-much-pore", |v| v["scales"]["quick"]["b2_um"][1] = 400.into());
+    assert!(e.contains("b2 = 400 um") && e.contains("p < 1"), "{e}");
+
+    // Fits by area (p = 0.40) but 20 circular pores of radius 57 um kept 3 smallest radii
+    // (54 um) apart cannot all be placed: refused after packing, before any run.
+    let (e, _) = bad_study("unplaceable", |v| {
+        v["scales"]["quick"]["counts"] = serde_json::json!([20]);
+        v["scales"]["quick"]["b2_um"] = serde_json::json!([40]);
+        v["aspect_ratios"] = serde_json::json!([1.0]);
+        v["pores"]["min_gap_radii"] = 3.into();
+    });
+    assert!(e.contains("pore grid cannot be placed") && e.contains("s1-ar1-n20-b40"), "{e}");
+    assert!(e.contains("placement stopped"), "the placement's own reason is kept: {e}");
+}
