@@ -52,8 +52,6 @@ pub struct StudyOptions {
     pub shard: (usize, usize),
     /// Only read finished runs from the cache (after sharded runs) and summarise.
     pub merge: bool,
-    /// The study file (named in errors).
-    pub source: PathBuf,
 }
 
 /// The studies available now, with one line each.
@@ -91,7 +89,6 @@ pub fn run(args: StudyArgs) -> CmdResult {
         jobs: args.jobs,
         shard: parse_shard(&args.shard)?,
         merge: false,
-        source: PathBuf::new(),
     };
     let name = match (args.name.as_str(), &args.target) {
         ("merge", Some(t)) => {
@@ -168,11 +165,10 @@ fn load_file(file: &Path) -> Result<StudyFile, String> {
 
 /// Runs the study defined by `file`, checked completely before anything is packed or run.
 fn run_file(file: &Path, opts: &StudyOptions, out: &Path) -> CmdResult {
-    let opts = StudyOptions { source: file.to_path_buf(), ..opts.clone() };
     match load_file(file)? {
-        StudyFile::Table1(study) => table1::run(&study, &opts, &out.join(&study.name)),
-        StudyFile::Strength(study) => strength::run(&study, &opts, out, &out.join(&study.name)),
-        StudyFile::Modulus(study) => modulus::run(&study, &opts, &out.join(&study.name)),
+        StudyFile::Table1(study) => table1::run(&study, opts, &out.join(&study.name)),
+        StudyFile::Strength(study) => strength::run(&study, opts, file, out, &out.join(&study.name)),
+        StudyFile::Modulus(study) => modulus::run(&study, opts, file, &out.join(&study.name)),
     }
 }
 

@@ -57,8 +57,8 @@ pub struct ModulusRun {
     pub seconds: f64,
 }
 
-/// Runs the study at the chosen scale into `dir`.
-pub fn run(study: &ModulusStudy, opts: &StudyOptions, dir: &Path) -> Result<(), String> {
+/// Runs the study (read from `source`, named in errors) at the chosen scale into `dir`.
+pub fn run(study: &ModulusStudy, opts: &StudyOptions, source: &Path, dir: &Path) -> Result<(), String> {
     let scale = study.scales.get(&opts.scale).ok_or_else(|| {
         format!("study {} has no scale '{}' (has: {:?})", study.name, opts.scale, study.scales.keys())
     })?;
@@ -92,7 +92,7 @@ pub fn run(study: &ModulusStudy, opts: &StudyOptions, dir: &Path) -> Result<(), 
         });
         for setting in pore_settings(&study.aspect_ratios, scale, seed)? {
             let asm = specimens[&seed].clone();
-            let pores = placed(&asm, &setting, &study.pores, opts)?;
+            let pores = placed(&asm, &setting, &study.pores, source)?;
             let s = setting.clone();
             jobs.push(Job {
                 id: setting.id,
@@ -195,7 +195,7 @@ pub(super) fn placed(
     asm: &Assembly,
     setting: &PoreSetting,
     policy: &super::spec::PorePolicy,
-    opts: &StudyOptions,
+    source: &Path,
 ) -> Result<Vec<dem_defects::Ellipse>, String> {
     let r_min = asm.world.particles().min_radius();
     let s = setting;
@@ -203,7 +203,7 @@ pub(super) fn placed(
         format!(
             "{}: the pore grid cannot be placed: setting {} ({} pores of Ar = {}, b = {:.1} um, policy \
              overlap {:?} with gap {} radii, boundary {:?}) in the packed specimen: {e}",
-            opts.source.display(),
+            source.display(),
             s.id,
             s.count,
             s.aspect_ratio,

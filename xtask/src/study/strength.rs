@@ -152,9 +152,15 @@ fn measure(
     })
 }
 
-/// Runs the study at the chosen scale; runs live in `<out>/<runs>-<scale>-<fingerprint>/`, the
-/// figure in `dir`.
-pub fn run(study: &StrengthStudy, opts: &StudyOptions, out: &Path, dir: &Path) -> Result<(), String> {
+/// Runs the study (read from `source`, named in errors) at the chosen scale; runs live in
+/// `<out>/<runs>-<scale>-<fingerprint>/`, the figure in `dir`.
+pub fn run(
+    study: &StrengthStudy,
+    opts: &StudyOptions,
+    source: &Path,
+    out: &Path,
+    dir: &Path,
+) -> Result<(), String> {
     let scale = study
         .scales
         .get(&opts.scale)
@@ -188,7 +194,7 @@ pub fn run(study: &StrengthStudy, opts: &StudyOptions, out: &Path, dir: &Path) -
         });
         for setting in pore_settings(&study.aspect_ratios, scale, seed)? {
             let asm = asm.clone();
-            let pores = placed(&asm, &setting, &study.pores, opts)?;
+            let pores = placed(&asm, &setting, &study.pores, source)?;
             let s = setting.clone();
             jobs.push(Job {
                 id: setting.id,
