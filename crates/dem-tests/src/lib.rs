@@ -31,7 +31,11 @@ pub mod bending;
 pub mod calibrate;
 pub mod error;
 pub mod fit;
+pub mod lab_run;
 pub mod modes;
+pub mod session;
 pub mod ucs;
 
 pub use error::{LabError, Result};
+pub use lab_run::{LabRun, Tick};
+pub use session::{Session, SessionOptions};
