@@ -14,6 +14,9 @@ pub enum MicroParam {
     /// Contact stiffness ratio `kappa*`.
     #[serde(rename = "contact.kratio")]
     ContactStiffnessRatio,
+    /// Contact friction coefficient `mu`.
+    #[serde(rename = "contact.friction")]
+    ContactFriction,
     /// Bond effective modulus `Ebar*` (Pa).
     #[serde(rename = "bond.emod")]
     BondModulus,
@@ -40,6 +43,7 @@ impl MicroParam {
         match self {
             MicroParam::ContactModulus => m.contact.emod,
             MicroParam::ContactStiffnessRatio => m.contact.kratio,
+            MicroParam::ContactFriction => m.contact.friction,
             MicroParam::BondModulus => m.bond.emod,
             MicroParam::BondStiffnessRatio => m.bond.kratio,
             MicroParam::TensileStrength => m.bond.tensile_strength,
@@ -54,6 +58,7 @@ impl MicroParam {
         let slot = match self {
             MicroParam::ContactModulus => &mut m.contact.emod,
             MicroParam::ContactStiffnessRatio => &mut m.contact.kratio,
+            MicroParam::ContactFriction => &mut m.contact.friction,
             MicroParam::BondModulus => &mut m.bond.emod,
             MicroParam::BondStiffnessRatio => &mut m.bond.kratio,
             MicroParam::TensileStrength => &mut m.bond.tensile_strength,
@@ -65,9 +70,9 @@ impl MicroParam {
     }
 
     /// Whether the parameter is searched on a log scale (strictly positive quantities) rather
-    /// than a linear one (the friction angle, which may be 0).
+    /// than a linear one (the friction angle and the friction coefficient, which may be 0).
     pub fn logarithmic(self) -> bool {
-        self != MicroParam::FrictionAngle
+        !matches!(self, MicroParam::FrictionAngle | MicroParam::ContactFriction)
     }
 }
 

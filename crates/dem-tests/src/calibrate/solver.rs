@@ -113,6 +113,8 @@ pub fn prior_sensitivity(property: MacroProperty, param: MicroParam) -> f64 {
         (Y::CompressiveStrength | Y::BendingStrength | Y::Toughness, X::RadiusMultiplier) => 1.0,
         (Y::CompressiveStrength, X::FrictionAngle) => 0.5,
         (Y::BendingStrength | Y::Toughness, X::FrictionAngle) => 0.1,
+        // Contact friction resists sliding on closed microcracks: it matters in compression.
+        (Y::CompressiveStrength, X::ContactFriction) => 0.3,
         _ => 0.0,
     }
 }
