@@ -108,9 +108,15 @@ impl TargetsFile {
 }
 
 /// The lab-test evaluation of one material: the needed tests x seeds as cached jobs, then
-/// the seed means of every measured property (SI).
+/// the seed means of every measured property (SI). Every candidate is tested on the same
+/// specimens (per test and seed), packed and bonded with `genesis` and then given the
+/// candidate's micro-parameters keeping their strains: otherwise each candidate would get a
+/// different random microstructure, and the strengths would jump between candidates by as
+/// much as between seeds.
+#[allow(clippy::too_many_arguments)]
 pub fn measure(
     material: &Material,
+    genesis: &Material,
     tests: &BTreeSet<LabTest>,
     seeds: &[u64],
     scale: &Table1Scale,
@@ -127,11 +133,11 @@ pub fn measure(
             LabTest::Senb => "senb",
         };
         for &seed in seeds {
-            let fp = fingerprint(&(material, name, seed, scale.resolution, file.ucs, file.bending));
-            let (set, f, ucs, bending) = (set.clone(), scale.resolution, file.ucs, file.bending);
+            let fp = fingerprint(&(material, genesis, name, seed, scale.resolution, file.ucs, file.bending));
+            let (set, f, ucs, bending, g) = (set.clone(), scale.resolution, file.ucs, file.bending, *genesis);
             jobs.push(Job {
                 id: format!("{name}-s{seed}-{fp}"),
-                work: Box::new(move || one(&set, seed, name, f, ucs, bending)),
+                work: Box::new(move || one(&set, seed, name, f, ucs, bending, Some(g))),
             });
         }
     }
@@ -191,11 +197,13 @@ pub fn run(a: CalibrateArgs) -> CmdResult {
     );
     let t0 = std::time::Instant::now();
     let cache = dir.join("cache");
-    let report =
-        calibrate(&problem, &mut |m| measure(m, &tests, &seeds, scale, &file, &cache, &opts), &mut |e| {
-            eprintln!("{}", describe(e))
-        })
-        .map_err(|e| e.to_string())?;
+    let genesis = problem.start;
+    let report = calibrate(
+        &problem,
+        &mut |m| measure(m, &genesis, &tests, &seeds, scale, &file, &cache, &opts),
+        &mut |e| eprintln!("{}", describe(e)),
+    )
+    .map_err(|e| e.to_string())?;
     let seconds = t0.elapsed().as_secs_f64();
     write_outputs(&report, &file, &a.scale, &seeds, seconds, &dir)?;
     let best = &report.evaluations[report.best];
@@ -296,7 +304,7 @@ mod tests {
     }
 
     /// Targets measured on a known material are found again from Table 2, through the real
-    /// lab tests on a coarse specimen (about 1,000 disks).
+    /// lab tests on a coarse specimen (about 1,000 disks), and so are the parameters.
     #[test]
     fn recovers_known_parameters_through_the_lab_tests() {
         let dir = std::env::temp_dir().join(format!("xtask-calibrate-{}", std::process::id()));
@@ -331,13 +339,12 @@ mod tests {
         let probe = file(BTreeMap::new(), free.clone());
         let scale = probe.scales["tiny"].clone();
         let tests = BTreeSet::from([LabTest::Ucs]);
-        let y = measure(&truth, &tests, &[1], &scale, &probe, &cache, &opts).unwrap();
-        // E and nu are smooth in the parameters: the issue's +-5 % and +-0.02. The peak stress
-        // of a 1,000-disk specimen is not: parameter changes of ~5 % moved it by +-12 % in
-        // trial runs (which microcrack path wins changes), so it gets +-15 %.
+        let genesis = Material::table2();
+        let y = measure(&truth, &genesis, &tests, &[1], &scale, &probe, &cache, &opts).unwrap();
+        // The tolerances: +-5 %, nu +-0.02.
         let spec = |p: MacroProperty| {
             let v = y[&p] / p.unit_to_si();
-            let rel = if p == MacroProperty::CompressiveStrength { 0.15 } else { 0.05 };
+            let rel = 0.05;
             if p.logarithmic() {
                 TargetSpec { value: v, rel_tol: Some(rel), abs_tol: None }
             } else {
@@ -354,16 +361,20 @@ mod tests {
             budget: f.budget,
         };
         let mut log = Vec::new();
-        let report =
-            calibrate(&problem, &mut |m| measure(m, &tests, &[1], &scale, &f, &cache, &opts), &mut |e| {
-                log.push(describe(e))
-            })
-            .unwrap();
+        let report = calibrate(
+            &problem,
+            &mut |m| measure(m, &genesis, &tests, &[1], &scale, &f, &cache, &opts),
+            &mut |e| log.push(describe(e)),
+        )
+        .unwrap();
         std::fs::remove_dir_all(&dir).ok();
         assert_eq!(report.status, CalibrationStatus::Converged, "{}", log.join("\n"));
         let best = &report.evaluations[report.best];
         let e = best.variables["moduli"] / truth.contact.emod;
-        assert!((e - 1.0).abs() < 0.1, "moduli found {e} x the truth\n{}", log.join("\n"));
+        let k = best.variables["kratio"] - truth.contact.kratio;
+        let s = best.variables["sigma_c"] / truth.bond.tensile_strength;
+        let found = format!("moduli x{e}, kratio {k:+}, sigma_c x{s} of the truth\n{}", log.join("\n"));
+        assert!((e - 1.0).abs() < 0.03 && k.abs() < 0.1 && (s - 1.0).abs() < 0.08, "{found}");
         eprintln!("{}", log.join("\n"));
     }
 }

@@ -212,6 +212,39 @@ impl World {
         self.mark_stale();
         Ok(())
     }
+    /// Replaces the material (validated) keeping the specimen's deformation: every stored
+    /// force of the linear laws is a stiffness times an accumulated displacement, so bond
+    /// normal forces are rescaled by the ratio of `Ebar* lambda`, bond shear forces by that of
+    /// `Ebar* lambda / kappabar*`, bond moments by that of `Ebar* lambda^3` (eqs 5-7:
+    /// `kn_bar A`, `ks_bar A`, `kn_bar I` with `A = 2 lambda R t`, `I = (2/3) lambda^3 R^3 t`)
+    /// and contact shear forces (ball-ball and ball-wall) by that of `E* / kappa*` (eq 4).
+    /// The result is the state the specimen would have if it had been bonded with the new
+    /// stiffnesses. Strengths and friction act from the next step. Masses follow the density.
+    pub fn set_material_keeping_strains(&mut self, material: Material) -> Result<()> {
+        material.validate()?;
+        let (old, new) = (self.material, material);
+        let (ob, nb) = (old.bond, new.bond);
+        let lambda = nb.radius_multiplier / ob.radius_multiplier;
+        let normal = nb.emod / ob.emod * lambda;
+        let shear = normal * ob.kratio / nb.kratio;
+        let moment = normal * lambda * lambda;
+        for b in &mut self.bonds {
+            b.normal *= normal;
+            b.shear *= shear;
+            b.moment *= moment;
+        }
+        let contact_shear = (new.contact.emod / new.contact.kratio) / (old.contact.emod / old.contact.kratio);
+        for c in &mut self.pairs {
+            c.shear *= contact_shear;
+        }
+        for list in &mut self.wall_contacts {
+            for c in list {
+                c.shear *= contact_shear;
+            }
+        }
+        self.set_material(material)
+    }
+
     /// The particles.
     pub fn particles(&self) -> &Particles {
         &self.particles

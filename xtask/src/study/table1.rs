@@ -118,7 +118,10 @@ pub struct Table1Run {
 }
 
 /// One lab test (`ucs`, `3pb` or `senb`) of material set `set` on a specimen of seed `seed`
-/// at resolution `f`, with the study's loading speeds.
+/// at resolution `f`, with the study's loading speeds. The specimen is packed and bonded with
+/// `genesis` if given (then given `set`'s material keeping its strains, see
+/// `World::set_material_keeping_strains`), else with `set`'s material.
+#[allow(clippy::too_many_arguments)]
 pub(crate) fn one(
     set: &MaterialSet,
     seed: u64,
@@ -126,10 +129,16 @@ pub(crate) fn one(
     f: f64,
     ucs: UcsSpeed,
     bending: BendSpeed,
+    genesis: Option<Material>,
 ) -> Result<Table1Run, String> {
     let base = if test == "ucs" { PackSpec::default() } else { PackSpec::beam() };
-    let spec = PackSpec { resolution: f, seed, material: set.material, ..base };
-    let specimen = pack(&spec).map_err(|e| e.to_string())?;
+    let spec = PackSpec { resolution: f, seed, material: genesis.unwrap_or(set.material), ..base };
+    let mut specimen = pack(&spec).map_err(|e| e.to_string())?;
+    if genesis.is_some() {
+        let mut m = set.material;
+        m.bond_gap = specimen.world.material().bond_gap;
+        specimen.world.set_material_keeping_strains(m).map_err(|e| e.to_string())?;
+    }
     let mut values = BTreeMap::new();
     let (particles, steps, seconds, curve) = match test {
         "ucs" => {
@@ -197,7 +206,7 @@ pub fn run(study: &Table1Study, opts: &StudyOptions, dir: &Path) -> Result<(), S
                 let (set, s, f) = (set.clone(), study.clone(), scale.resolution);
                 jobs.push(Job {
                     id: format!("{}-s{seed}-{test}", set.name),
-                    work: Box::new(move || one(&set, seed, test, f, s.ucs, s.bending)),
+                    work: Box::new(move || one(&set, seed, test, f, s.ucs, s.bending, None)),
                 });
             }
         }
