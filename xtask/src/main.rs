@@ -21,6 +21,12 @@ use clap::{Parser, Subcommand};
 use std::path::PathBuf;
 use std::process::ExitCode;
 
+/// When this process started (set first thing in `main`).
+pub fn started() -> std::time::Instant {
+    static START: std::sync::OnceLock<std::time::Instant> = std::sync::OnceLock::new();
+    *START.get_or_init(std::time::Instant::now)
+}
+
 /// Workspace root (the parent of this crate's manifest directory).
 pub fn project_root() -> PathBuf {
     PathBuf::from(env!("CARGO_MANIFEST_DIR"))
@@ -54,6 +60,7 @@ enum Command {
 }
 
 fn main() -> ExitCode {
+    started();
     let cli = Cli::parse();
     let result = match cli.command {
         Command::Bench { which } => bench::run(which),

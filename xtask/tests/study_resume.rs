@@ -83,13 +83,21 @@ fn a_study_killed_midway_resumes_to_the_outputs_of_an_uninterrupted_study() {
         assert!(after.iter().any(|(n, r)| n == name && r == run), "{name} kept");
     }
     assert_eq!(after, runs(&da), "every run equals the uninterrupted study's (apart from seconds)");
-    for f in ["summary.json", "tiny-modulus.csv"] {
-        assert_eq!(
-            std::fs::read_to_string(db.join(f)).unwrap(),
-            std::fs::read_to_string(da.join(f)).unwrap(),
-            "{f} equals the uninterrupted study's"
-        );
-    }
+    assert_eq!(
+        std::fs::read_to_string(db.join("tiny-modulus.csv")).unwrap(),
+        std::fs::read_to_string(da.join("tiny-modulus.csv")).unwrap(),
+        "the CSV equals the uninterrupted study's"
+    );
+    assert_eq!(summary(&db), summary(&da), "summary.json equals the uninterrupted study's (but wall time)");
+}
+
+/// A study's summary without the wall time of the invocation that wrote it.
+fn summary(dir: &Path) -> serde_json::Value {
+    let text = std::fs::read_to_string(dir.join("summary.json")).unwrap();
+    let mut v: serde_json::Value = serde_json::from_str(&text).unwrap();
+    let stamp = v["code_version"].as_object_mut().expect("summary.json has code_version");
+    assert!(stamp.remove("wall_seconds").is_some_and(|t| t.as_f64().is_some_and(|t| t >= 0.0)));
+    v
 }
 
 fn runs_or_empty(dir: &Path) -> usize {

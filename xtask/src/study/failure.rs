@@ -162,10 +162,7 @@ fn write_outputs(
         "rule": "docs/modes.md", "settings": ModeConfig::default(),
         "points": rows, "table5": table5(rows), "extra": extra,
     });
-    write_atomic(
-        &dir.join("summary.json"),
-        &serde_json::to_string_pretty(&summary).map_err(|e| e.to_string())?,
-    )?;
+    super::write_summary(dir, summary)?;
     print!("{csv}");
     Ok(())
 }

@@ -346,10 +346,7 @@ fn summarise(
         "modulus": "platen-strain secant-free fit over the strain window of the elastic test",
         "rows": rows,
     });
-    write_atomic(
-        &dir.join("summary.json"),
-        &serde_json::to_string_pretty(&summary).map_err(|e| e.to_string())?,
-    )?;
+    super::write_summary(dir, summary)?;
     write_atomic(&dir.join(format!("{}.csv", study.name)), &csv)?;
 
     let dmax = rows.iter().filter_map(|r| r["density"].as_f64()).fold(0.05, f64::max) * 1.1;

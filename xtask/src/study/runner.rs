@@ -58,6 +58,7 @@ pub fn run_jobs<T: Serialize + DeserializeOwned + Send>(
     let done = AtomicUsize::new(0);
     let start = Instant::now();
     let log = Mutex::new(());
+    let bar = progress_bar(total);
     let pool = rayon::ThreadPoolBuilder::new().num_threads(threads).build().map_err(|e| e.to_string())?;
     let path_of = |id: &str| -> PathBuf { runs.join(format!("{id}.json")) };
     let results: Outcomes<T> = pool.install(|| {
@@ -68,6 +69,9 @@ pub fn run_jobs<T: Serialize + DeserializeOwned + Send>(
                 if let Ok(text) = std::fs::read_to_string(&path) {
                     if let Ok(v) = serde_json::from_str::<T>(&text) {
                         done.fetch_add(1, Ordering::SeqCst);
+                        if let Some(b) = &bar {
+                            b.inc(1);
+                        }
                         return (job.id.clone(), Ok(v));
                     }
                 }
@@ -101,15 +105,42 @@ pub fn run_jobs<T: Serialize + DeserializeOwned + Send>(
                 let elapsed = start.elapsed().as_secs_f64();
                 let _guard = log.lock();
                 let status = if outcome.is_ok() { "done" } else { "FAILED" };
-                eprintln!(
+                let line = format!(
                     "  [{k:>3}/{total}] {:<28} {status} in {:>6.1} s   elapsed {:>6.0} s",
                     job.id,
                     t0.elapsed().as_secs_f64(),
                     elapsed
                 );
+                match &bar {
+                    Some(b) => {
+                        b.println(line);
+                        b.inc(1);
+                    }
+                    // Remaining time from the mean time per finished run (cached ones included).
+                    None => eprintln!("{line}   eta {:>6.0} s", elapsed / k as f64 * (total - k) as f64),
+                }
                 (job.id.clone(), outcome)
             })
             .collect()
     });
+    if let Some(b) = bar {
+        b.finish_and_clear();
+    }
     Ok(results)
+}
+
+/// A progress bar with counts, elapsed time and ETA when stderr is a terminal; `None`
+/// otherwise (then every finished run is logged as a plain line with its ETA).
+fn progress_bar(total: usize) -> Option<indicatif::ProgressBar> {
+    use std::io::IsTerminal;
+    if !std::io::stderr().is_terminal() || total == 0 {
+        return None;
+    }
+    let bar = indicatif::ProgressBar::new(total as u64);
+    let style = indicatif::ProgressStyle::with_template(
+        "  {bar:40.cyan/blue} {pos}/{len} runs   elapsed {elapsed}   eta {eta}",
+    )
+    .ok()?;
+    bar.set_style(style);
+    Some(bar)
 }

@@ -379,10 +379,7 @@ fn summarise(
         "study": study.name, "scale": opts.scale, "property": study.plot,
         "intact_MPa": {"mean": i_mean, "sd": i_sd, "seeds": intact.len()}, "rows": rows,
     });
-    write_atomic(
-        &dir.join("summary.json"),
-        &serde_json::to_string_pretty(&summary).map_err(|e| e.to_string())?,
-    )?;
+    super::write_summary(dir, summary)?;
     write_atomic(&dir.join(format!("{}.csv", study.name)), &csv)?;
     let fig = Figure {
         title: format!("{} ({} scale)", study.title, opts.scale),

@@ -266,10 +266,7 @@ pub fn run(study: &Table1Study, opts: &StudyOptions, dir: &Path) -> Result<(), S
         "study": study.name, "scale": opts.scale, "resolution": scale.resolution, "seeds": seeds,
         "material_sets": sets, "paper": study.paper,
     });
-    write_atomic(
-        &dir.join("summary.json"),
-        &serde_json::to_string_pretty(&summary).map_err(|e| e.to_string())?,
-    )?;
+    super::write_summary(dir, summary)?;
     write_atomic(&dir.join("table1.md"), &table)?;
     print!("{table}");
     // Stress-strain curves of the UCS runs.
