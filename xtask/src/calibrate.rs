@@ -131,6 +131,7 @@ pub fn measure(
             let (set, f, ucs, bending) = (set.clone(), scale.resolution, file.ucs, file.bending);
             jobs.push(Job {
                 id: format!("{name}-s{seed}-{fp}"),
+                cost: crate::study::table1::test_cost(name, f),
                 work: Box::new(move || one(&set, seed, name, f, ucs, bending)),
             });
         }
@@ -177,8 +178,7 @@ pub fn run(a: CalibrateArgs) -> CmdResult {
         budget: a.budget.unwrap_or(file.budget),
     };
     let tests: BTreeSet<LabTest> = problem.targets.iter().map(|t| t.property.test()).collect();
-    let opts =
-        StudyOptions { scale: a.scale.clone(), seeds: a.seeds, jobs: a.jobs, shard: (0, 1), merge: false };
+    let opts = StudyOptions::local(&a.scale, a.seeds, a.jobs);
     eprintln!(
         "calibrate '{}' at scale '{}' (resolution {}, seeds {:?}): {} target(s), {} free variable(s), budget {}",
         file.name,
@@ -301,7 +301,7 @@ mod tests {
     fn recovers_known_parameters_through_the_lab_tests() {
         let dir = std::env::temp_dir().join(format!("xtask-calibrate-{}", std::process::id()));
         let cache = dir.join("cache");
-        let opts = StudyOptions { scale: "tiny".into(), seeds: None, jobs: 2, shard: (0, 1), merge: false };
+        let opts = StudyOptions::local("tiny", None, 2);
         let mut truth = Material::table2();
         truth.contact.emod *= 1.3;
         truth.bond.emod *= 1.3;

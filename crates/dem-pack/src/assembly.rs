@@ -71,7 +71,8 @@ impl Assembly {
     pub fn save(&self, path: &Path) -> Result<()> {
         let err = |e: String| PackError::File { path: path.display().to_string(), reason: e };
         let text = serde_json::to_string(self).map_err(|e| err(e.to_string()))?;
-        let tmp = path.with_extension("json.tmp");
+        // Named after the process: concurrent shards may save the same specimen.
+        let tmp = path.with_extension(format!("json.{}.tmp", std::process::id()));
         std::fs::write(&tmp, text).map_err(|e| err(e.to_string()))?;
         std::fs::rename(&tmp, path).map_err(|e| err(e.to_string()))
     }

@@ -1,12 +1,16 @@
 //! `cargo xtask study <name>`: each study reproduces one table or figure of the paper and
 //! writes its outputs to `<out>/<name>/` (default `results/`, git-ignored). Studies with a
 //! file in `studies/` take their grids and settings from it; `<name>` may also be the path
-//! of a study file of your own.
+//! of a study file of your own. `--slurm` hands the runs to a Slurm job array instead.
 
+mod cost;
 mod failure;
 pub(crate) mod modulus;
 pub mod runner;
+mod shard;
+mod slurm;
 mod spec;
+mod specimens;
 mod strength;
 pub(crate) mod table1;
 mod table4;
@@ -37,6 +41,9 @@ pub struct StudyArgs {
     /// Run only shard i of n (`i/n`, 0-based), e.g. for a cluster array job.
     #[arg(long, default_value = "0/1")]
     shard: String,
+    /// Slurm job arrays instead of a local run (`--slurm`, see docs/cluster.md).
+    #[command(flatten)]
+    slurm: slurm::SlurmArgs,
 }
 
 /// Options shared by the study drivers.
@@ -52,6 +59,21 @@ pub struct StudyOptions {
     pub shard: (usize, usize),
     /// Only read finished runs from the cache (after sharded runs) and summarise.
     pub merge: bool,
+    /// Record the job lists instead of running anything (planning a cluster submission).
+    pub plan: Option<runner::Plan>,
+}
+
+impl StudyOptions {
+    /// Local options: all shards in one process, nothing merged or planned.
+    pub fn local(scale: &str, seeds: Option<usize>, jobs: usize) -> StudyOptions {
+        StudyOptions { scale: scale.into(), seeds, jobs, shard: (0, 1), merge: false, plan: None }
+    }
+
+    /// Whether a driver should summarise after its runs: not for one shard of several (the
+    /// merge does) and not while planning.
+    pub fn summarises(&self) -> bool {
+        self.plan.is_none() && (self.merge || self.shard.1 == 1)
+    }
 }
 
 /// The studies available now, with one line each.
@@ -87,11 +109,8 @@ pub fn run(args: StudyArgs) -> CmdResult {
         return Err(format!("--scale must be quick or paper, got '{}'", args.scale));
     }
     let mut opts = StudyOptions {
-        scale: args.scale.clone(),
-        seeds: args.seeds,
-        jobs: args.jobs,
         shard: parse_shard(&args.shard)?,
-        merge: false,
+        ..StudyOptions::local(&args.scale, args.seeds, args.jobs)
     };
     let name = match (args.name.as_str(), &args.target) {
         ("merge", Some(t)) => {
@@ -102,6 +121,12 @@ pub fn run(args: StudyArgs) -> CmdResult {
         (n, None) => n.to_string(),
         (n, Some(t)) => return Err(format!("unexpected argument '{t}' after study '{n}'")),
     };
+    if args.slurm.slurm {
+        if opts.merge || args.shard != "0/1" {
+            return Err("--slurm makes its own shards and merge job: drop 'merge' and --shard".into());
+        }
+        return slurm::run(&name, &args.slurm, &opts, &out);
+    }
     run_named(&name, &opts, &out)
 }
 

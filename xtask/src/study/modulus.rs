@@ -3,19 +3,20 @@
 //! from it and loaded elastically; E/E0 against the pore density 3p + q beside the
 //! homogenisation schemes.
 
+use super::cost::{pore_area, run_cost};
 use super::runner::{fingerprint, run_jobs, write_atomic, Job};
 use super::spec::{ModulusStudy, PoreScale};
+use super::specimens::LazySpecimen;
 use super::StudyOptions;
 use crate::plot::{self, Figure, Kind, Series};
 use dem_defects::{
     carve, equal_content_semi_minor, place, BoundaryPolicy, OverlapPolicy, Placement, PoreSpec,
 };
-use dem_pack::{Assembly, PackSpec};
+use dem_pack::Assembly;
 use dem_tests::ucs::{run_ucs, ModulusWindow, StopRule, UcsConfig};
 use serde::{Deserialize, Serialize};
 use std::collections::BTreeMap;
 use std::path::Path;
-use std::sync::Arc;
 
 /// What identifies a run of a pore study: the specimen seed and the pore setting carved into
 /// it, with the nominal pore measures. Shared by the modulus and the strength runs.
@@ -78,26 +79,26 @@ pub fn run(study: &ModulusStudy, opts: &StudyOptions, dir: &Path) -> Result<(), 
         scale.specimen.height * 1e3,
         scale.specimen.resolution
     );
-    let mut specimens: BTreeMap<u64, Arc<Assembly>> = BTreeMap::new();
-    for &seed in &seeds {
-        specimens.insert(seed, Arc::new(specimen(scale, seed, &cache.join("specimens"))?));
-    }
     let mut jobs: Vec<Job<ModulusRun>> = Vec::new();
     for &seed in &seeds {
-        let asm = specimens[&seed].clone();
+        let lazy = LazySpecimen::new(scale, seed, &cache.join("specimens"));
         let test = study.test;
+        let asm = lazy.clone();
         jobs.push(Job {
             id: format!("s{seed}-intact"),
-            work: Box::new(move || measure(&asm, &[], test, seed, 0.0, 0, 0, 0.0)),
+            cost: setting_cost(scale, test.strain, None),
+            work: Box::new(move || measure(&*asm.get()?, &[], test, seed, 0.0, 0, 0, 0.0)),
         });
         for setting in pore_settings(&study.aspect_ratios, scale, seed)? {
-            let asm = specimens[&seed].clone();
-            let r_min = asm.world.particles().min_radius();
+            let lazy = lazy.clone();
             let policy = study.pores.clone();
             let s = setting.clone();
             jobs.push(Job {
+                cost: setting_cost(scale, test.strain, Some(&setting)),
                 id: setting.id,
                 work: Box::new(move || {
+                    let asm = lazy.get()?;
+                    let r_min = asm.world.particles().min_radius();
                     let pores =
                         place_for(&asm, s.count, s.aspect_ratio, s.semi_minor, s.pore_seed, &policy, r_min)?;
                     measure(&asm, &pores, test, seed, s.aspect_ratio, s.count, s.paper_count, s.semi_minor)
@@ -110,18 +111,42 @@ pub fn run(study: &ModulusStudy, opts: &StudyOptions, dir: &Path) -> Result<(), 
     let results = run_jobs(&cache, jobs, opts)?;
     let failed: Vec<String> = results.iter().filter(|r| r.1.is_err()).map(|r| r.0.clone()).collect();
     let runs: Vec<ModulusRun> = results.into_iter().filter_map(|r| r.1.ok()).collect();
-    if opts.shard.1 > 1 && !opts.merge {
-        eprintln!(
-            "shard {}/{} done; `cargo xtask study merge {}` when every shard has finished",
-            opts.shard.0, opts.shard.1, study.name
-        );
-        return Ok(());
+    if !opts.summarises() {
+        if opts.plan.is_none() {
+            eprintln!(
+                "shard {}/{} done; `cargo xtask study merge {}` when every shard has finished",
+                opts.shard.0, opts.shard.1, study.name
+            );
+        }
+        return shard_outcome(&failed, failed.len() + runs.len());
     }
     summarise(study, opts, scale, &runs, dir)?;
     if failed.is_empty() {
         Ok(())
     } else {
         Err(format!("{} of {total} runs failed: {failed:?} (see runs/*.failed.txt)", failed.len()))
+    }
+}
+
+/// Expected cost of a run of a pore study at `scale` loaded to `strain` (relative; the
+/// strength runs use the same estimate): solid area without the setting's pores, loaded over
+/// the specimen height times the strain.
+pub(super) fn setting_cost(scale: &PoreScale, strain: f64, setting: Option<&PoreSetting>) -> f64 {
+    let sp = scale.specimen;
+    let pores = setting.map_or(0.0, |s| pore_area(s.count, s.aspect_ratio, s.semi_minor));
+    run_cost(sp.width * sp.height - pores, sp.height * strain, sp.resolution)
+}
+
+/// What a shard reports: success, or the failed runs (the shard is then not complete, and
+/// `--resubmit-missing` reruns it).
+pub(super) fn shard_outcome(failed: &[String], total: usize) -> Result<(), String> {
+    if failed.is_empty() {
+        Ok(())
+    } else {
+        Err(format!(
+            "{} of {total} runs of this shard failed: {failed:?} (see runs/*.failed.txt)",
+            failed.len()
+        ))
     }
 }
 
@@ -190,30 +215,6 @@ pub(super) fn place_for(
     };
     let placement = Placement::new(region).with_overlap(overlap).with_boundary(boundary);
     place(&spec, &placement, pore_seed).map_err(|e| e.to_string())
-}
-
-/// Packs (or reloads) the intact specimen of a seed.
-pub(super) fn specimen(scale: &PoreScale, seed: u64, dir: &Path) -> Result<Assembly, String> {
-    let path = dir.join(format!("seed{seed}.json"));
-    if let Ok(a) = Assembly::load(&path) {
-        return Ok(a);
-    }
-    let spec = PackSpec {
-        width: scale.specimen.width,
-        height: scale.specimen.height,
-        resolution: scale.specimen.resolution,
-        seed,
-        ..PackSpec::default()
-    };
-    eprintln!("  packing specimen seed {seed} ...");
-    let a = dem_pack::pack(&spec).map_err(|e| e.to_string())?;
-    let r = &a.report;
-    eprintln!(
-        "  packed {} particles, {} bonds, porosity {:.4} in {:.1} s",
-        r.particles, r.bonds, r.porosity, r.seconds
-    );
-    a.save(&path).map_err(|e| e.to_string())?;
-    Ok(a)
 }
 
 /// Carves `pores` from a copy of the specimen and measures its modulus.

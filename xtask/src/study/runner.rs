@@ -2,18 +2,22 @@
 //! `<dir>/runs/<id>.json`; a rerun loads finished runs instead of recomputing them, so a
 //! killed study resumes where it stopped. Callers put a [`fingerprint`] of the settings into
 //! `dir`, so changed settings start a fresh cache. A job that fails or panics is recorded as failed
-//! (`<id>.failed.txt`) without stopping the others.
+//! (`<id>.failed.txt`) without stopping the others. Shards split the jobs by expected cost
+//! ([`super::shard`]); each shard writes only its own run files.
 
 use serde::{de::DeserializeOwned, Serialize};
 use std::path::{Path, PathBuf};
 use std::sync::atomic::{AtomicUsize, Ordering};
-use std::sync::Mutex;
+use std::sync::{Arc, Mutex};
 use std::time::Instant;
 
 /// One unit of work.
 pub struct Job<T> {
     /// File-name-safe identifier.
     pub id: String,
+    /// Expected cost relative to the other jobs of the study ([`super::cost::run_cost`]), used
+    /// to balance shards.
+    pub cost: f64,
     /// The computation.
     pub work: Box<dyn Fn() -> Result<T, String> + Send + Sync>,
 }
@@ -33,17 +37,41 @@ pub fn fingerprint<T: Serialize>(config: &T) -> String {
 /// The outcome of each job: its id and its result or error message.
 pub type Outcomes<T> = Vec<(String, Result<T, String>)>;
 
-/// Writes `text` to `path` through a temporary file and a rename.
+/// A job as a planner sees it (see [`Plan`]).
+#[derive(Debug, Clone, Serialize)]
+pub struct PlannedJob {
+    /// Id of the job.
+    pub id: String,
+    /// Expected relative cost.
+    pub cost: f64,
+    /// Whether its run file is in the cache already.
+    pub done: bool,
+}
+
+/// With [`super::StudyOptions::plan`] set, `run_jobs` runs nothing and records here, per
+/// call, the run directory and the full job list in job order.
+pub type Plan = Arc<Mutex<Vec<(PathBuf, Vec<PlannedJob>)>>>;
+
+/// Writes `text` to `path` through a temporary file and a rename. The temporary file is
+/// named after the process, so concurrent shards never write into each other's.
 pub fn write_atomic(path: &Path, text: &str) -> Result<(), String> {
-    let tmp = path.with_extension("tmp");
+    let name = path.file_name().map(|n| n.to_string_lossy().into_owned()).unwrap_or_default();
+    let tmp = path.with_file_name(format!(".{name}.{}.tmp", std::process::id()));
     std::fs::write(&tmp, text).map_err(|e| format!("{}: {e}", tmp.display()))?;
     std::fs::rename(&tmp, path).map_err(|e| format!("{}: {e}", path.display()))
 }
 
-/// Runs the jobs of shard `i` of `n` (`opts.shard`; job k belongs to shard `k % n`) on
-/// `opts.jobs` threads; returns `(id, result)` in job order for the jobs of this shard. With
-/// `opts.merge` nothing is computed: every job is read from the cache (all shards) and the
-/// missing ones are reported as failed.
+/// Whether the run file of a job is in the cache and readable as a `T`.
+fn cached<T: DeserializeOwned>(path: &Path) -> Option<T> {
+    let text = std::fs::read_to_string(path).ok()?;
+    serde_json::from_str::<T>(&text).ok()
+}
+
+/// Runs the jobs of shard `i` of `n` (`opts.shard`, assigned by [`super::shard::assign`] over
+/// the ids and costs) on `opts.jobs` threads; returns `(id, result)` in job order for the jobs
+/// of this shard. With `opts.merge` nothing is computed: every job is read from the cache (all
+/// shards) and the missing ones are reported as failed. With `opts.plan` nothing is computed
+/// nor read: the job list is recorded in the plan and no outcomes are returned.
 pub fn run_jobs<T: Serialize + DeserializeOwned + Send>(
     dir: &Path,
     jobs: Vec<Job<T>>,
@@ -52,24 +80,36 @@ pub fn run_jobs<T: Serialize + DeserializeOwned + Send>(
     let (threads, shard) = (opts.jobs, if opts.merge { (0, 1) } else { opts.shard });
     let runs = dir.join("runs");
     std::fs::create_dir_all(&runs).map_err(|e| format!("{}: {e}", runs.display()))?;
+    let path_of = |id: &str| -> PathBuf { runs.join(format!("{id}.json")) };
+    if let Some(plan) = &opts.plan {
+        let list = jobs
+            .iter()
+            .map(|j| PlannedJob {
+                id: j.id.clone(),
+                cost: j.cost,
+                done: cached::<T>(&path_of(&j.id)).is_some(),
+            })
+            .collect();
+        plan.lock().map_err(|_| "plan lock poisoned".to_string())?.push((runs.clone(), list));
+        return Ok(Vec::new());
+    }
+    let owner =
+        super::shard::assign(&jobs.iter().map(|j| (j.id.as_str(), j.cost)).collect::<Vec<_>>(), shard.1);
     let mine: Vec<Job<T>> =
-        jobs.into_iter().enumerate().filter(|(k, _)| k % shard.1 == shard.0).map(|(_, j)| j).collect();
+        jobs.into_iter().zip(owner).filter(|(_, s)| *s == shard.0).map(|(j, _)| j).collect();
     let total = mine.len();
     let done = AtomicUsize::new(0);
     let start = Instant::now();
     let log = Mutex::new(());
     let pool = rayon::ThreadPoolBuilder::new().num_threads(threads).build().map_err(|e| e.to_string())?;
-    let path_of = |id: &str| -> PathBuf { runs.join(format!("{id}.json")) };
     let results: Outcomes<T> = pool.install(|| {
         use rayon::prelude::*;
         mine.par_iter()
             .map(|job| {
                 let path = path_of(&job.id);
-                if let Ok(text) = std::fs::read_to_string(&path) {
-                    if let Ok(v) = serde_json::from_str::<T>(&text) {
-                        done.fetch_add(1, Ordering::SeqCst);
-                        return (job.id.clone(), Ok(v));
-                    }
+                if let Some(v) = cached::<T>(&path) {
+                    done.fetch_add(1, Ordering::SeqCst);
+                    return (job.id.clone(), Ok(v));
                 }
                 if opts.merge {
                     return (

@@ -4,9 +4,10 @@
 //! and s.d. over seeds; stress-strain and crack-count curves (Fig 9). The three share their
 //! runs (`runs` in the study file).
 
-use super::modulus::{mean_sd, place_for, pore_settings, specimen, PoreRunKey};
+use super::modulus::{mean_sd, place_for, pore_settings, setting_cost, shard_outcome, PoreRunKey};
 use super::runner::{fingerprint, run_jobs, write_atomic, Job};
 use super::spec::{PorePolicy, PoreScale};
+use super::specimens::LazySpecimen;
 use super::StudyOptions;
 use crate::plot::{self, Figure, Kind, Series};
 use dem_core::Rect;
@@ -17,7 +18,6 @@ use dem_tests::ucs::{run_ucs, UcsConfig};
 use serde::{Deserialize, Serialize};
 use std::collections::BTreeMap;
 use std::path::Path;
-use std::sync::Arc;
 
 /// UCS settings of a strength study.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
@@ -30,6 +30,9 @@ pub struct UcsTest {
     /// Steps between samples.
     pub sample_every: u64,
 }
+
+/// Axial strain a UCS run is expected to reach (past the peak), for the cost estimate only.
+const EXPECTED_STRAIN: f64 = 3e-3;
 
 /// A strength study file.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
@@ -170,12 +173,13 @@ pub fn run(study: &StrengthStudy, opts: &StudyOptions, out: &Path, dir: &Path) -
     );
     let mut jobs: Vec<Job<StrengthRun>> = Vec::new();
     for &seed in &seeds {
-        let asm = Arc::new(specimen(scale, seed, &runs_dir.join("specimens"))?);
+        let lazy = LazySpecimen::new(scale, seed, &runs_dir.join("specimens"));
         let test = study.test;
-        let a0 = asm.clone();
+        let a0 = lazy.clone();
         jobs.push(Job {
             id: format!("s{seed}-intact"),
-            work: Box::new(move || measure(&a0, &[], test, (seed, 0.0, 0, 0, 0.0))),
+            cost: setting_cost(scale, EXPECTED_STRAIN, None),
+            work: Box::new(move || measure(&*a0.get()?, &[], test, (seed, 0.0, 0, 0, 0.0))),
         });
         for setting in pore_settings(&study.aspect_ratios, scale, seed)? {
             if let Some(only) = &study.only_aspect_ratios {
@@ -183,13 +187,15 @@ pub fn run(study: &StrengthStudy, opts: &StudyOptions, out: &Path, dir: &Path) -
                     continue;
                 }
             }
-            let asm = asm.clone();
-            let r_min = asm.world.particles().min_radius();
+            let lazy = lazy.clone();
             let policy = study.pores.clone();
             let s = setting.clone();
             jobs.push(Job {
                 id: format!("{}-d{}", setting.id, setting.pore_seed),
+                cost: setting_cost(scale, EXPECTED_STRAIN, Some(&setting)),
                 work: Box::new(move || {
+                    let asm = lazy.get()?;
+                    let r_min = asm.world.particles().min_radius();
                     let pores =
                         place_for(&asm, s.count, s.aspect_ratio, s.semi_minor, s.pore_seed, &policy, r_min)?;
                     measure(&asm, &pores, test, (seed, s.aspect_ratio, s.count, s.paper_count, s.semi_minor))
@@ -202,8 +208,8 @@ pub fn run(study: &StrengthStudy, opts: &StudyOptions, out: &Path, dir: &Path) -
     let results = run_jobs(&runs_dir, jobs, opts)?;
     let failed: Vec<String> = results.iter().filter(|r| r.1.is_err()).map(|r| r.0.clone()).collect();
     let runs: Vec<StrengthRun> = results.into_iter().filter_map(|r| r.1.ok()).collect();
-    if opts.shard.1 > 1 && !opts.merge {
-        return Ok(());
+    if !opts.summarises() {
+        return shard_outcome(&failed, failed.len() + runs.len());
     }
     summarise(study, opts, &runs, dir)?;
     if failed.is_empty() {

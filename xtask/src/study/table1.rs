@@ -156,6 +156,13 @@ pub(crate) fn one(
     })
 }
 
+/// Expected relative cost of one lab test at resolution `f`: the UCS specimen or the beam,
+/// loaded to about the same strain.
+pub(crate) fn test_cost(test: &str, f: f64) -> f64 {
+    let spec = if test == "ucs" { PackSpec::default() } else { PackSpec::beam() };
+    super::cost::run_cost(spec.width * spec.height, spec.height.max(spec.width) * 3e-3, f)
+}
+
 /// Runs the study into `dir`.
 pub fn run(study: &Table1Study, opts: &StudyOptions, dir: &Path) -> Result<(), String> {
     let scale =
@@ -174,6 +181,7 @@ pub fn run(study: &Table1Study, opts: &StudyOptions, dir: &Path) -> Result<(), S
                 let (set, s, f) = (set.clone(), study.clone(), scale.resolution);
                 jobs.push(Job {
                     id: format!("{}-s{seed}-{test}", set.name),
+                    cost: test_cost(test, f),
                     work: Box::new(move || one(&set, seed, test, f, s.ucs, s.bending)),
                 });
             }
@@ -190,8 +198,8 @@ pub fn run(study: &Table1Study, opts: &StudyOptions, dir: &Path) -> Result<(), S
     let results = run_jobs(&dir.join(format!("cache-{}-{fp}", opts.scale)), jobs, opts)?;
     let failed: Vec<String> = results.iter().filter(|r| r.1.is_err()).map(|r| r.0.clone()).collect();
     let runs: Vec<Table1Run> = results.into_iter().filter_map(|r| r.1.ok()).collect();
-    if opts.shard.1 > 1 && !opts.merge {
-        return Ok(());
+    if !opts.summarises() {
+        return super::modulus::shard_outcome(&failed, failed.len() + runs.len());
     }
     let keys = ["E_GPa", "nu", "UCS_MPa", "bending_MPa", "KIC_MPa_sqrt_m"];
     let mut sets = serde_json::Map::new();
