@@ -86,6 +86,11 @@ fn plan(name: &str, opts: &StudyOptions, out: &Path) -> Result<(PathBuf, Vec<Pla
     if matches!(name, "all" | "list") {
         return Err(format!("--slurm takes one study, not '{name}'; submit the studies one by one"));
     }
+    if name == "table4" {
+        return Err(format!(
+            "study '{name}' has no runs to distribute (it is computed directly): run it without --slurm"
+        ));
+    }
     let plan = Plan::default();
     let o = StudyOptions { plan: Some(plan.clone()), ..opts.clone() };
     super::run_named(name, &o, out)?;
