@@ -6,10 +6,12 @@ use crate::error::{CoreError, Result};
 use serde::{Deserialize, Serialize};
 use std::path::{Path, PathBuf};
 
-/// The temporary sibling `<path>.tmp` used by [`write_atomic`].
+/// The temporary sibling `<path>.<pid>.tmp` used by [`write_atomic`]: named after the
+/// process, so that two processes saving the same file (e.g. cluster shards packing the same
+/// specimen) never write into one temporary file.
 pub fn temp_path(path: &Path) -> PathBuf {
     let mut name = path.file_name().map(|n| n.to_os_string()).unwrap_or_default();
-    name.push(".tmp");
+    name.push(format!(".{}.tmp", std::process::id()));
     path.with_file_name(name)
 }
 
@@ -17,7 +19,7 @@ fn file_error(path: &Path, reason: impl std::fmt::Display) -> CoreError {
     CoreError::File { path: path.display().to_string(), reason: reason.to_string() }
 }
 
-/// Writes `bytes` to `<path>.tmp`, flushes it to disk, then renames it over `path`: readers
+/// Writes `bytes` to `<path>.<pid>.tmp`, flushes it to disk, then renames it over `path`: readers
 /// see either the old file or the whole new one, also after a crash or `SIGKILL`.
 pub fn write_atomic(path: &Path, bytes: &[u8]) -> Result<()> {
     use std::io::Write;
