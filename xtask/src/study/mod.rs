@@ -42,9 +42,32 @@ pub struct StudyArgs {
     /// Run only shard i of n (`i/n`, 0-based), e.g. for a cluster array job.
     #[arg(long, default_value = "0/1")]
     shard: String,
+    /// ParaView snapshots every K steps of each failure run computed now (Figs 5, 7, 8, 9, 11,
+    /// 12), into `<run cache>/snapshots/<run id>/vtk/`; also turns on `--vtk-events`.
+    #[arg(long, default_value_t = 0)]
+    vtk_every: u64,
+    /// Snapshots at peak, 80 % post-peak and end of each failure run computed now.
+    #[arg(long)]
+    vtk_events: bool,
     /// Slurm job arrays instead of a local run (`--slurm`, see docs/cluster.md).
     #[command(flatten)]
     slurm: slurm::SlurmArgs,
+}
+
+/// ParaView snapshots requested for the runs of a study.
+#[derive(Debug, Clone, Copy, Default, PartialEq, Eq)]
+pub struct VtkRequest {
+    /// Snapshot every this many steps; 0 = none.
+    pub every: u64,
+    /// Snapshots at peak, post-peak and end.
+    pub events: bool,
+}
+
+impl VtkRequest {
+    /// Whether anything is to be written.
+    pub fn any(&self) -> bool {
+        self.every > 0 || self.events
+    }
 }
 
 /// Options shared by the study drivers.
@@ -62,12 +85,22 @@ pub struct StudyOptions {
     pub merge: bool,
     /// Record the job lists instead of running anything (planning a cluster submission).
     pub plan: Option<runner::Plan>,
+    /// Snapshots of the runs computed in this invocation.
+    pub vtk: VtkRequest,
 }
 
 impl StudyOptions {
     /// Local options: all shards in one process, nothing merged or planned.
     pub fn local(scale: &str, seeds: Option<usize>, jobs: usize) -> StudyOptions {
-        StudyOptions { scale: scale.into(), seeds, jobs, shard: (0, 1), merge: false, plan: None }
+        StudyOptions {
+            scale: scale.into(),
+            seeds,
+            jobs,
+            shard: (0, 1),
+            merge: false,
+            plan: None,
+            vtk: VtkRequest::default(),
+        }
     }
 
     /// Whether a driver should summarise after its runs: not for one shard of several (the
@@ -146,6 +179,7 @@ pub fn run(args: StudyArgs) -> CmdResult {
     }
     let mut opts = StudyOptions {
         shard: parse_shard(&args.shard)?,
+        vtk: VtkRequest { every: args.vtk_every, events: args.vtk_events || args.vtk_every > 0 },
         ..StudyOptions::local(&args.scale, args.seeds, args.jobs)
     };
     let name = match (args.name.as_str(), &args.target) {
@@ -158,6 +192,9 @@ pub fn run(args: StudyArgs) -> CmdResult {
         (n, Some(t)) => return Err(format!("unexpected argument '{t}' after study '{n}'")),
     };
     if args.slurm.slurm {
+        if opts.vtk.any() {
+            return Err("--vtk-every/--vtk-events are for local runs: drop them with --slurm".into());
+        }
         if opts.merge || args.shard != "0/1" {
             return Err("--slurm makes its own shards and merge job: drop 'merge' and --shard".into());
         }

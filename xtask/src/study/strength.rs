@@ -14,7 +14,8 @@ use dem_core::Rect;
 use dem_defects::carve;
 use dem_pack::Assembly;
 use dem_tests::modes::Microcrack;
-use dem_tests::ucs::{run_ucs, UcsConfig};
+use dem_tests::session::{Session, SessionOptions};
+use dem_tests::ucs::{run_ucs, UcsConfig, UcsRun};
 use serde::{Deserialize, Serialize};
 use std::collections::BTreeMap;
 use std::path::Path;
@@ -125,11 +126,14 @@ pub struct StrengthRun {
     pub microcracks: Vec<Microcrack>,
 }
 
+/// Runs the UCS test of one setting; with `vtk`, through a lab session that writes ParaView
+/// snapshots (the same results: the session steps the same run state).
 fn measure(
     asm: &Assembly,
     pores: &[dem_defects::Ellipse],
     test: UcsTest,
     setting: (u64, f64, usize, usize, f64),
+    vtk: Option<SessionOptions>,
 ) -> Result<StrengthRun, String> {
     let (seed, aspect_ratio, count, paper_count, semi_minor) = setting;
     let mut a = asm.clone();
@@ -143,7 +147,15 @@ fn measure(
     };
     let radii = a.world.particles().radius();
     let mean_radius = radii.iter().sum::<f64>() / radii.len().max(1) as f64;
-    let r = run_ucs(&a, &cfg).map_err(|e| e.to_string())?;
+    let r = match vtk {
+        None => run_ucs(&a, &cfg).map_err(|e| e.to_string())?,
+        Some(opts) => {
+            let run = UcsRun::new(&a, &cfg).map_err(|e| e.to_string())?;
+            let session = Session::new(run, (), &opts);
+            let (run, (), seconds) = session.run_to_end(&opts, |_, _| {}).map_err(|e| e.to_string())?;
+            run.finish(seconds).0
+        }
+    };
     let p = r.properties;
     let every = (r.samples.len() / 300).max(1);
     Ok(StrengthRun {
@@ -211,15 +223,26 @@ pub fn run(
     );
     // As in `modulus::run`: a local, unsharded run places every setting before the first job.
     let validate = opts.plan.is_none() && !opts.merge && opts.shard.1 == 1;
+    // Snapshots of a run go with the run: `<runs dir>/snapshots/<run id>/vtk/`.
+    let (request, vtk_dir) = (opts.vtk, runs_dir.join("snapshots"));
+    let vtk_for = |id: &str| -> Option<SessionOptions> {
+        request.any().then(|| SessionOptions {
+            vtk_every: request.every,
+            vtk_events: request.events,
+            ..SessionOptions::none(&vtk_dir.join(id))
+        })
+    };
     let mut jobs: Vec<Job<StrengthRun>> = Vec::new();
     for &seed in &seeds {
         let lazy = LazySpecimen::new(scale, seed, &runs_dir.join("specimens"));
         let test = study.test;
         let a0 = lazy.clone();
+        let id = format!("s{seed}-intact");
+        let vtk = vtk_for(&id);
         jobs.push(Job {
-            id: format!("s{seed}-intact"),
+            id,
             cost: setting_cost(scale, EXPECTED_STRAIN, None),
-            work: Box::new(move || measure(&*a0.get()?, &[], test, (seed, 0.0, 0, 0, 0.0))),
+            work: Box::new(move || measure(&*a0.get()?, &[], test, (seed, 0.0, 0, 0, 0.0), vtk.clone())),
         });
         for setting in pore_settings(&study.aspect_ratios, scale, seed)? {
             if let Some(only) = &study.only_aspect_ratios {
@@ -234,13 +257,16 @@ pub fn run(
             let policy = study.pores.clone();
             let source = source.to_path_buf();
             let s = setting.clone();
+            let id = format!("{}-d{}", setting.id, setting.pore_seed);
+            let vtk = vtk_for(&id);
             jobs.push(Job {
-                id: format!("{}-d{}", setting.id, setting.pore_seed),
+                id,
                 cost: setting_cost(scale, EXPECTED_STRAIN, Some(&setting)),
                 work: Box::new(move || {
                     let asm = lazy.get()?;
                     let pores = placed(&asm, &s, &policy, &source)?;
-                    measure(&asm, &pores, test, (seed, s.aspect_ratio, s.count, s.paper_count, s.semi_minor))
+                    let key = (seed, s.aspect_ratio, s.count, s.paper_count, s.semi_minor);
+                    measure(&asm, &pores, test, key, vtk.clone())
                 }),
             });
         }
