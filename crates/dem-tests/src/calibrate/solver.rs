@@ -261,7 +261,7 @@ pub fn calibrate(
             mu = 1e-3;
             continue;
         }
-        let step = lm_step(&jac, &r, mu, variables);
+        let step = lm_step(&jac, &r, mu, variables, &z);
         let z_new = clamp(&z.iter().zip(&step).map(|(a, b)| a + b).collect::<Vec<_>>());
         let s: Vec<f64> = z_new.iter().zip(&z).map(|(a, b)| a - b).collect();
         let size = s.iter().zip(variables).map(|(x, v)| (x / trust(v)).abs()).fold(0.0, f64::max);
@@ -308,29 +308,58 @@ pub fn calibrate(
 }
 
 /// The Levenberg-Marquardt step `(J^T J + mu diag(J^T J) + eps I) dz = -J^T r`, each
-/// coordinate then limited to its trust length (the whole step scaled down together).
-fn lm_step(jac: &[Vec<f64>], r: &[f64], mu: f64, variables: &[FreeVariable]) -> Vec<f64> {
+/// coordinate limited to its trust length (the whole step scaled down together), with the
+/// bounds as an active set: a coordinate whose step would cross its bound is moved to the
+/// bound and held there, and the step of the others is solved again with that move counted
+/// in the residual (so the free variables compensate instead of the clamp spoiling the step).
+fn lm_step(jac: &[Vec<f64>], r: &[f64], mu: f64, variables: &[FreeVariable], z: &[f64]) -> Vec<f64> {
     let n = variables.len();
-    let mut a = vec![vec![0.0; n]; n];
-    let mut g = vec![0.0; n];
-    for (row, &rk) in jac.iter().zip(r) {
-        for p in 0..n {
-            g[p] -= row[p] * rk;
-            for q in 0..n {
-                a[p][q] += row[p] * row[q];
+    let bounds: Vec<(f64, f64)> = variables.iter().map(|v| v.coordinate_bounds()).collect();
+    let mut held: Vec<Option<f64>> = vec![None; n];
+    loop {
+        // Residual after the held moves.
+        let r_held: Vec<f64> = jac
+            .iter()
+            .zip(r)
+            .map(|(row, &rk)| rk + (0..n).filter_map(|p| held[p].map(|d| row[p] * d)).sum::<f64>())
+            .collect();
+        let mut a = vec![vec![0.0; n]; n];
+        let mut g = vec![0.0; n];
+        for (row, &rk) in jac.iter().zip(&r_held) {
+            for p in (0..n).filter(|&p| held[p].is_none()) {
+                g[p] -= row[p] * rk;
+                for q in (0..n).filter(|&q| held[q].is_none()) {
+                    a[p][q] += row[p] * row[q];
+                }
             }
         }
+        let scale = (0..n).map(|p| a[p][p]).fold(0.0, f64::max).max(1e-12);
+        for (p, row) in a.iter_mut().enumerate() {
+            row[p] += mu * row[p] + 1e-9 * scale;
+        }
+        let mut dz = solve(a, g);
+        let worst = (0..n)
+            .filter(|&p| held[p].is_none())
+            .map(|p| (dz[p] / trust(&variables[p])).abs())
+            .fold(0.0, f64::max);
+        if worst > 1.0 {
+            dz.iter_mut().for_each(|x| *x /= worst);
+        }
+        let mut newly_held = false;
+        for p in 0..n {
+            if held[p].is_none() {
+                let (lo, hi) = bounds[p];
+                let target = z[p] + dz[p];
+                if target < lo || target > hi {
+                    held[p] = Some(target.clamp(lo, hi) - z[p]);
+                    newly_held = true;
+                }
+            }
+        }
+        if !newly_held {
+            return (0..n).map(|p| held[p].unwrap_or(dz[p])).collect();
+        }
     }
-    let scale = (0..n).map(|p| a[p][p]).fold(0.0, f64::max).max(1e-12);
-    for (p, row) in a.iter_mut().enumerate() {
-        row[p] += mu * row[p] + 1e-9 * scale;
-    }
-    let mut dz = solve(a, g);
-    let worst = dz.iter().zip(variables).map(|(x, v)| (x / trust(v)).abs()).fold(0.0, f64::max);
-    if worst > 1.0 {
-        dz.iter_mut().for_each(|x| *x /= worst);
-    }
-    dz
 }
 
 /// Broyden's rank-one update `J += (dr - J s) s^T / (s^T s)`.
@@ -503,6 +532,22 @@ mod tests {
     fn empty_problems_are_refused() {
         let problem = Problem { start: Material::table2(), variables: vec![], targets: vec![], budget: 5 };
         assert!(calibrate(&problem, &mut |m| Ok(model(m)), &mut |_| {}).is_err());
+    }
+
+    #[test]
+    fn a_variable_held_at_its_bound_leaves_the_others_to_compensate() {
+        // r = z0 + z1 - 1 with z0 at its upper bound: the whole step must go to z1.
+        use MicroParam as X;
+        let vars =
+            vec![var("a", vec![X::ContactModulus], 1e10, 1e11), var("b", vec![X::BondModulus], 1e10, 1e12)];
+        let z = [1e11f64.ln(), 1e11f64.ln()];
+        let step = lm_step(&[vec![1.0, 1.0]], &[-0.6], 1e-6, &vars, &z);
+        assert_eq!(step[0], 0.0);
+        assert!((step[1] - 0.6).abs() < 1e-3, "{step:?}");
+        // Free of its bound, the least-norm split is even.
+        let z = [1e10f64.ln() + 1.0, 1e11f64.ln()];
+        let step = lm_step(&[vec![1.0, 1.0]], &[-0.6], 1e-6, &vars, &z);
+        assert!((step[0] - 0.3).abs() < 1e-3 && (step[1] - 0.3).abs() < 1e-3, "{step:?}");
     }
 
     #[test]
