@@ -66,6 +66,24 @@ pub enum CoreError {
         /// Limit as a fraction of the particle radius.
         fraction: f64,
     },
+    /// A wall moved further in one step than the runaway limit allows: it would pass through
+    /// particles without ever touching them.
+    #[error(
+        "runaway wall {wall} at step {step}: moved {displacement:e} m in one step, limit {limit:e} m \
+         ({fraction} of the smallest radius)"
+    )]
+    WallRunaway {
+        /// Step counter when the fault was detected.
+        step: u64,
+        /// Index of the first runaway wall.
+        wall: usize,
+        /// Distance the wall would move in that step (m).
+        displacement: f64,
+        /// The allowed displacement per step (m).
+        limit: f64,
+        /// Limit as a fraction of the smallest particle radius.
+        fraction: f64,
+    },
     /// The world has no particles where some are needed (e.g. for a time step).
     #[error("the world has no particles")]
     Empty,

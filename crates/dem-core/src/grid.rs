@@ -6,6 +6,16 @@ use crate::par::CHUNK;
 use glam::DVec2;
 use rayon::prelude::*;
 
+/// Number of cells of edge `cell` covering `extent`, as a float; 1 when both are infinite.
+fn cells_along(extent: f64, cell: f64) -> f64 {
+    let n = (extent / cell).floor() + 1.0;
+    if n.is_nan() {
+        1.0
+    } else {
+        n
+    }
+}
+
 /// A uniform grid of square cells over the bounding box of a point set.
 #[derive(Debug, Clone)]
 pub struct CellGrid {
@@ -33,17 +43,14 @@ impl CellGrid {
         }
         let extent = (hi - lo).max(DVec2::splat(0.0));
         let mut cell = min_cell.max(f64::MIN_POSITIVE);
-        let max_cells = 4 * pos.len() + 16;
-        loop {
-            let nx = (extent.x / cell).floor() as usize + 1;
-            let ny = (extent.y / cell).floor() as usize + 1;
-            if nx.saturating_mul(ny) <= max_cells {
-                break;
-            }
+        let max_cells = (4 * pos.len() + 16) as f64;
+        // Counted in f64: coordinates far apart (up to f64::MAX, or an infinite extent) end
+        // in one huge cell instead of an overflowing cell count.
+        while cells_along(extent.x, cell) * cells_along(extent.y, cell) > max_cells {
             cell *= 2.0;
         }
-        let nx = (extent.x / cell).floor() as usize + 1;
-        let ny = (extent.y / cell).floor() as usize + 1;
+        let nx = cells_along(extent.x, cell) as usize;
+        let ny = cells_along(extent.y, cell) as usize;
         let cell_of = |p: DVec2| -> usize {
             let cx = (((p.x - lo.x) / cell) as usize).min(nx - 1);
             let cy = (((p.y - lo.y) / cell) as usize).min(ny - 1);

@@ -375,6 +375,23 @@ fn integrate(world: &mut World, inv_mass: &[f64], inv_inertia: &[f64], fire: Opt
     // Under FIRE the translational damping is FIRE's mixing.
     let translational = if fire.is_some() { DampingParams::NONE } else { damping };
     let runaway = world.config.runaway_fraction;
+    // The smallest radius at the last rebuild is skin / skin_fraction.
+    let wall_limit = runaway * world.verlet.skin / world.config.skin_fraction;
+    if let Some((wall, d)) = world
+        .walls
+        .iter()
+        .map(|w| (w.velocity * dt).length())
+        .enumerate()
+        .find(|&(_, d)| d > wall_limit || d.is_nan())
+    {
+        return Err(CoreError::WallRunaway {
+            step: world.clock.step,
+            wall,
+            displacement: d,
+            limit: wall_limit,
+            fraction: runaway,
+        });
+    }
     let p = &mut world.particles;
     let (force, moment, mass, inertia, radius, fixity) =
         (&p.force[..], &p.moment[..], &p.mass[..], &p.inertia[..], &p.radius[..], &p.fixity[..]);

@@ -33,7 +33,8 @@ pub struct WorldConfig {
     /// Body-force acceleration (m/s^2), zero by default.
     pub gravity: DVec2,
     /// Runaway limit: a particle moving more than this fraction of its radius in one step
-    /// stops the run with [`CoreError::Runaway`], in `(0, 1]`.
+    /// stops the run with [`CoreError::Runaway`], a wall moving more than this fraction of the
+    /// smallest radius with [`CoreError::WallRunaway`]; in `(0, 1]`.
     pub runaway_fraction: f64,
 }
 
@@ -750,7 +751,7 @@ impl World {
         self.check_consistency()
     }
 
-    /// Checks array lengths and indices of a deserialised state.
+    /// Checks array lengths, indices, sort orders and pair-bond links of a deserialised state.
     fn check_consistency(&self) -> Result<()> {
         let p = &self.particles;
         let n = p.pos.len();
@@ -775,9 +776,41 @@ impl World {
         if let Some(c) = self.pairs.iter().find(|c| bad(c.i, c.j)) {
             return Err(CoreError::IndexOutOfRange { what: "pair particle", index: c.j as usize, len: n });
         }
+        let sorted = |a: (u32, u32), b: (u32, u32)| a < b;
+        if !self.bonds.windows(2).all(|w| sorted((w[0].i, w[0].j), (w[1].i, w[1].j))) {
+            return Err(CoreError::Checkpoint("bonds are not sorted by (i, j) without duplicates".into()));
+        }
+        if !self.pairs.windows(2).all(|w| sorted((w[0].i, w[0].j), (w[1].i, w[1].j))) {
+            return Err(CoreError::Checkpoint("pairs are not sorted by (i, j) without duplicates".into()));
+        }
+        // A stale list is rebuilt (and its bonds relinked) before the next step; a current one
+        // is used as it is, so each link must name the pair's own intact bond.
         let nb = self.bonds.len();
-        if let Some(c) = self.pairs.iter().find(|c| c.bond != pairs::NO_BOND && c.bond as usize >= nb) {
-            return Err(CoreError::IndexOutOfRange { what: "pair bond", index: c.bond as usize, len: nb });
+        let mut linked = 0;
+        for c in self.pairs.iter().filter(|c| c.bond != pairs::NO_BOND && !self.verlet.stale) {
+            let b = self.bonds.get(c.bond as usize).ok_or(CoreError::IndexOutOfRange {
+                what: "pair bond",
+                index: c.bond as usize,
+                len: nb,
+            })?;
+            if (b.i, b.j) != (c.i, c.j) || b.broken {
+                return Err(CoreError::Checkpoint(format!(
+                    "pair ({}, {}) links bond {} of particles ({}, {}){}",
+                    c.i,
+                    c.j,
+                    c.bond,
+                    b.i,
+                    b.j,
+                    if b.broken { ", a broken bond" } else { "" }
+                )));
+            }
+            linked += 1;
+        }
+        let intact = self.bonds.iter().filter(|b| !b.broken).count();
+        if !self.verlet.stale && linked != intact {
+            return Err(CoreError::Checkpoint(format!(
+                "{intact} intact bonds but {linked} pairs link one (the neighbour list is not stale)"
+            )));
         }
         if self.wall_contacts.len() != self.walls.len() {
             return Err(CoreError::Checkpoint("wall contact lists do not match walls".into()));

@@ -189,3 +189,71 @@ fn degenerate_rectangles_are_refused() {
     assert_eq!(field(Rect::from_size(1.0, f64::INFINITY)), "rect.max.y");
     assert_eq!(Rect::from_size(2.0, 3.0).unwrap().area(), 6.0);
 }
+
+#[test]
+fn checkpoints_whose_pairs_link_the_wrong_bond_are_refused() {
+    let mut w = world();
+    for k in 0..3 {
+        w.add_particle(DVec2::new(k as f64 * 1e-5, 0.0), 5e-6).unwrap();
+    }
+    assert_eq!(w.install_bonds(), 2);
+    Stepper::new().run(&mut w, 2).unwrap();
+    let mut v: serde_json::Value = serde_json::from_str(&w.to_json().unwrap()).unwrap();
+    assert_eq!(v["pairs"][0]["bond"], 0);
+    v["pairs"][0]["bond"] = 1.into();
+    v["verlet"]["stale"] = false.into();
+    let e = World::from_json(&v.to_string()).unwrap_err().to_string();
+    assert!(e.contains("pair (0, 1) links bond 1 of particles (1, 2)"), "{e}");
+    v["pairs"][0]["bond"] = u32::MAX.into();
+    let e = World::from_json(&v.to_string()).unwrap_err().to_string();
+    assert!(e.contains("2 intact bonds but 1 pairs"), "{e}");
+    v["pairs"][0]["bond"] = 0.into();
+    v["pairs"].as_array_mut().unwrap().swap(0, 1);
+    assert!(World::from_json(&v.to_string()).unwrap_err().to_string().contains("not sorted"));
+}
+
+#[test]
+fn a_wall_driven_into_the_specimen_at_absurd_speed_stops_the_run() {
+    // A bonded row of grains resting on a floor; the floor is driven up at 1e6 m/s (~3e-4 m,
+    // sixty radii, per step): it would pass through the grains between two neighbour
+    // rebuilds without touching them, so the step is refused naming the wall.
+    let mut w = world();
+    for k in 0..4 {
+        w.add_particle(DVec2::new(k as f64 * 1e-5, 5e-6), 5e-6).unwrap();
+    }
+    w.install_bonds();
+    let floor = w.add_wall(Wall::segment(DVec2::new(-1e-5, 0.0), DVec2::new(5e-5, 0.0)).unwrap());
+    let mut st = Stepper::new();
+    st.run(&mut w, 3).unwrap();
+    w.set_wall_velocity(floor, DVec2::new(0.0, 1e6)).unwrap();
+    let e = st.step(&mut w).unwrap_err();
+    match &e {
+        CoreError::WallRunaway { step, wall, displacement, limit, .. } => {
+            assert_eq!((*step, *wall), (3, floor));
+            assert!(*displacement > 1e-4 && *limit == 0.5 * 5e-6, "{e}");
+        }
+        other => panic!("unexpected {other:?}"),
+    }
+    assert!(e.to_string().contains("runaway wall 0 at step 3"), "{e}");
+    // A platen speed of a real test (0.5 m/s) is far below the limit.
+    w.set_wall_velocity(floor, DVec2::new(0.0, 0.5)).unwrap();
+    st.run(&mut w, 10).unwrap();
+}
+
+#[test]
+fn a_world_saved_right_after_removing_particles_reloads() {
+    // Removing particles leaves the pair-bond links stale until the next rebuild; such a
+    // state (e.g. a carved specimen saved before any step) is consistent and must reload.
+    let mut w = world();
+    for k in 0..4 {
+        w.add_particle(DVec2::new(k as f64 * 1e-5, 0.0), 5e-6).unwrap();
+    }
+    w.install_bonds();
+    Stepper::new().run(&mut w, 2).unwrap();
+    w.remove_particles(&[true, false, false, false]).unwrap();
+    let mut back = World::from_json(&w.to_json().unwrap()).unwrap();
+    Stepper::new().run(&mut back, 2).unwrap();
+    let mut w2 = w.clone();
+    Stepper::new().run(&mut w2, 2).unwrap();
+    assert_eq!(back, w2, "the reloaded world continues like the original");
+}

@@ -88,6 +88,12 @@ fn lammps_export_has_every_disk_and_intact_bond_with_the_disk_masses() {
     let (bi, bj) = (a.world.bonds()[0].i, a.world.bonds()[0].j);
     let mut json: serde_json::Value = serde_json::from_str(&a.world.to_json().unwrap()).unwrap();
     json["bonds"][0]["broken"] = serde_json::json!(true);
+    // As the stepper does on a break: the pair no longer links the bond.
+    for pair in json["pairs"].as_array_mut().unwrap() {
+        if pair["bond"] == 0 {
+            pair["bond"] = u32::MAX.into();
+        }
+    }
     a.world = dem_core::World::from_json(&json.to_string()).unwrap();
     let text = dem_pack::lammps_data(&a);
     let (header, body) = sections(&text);
