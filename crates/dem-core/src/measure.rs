@@ -23,7 +23,7 @@ impl Rect {
         Rect { min, max }
     }
     /// Rectangle from its corners; errors unless every coordinate is finite and
-    /// `min < max` on both axes.
+    /// `min < max` on both axes with a finite width and height.
     pub fn try_new(min: DVec2, max: DVec2) -> crate::Result<Rect> {
         for (field, v) in
             [("rect.min.x", min.x), ("rect.min.y", min.y), ("rect.max.x", max.x), ("rect.max.y", max.y)]
@@ -32,18 +32,18 @@ impl Rect {
                 return Err(crate::CoreError::InvalidParameter { field, value: v, allowed: "finite" });
             }
         }
-        if max.x <= min.x {
+        if !(max.x > min.x && (max.x - min.x).is_finite()) {
             return Err(crate::CoreError::InvalidParameter {
                 field: "rect.max.x",
                 value: max.x,
-                allowed: "> rect.min.x",
+                allowed: "> rect.min.x, with a finite width",
             });
         }
-        if max.y <= min.y {
+        if !(max.y > min.y && (max.y - min.y).is_finite()) {
             return Err(crate::CoreError::InvalidParameter {
                 field: "rect.max.y",
                 value: max.y,
-                allowed: "> rect.min.y",
+                allowed: "> rect.min.y, with a finite height",
             });
         }
         Ok(Rect { min, max })

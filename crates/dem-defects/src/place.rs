@@ -99,6 +99,9 @@ impl Placement {
     }
 }
 
+/// Largest number of pores [`place`] accepts (its cost grows as the square of the count).
+pub const MAX_PORES: usize = 1_000_000;
+
 /// Places the `spec.count()` pores of `spec` at random, reproducibly from `seed`.
 ///
 /// Each try draws, from a `Pcg64` seeded with `seed`, the centre `x` then `y` uniformly in
@@ -107,7 +110,7 @@ impl Placement {
 /// policy against the pores placed so far (pores are placed one after the other, never
 /// moved). `count = 0` returns no pores. Costs `O(N^2)` overlap tests.
 ///
-/// Errors: an invalid placement; [`DefectError::PoreDoesNotFit`] when `FullyInside` is
+/// Errors: an invalid placement; more than [`MAX_PORES`] pores; [`DefectError::PoreDoesNotFit`] when `FullyInside` is
 /// impossible (`2b > min(width, height)`); [`DefectError::PlacementFailed`] when a pore finds
 /// no admissible candidate within `max_tries_per_pore`, saying how many pores were placed and
 /// how many candidates each policy rejected.
@@ -115,6 +118,13 @@ pub fn place(spec: &PoreSpec, placement: &Placement, seed: u64) -> Result<Vec<El
     placement.validate()?;
     let region = placement.region;
     let n = spec.count();
+    if n > MAX_PORES {
+        return Err(DefectError::InvalidParameter {
+            field: "spec.count",
+            value: n as f64,
+            allowed: "<= 1e6 pores per placement",
+        });
+    }
     if n > 0
         && placement.boundary == BoundaryPolicy::FullyInside
         && 2.0 * spec.semi_minor() > region.width().min(region.height())

@@ -44,11 +44,19 @@ impl TryFrom<PoreSpecData> for PoreSpec {
 
 impl PoreSpec {
     /// `count` pores of aspect ratio `aspect_ratio` in `(0, 1]` and semi-minor axis
-    /// `semi_minor > 0` (m), i.e. semi-major axis `semi_minor / aspect_ratio` (must be finite).
+    /// `semi_minor > 0` (m), i.e. semi-major axis `semi_minor / aspect_ratio` (must be finite,
+    /// as must the pore area).
     pub fn new(count: usize, aspect_ratio: f64, semi_minor: f64) -> Result<PoreSpec> {
         let ar = self::aspect_ratio("spec.aspect_ratio", aspect_ratio)?;
         let b = positive("spec.semi_minor", semi_minor)?;
         positive("spec.semi_major", b / ar)?;
+        if !(PI * b * (b / ar)).is_finite() {
+            return Err(DefectError::InvalidParameter {
+                field: "spec.semi_minor",
+                value: b,
+                allowed: "finite, > 0, with a finite pore area pi b^2 / Ar",
+            });
+        }
         Ok(PoreSpec { count, aspect_ratio: ar, semi_minor: b })
     }
 

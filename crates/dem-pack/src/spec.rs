@@ -5,6 +5,7 @@ use crate::error::{PackError, Result};
 use crate::radii::RadiusDistribution;
 use dem_core::Material;
 use serde::{Deserialize, Serialize};
+use std::f64::consts::PI;
 
 /// Iteration caps and tolerances of the genesis stages (steps are engine time steps).
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
@@ -102,6 +103,9 @@ impl Default for PackSpec {
     }
 }
 
+/// Largest number of particles a request may need (about 4 GB of state).
+pub const MAX_PARTICLES: f64 = 2e7;
+
 fn check(field: &'static str, value: f64, ok: bool, allowed: impl Into<String>) -> Result<()> {
     if ok && value.is_finite() {
         Ok(())
@@ -144,6 +148,17 @@ impl PackSpec {
             small,
             small >= 5.0 * d,
             format!(">= 5 largest particle diameters ({:e} m)", 5.0 * d),
+        )?;
+        // Upper bound of the particle count (every disk at the smallest radius): a request
+        // that cannot fit in memory is refused here, not by an allocation failure.
+        let count = self.width * self.height * (1.0 - self.porosity) / (PI * self.r_min_scaled().powi(2));
+        check(
+            "particle_count",
+            count,
+            count <= MAX_PARTICLES,
+            format!(
+                "<= {MAX_PARTICLES:e} (width x height x (1 - porosity) / (pi r_min^2) at this resolution)"
+            ),
         )?;
         let c = &self.control;
         check(
