@@ -63,6 +63,27 @@ impl BendConfig {
     pub fn senb() -> BendConfig {
         BendConfig { notch_depth: 0.375e-3, ..BendConfig::default() }
     }
+
+    /// Checks every field on its own; [`BendRun::new`] also checks span and notch against
+    /// the beam.
+    pub fn validate(&self) -> Result<()> {
+        check("pin_speed", self.pin_speed, self.pin_speed > 0.0, "> 0 m/s")?;
+        check("span", self.span, self.span > 0.0, "> 0 m")?;
+        check("contact_friction", self.contact_friction, self.contact_friction >= 0.0, ">= 0")?;
+        check(
+            "post_peak_fraction",
+            self.post_peak_fraction,
+            self.post_peak_fraction > 0.0 && self.post_peak_fraction < 1.0,
+            "in (0, 1)",
+        )?;
+        check("deflection_cap", self.deflection_cap, self.deflection_cap > 0.0, "> 0")?;
+        check("sample_every", self.sample_every as f64, self.sample_every >= 1, ">= 1")?;
+        check("notch_depth", self.notch_depth, self.notch_depth >= 0.0, ">= 0 m")?;
+        check("notch_width", self.notch_width, self.notch_width >= 0.0, ">= 0 m")?;
+        check("max_steps", self.max_steps as f64, self.max_steps >= 1, ">= 1")?;
+        self.damping.validate()?;
+        Ok(())
+    }
 }
 
 /// One sample of a bending test.
@@ -166,19 +187,7 @@ pub struct BendRun {
 impl BendRun {
     /// Validates the settings, notches a copy of the beam and places supports and pin.
     pub fn new(assembly: &Assembly, config: &BendConfig) -> Result<BendRun> {
-        check("pin_speed", config.pin_speed, config.pin_speed > 0.0, "> 0 m/s")?;
-        check("span", config.span, config.span > 0.0, "> 0 m")?;
-        check("contact_friction", config.contact_friction, config.contact_friction >= 0.0, ">= 0")?;
-        check(
-            "post_peak_fraction",
-            config.post_peak_fraction,
-            config.post_peak_fraction > 0.0 && config.post_peak_fraction < 1.0,
-            "in (0, 1)",
-        )?;
-        check("deflection_cap", config.deflection_cap, config.deflection_cap > 0.0, "> 0")?;
-        check("sample_every", config.sample_every as f64, config.sample_every >= 1, ">= 1")?;
-        check("notch_depth", config.notch_depth, config.notch_depth >= 0.0, ">= 0 m")?;
-        check("notch_width", config.notch_width, config.notch_width >= 0.0, ">= 0 m")?;
+        config.validate()?;
         let mut world = assembly.world.clone();
         if world.particles().is_empty() {
             return Err(LabError::Specimen("the beam has no particles".into()));

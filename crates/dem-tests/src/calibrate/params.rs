@@ -126,6 +126,18 @@ impl FreeVariable {
                 )));
             }
         }
+        // Both bounds must give a valid material (e.g. a friction angle below pi/2), so that a
+        // search never evaluates a material the engine refuses.
+        for (bound, value) in [("min", self.min), ("max", self.max)] {
+            let mut m = *start;
+            self.apply(&mut m, start, value);
+            m.validate().map_err(|e| {
+                LabError::Calibration(format!(
+                    "free variable '{}': bound {bound} = {value:e} gives an invalid material: {e}",
+                    self.name
+                ))
+            })?;
+        }
         Ok(())
     }
 

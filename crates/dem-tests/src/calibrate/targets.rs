@@ -79,6 +79,10 @@ impl MacroProperty {
     }
 }
 
+/// Smallest relative tolerance of a target: below it the residual's scale `ln(1 + tol)`
+/// loses its precision.
+pub const MIN_REL_TOL: f64 = 1e-6;
+
 /// One target as written in a targets file (in the key's unit).
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
@@ -117,13 +121,25 @@ impl Target {
                 }
             })));
         }
+        let value = spec.value * property.unit_to_si();
+        if !value.is_finite() {
+            return Err(bad(format!("value {} overflows in SI units", spec.value)));
+        }
         let tolerance = match (property.logarithmic(), spec.rel_tol, spec.abs_tol) {
-            (true, Some(r), None) if r > 0.0 && r < 1.0 => r,
-            (false, None, Some(a)) if a > 0.0 && a.is_finite() => a * property.unit_to_si(),
-            (true, _, _) => return Err(bad("needs 'rel_tol' in (0, 1) and no 'abs_tol'".into())),
-            (false, _, _) => return Err(bad("needs 'abs_tol' > 0 and no 'rel_tol'".into())),
+            (true, Some(r), None) if (MIN_REL_TOL..1.0).contains(&r) => r,
+            (false, None, Some(a)) if a > 0.0 && (a * property.unit_to_si()).is_finite() => {
+                a * property.unit_to_si()
+            }
+            (true, r, a) => return Err(bad(format!(
+                "needs 'rel_tol' in [{MIN_REL_TOL:e}, 1) and no 'abs_tol' (rel_tol = {r:?}, abs_tol = {a:?})"
+            ))),
+            (false, r, a) => {
+                return Err(bad(format!(
+                    "needs finite 'abs_tol' > 0 and no 'rel_tol' (rel_tol = {r:?}, abs_tol = {a:?})"
+                )))
+            }
         };
-        Ok(Target { property, value: spec.value * property.unit_to_si(), tolerance })
+        Ok(Target { property, value, tolerance })
     }
 
     /// Residual of a measured value in tolerance units: `ln(y / y*) / ln(1 + tol)` on the log
