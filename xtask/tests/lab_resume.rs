@@ -1,5 +1,6 @@
-//! `cargo xtask lab` as a user runs it: a UCS killed with SIGKILL mid-run and resumed with
-//! `--resume` ends with the same result and the same VTK files as an uninterrupted run;
+//! `cargo xtask lab` as a user runs it: a UCS killed with SIGKILL mid-run, then killed again
+//! at three seeded points of its resumed runs, and finally resumed with `--resume` ends with
+//! the same result and the same VTK files as an uninterrupted run;
 //! damaged checkpoints, checkpoints of other settings and damaged assembly files stop the
 //! command with an error naming the file and the problem, before any stepping.
 
@@ -66,6 +67,21 @@ fn files(dir: &Path) -> Vec<(String, Vec<u8>)> {
     v
 }
 
+/// Delays (ms) after the start of each resumed run at which it is killed again, from a fixed
+/// seed (`LAB_KILL_SEED` overrides it); short enough to end before the run does.
+fn kill_delays() -> Vec<u64> {
+    let seed: u64 = std::env::var("LAB_KILL_SEED").ok().and_then(|s| s.parse().ok()).unwrap_or(1);
+    let mut x = seed.wrapping_mul(0x9e37_79b9_7f4a_7c15) | 1;
+    (0..3)
+        .map(|_| {
+            x ^= x << 13;
+            x ^= x >> 7;
+            x ^= x << 17;
+            50 + x % 400
+        })
+        .collect()
+}
+
 #[test]
 fn a_ucs_killed_with_sigkill_resumes_to_the_uninterrupted_result() {
     let (a, b) = (scratch("plain"), scratch("killed"));
@@ -87,6 +103,17 @@ fn a_ucs_killed_with_sigkill_resumes_to_the_uninterrupted_result() {
     let status = child.wait().unwrap();
     assert!(!status.success(), "the child was killed, not finished");
     assert!(!b.join("result.json").exists(), "killed before the end of the run");
+    // Killed again at seeded points of resumed runs (possibly while a checkpoint or a
+    // snapshot is being written): each resume starts from the last complete checkpoint.
+    for delay in kill_delays() {
+        let resume = [&args[..], &["--resume"]].concat();
+        let mut child =
+            Command::new(XTASK).args(&resume).stdout(Stdio::null()).stderr(Stdio::null()).spawn().unwrap();
+        std::thread::sleep(Duration::from_millis(delay));
+        child.kill().unwrap();
+        assert!(!child.wait().unwrap().success(), "killed {delay} ms into a resumed run, not finished");
+        assert!(ckpt.exists() && !b.join("result.json").exists());
+    }
 
     let o = ok(xtask(&args, &["--resume"]));
     let log = String::from_utf8_lossy(&o.stderr);

@@ -1,5 +1,6 @@
 //! `cargo xtask study <file>` with a tiny custom study (`fixtures/tiny-modulus.json`, nine
-//! elastic runs, a few seconds): a study killed with SIGKILL midway and restarted reuses its
+//! elastic runs, a few seconds): a study killed with SIGKILL at three seeded points (after a
+//! seeded number of finished runs, a seeded delay into the next) and restarted reuses its
 //! finished runs and ends with the same outputs as an uninterrupted study; bad study files
 //! (unknown field, negative N, Ar > 1, a grid that cannot be placed) stop it with an error
 //! naming the file, the field and the problem before any run starts.
@@ -45,7 +46,11 @@ fn runs(dir: &Path) -> Vec<(String, Value)> {
         .map(|e| e.unwrap().path())
         .filter(|p| p.extension().is_some_and(|x| x == "json"))
         .map(|p| {
-            let mut j: Value = serde_json::from_str(&std::fs::read_to_string(&p).unwrap()).unwrap();
+            let text = std::fs::read_to_string(&p).unwrap();
+            // A sealed run file: a header line (length, checksum), then the run's JSON.
+            let (head, json) = text.split_once('\n').unwrap();
+            assert!(head.starts_with("{\"format\":\"ceramdem-run\""), "{}: {head}", p.display());
+            let mut j: Value = serde_json::from_str(json).unwrap();
             j.as_object_mut().unwrap().remove("seconds");
             (p.file_name().unwrap().to_string_lossy().to_string(), j)
         })
@@ -54,25 +59,49 @@ fn runs(dir: &Path) -> Vec<(String, Value)> {
     v
 }
 
+/// Kill points of the study, from a fixed seed (`STUDY_KILL_SEED` overrides it): the number
+/// of finished runs to wait for, then a delay into the next run (ms).
+fn kill_points() -> Vec<(usize, u64)> {
+    let seed: u64 = std::env::var("STUDY_KILL_SEED").ok().and_then(|s| s.parse().ok()).unwrap_or(1);
+    let mut x = seed.wrapping_mul(0x9e37_79b9_7f4a_7c15) | 1;
+    let mut next = |n: u64| {
+        x ^= x << 13;
+        x ^= x >> 7;
+        x ^= x << 17;
+        x % n
+    };
+    let mut points: Vec<(usize, u64)> = (0..3).map(|k| (1 + 2 * k + next(2) as usize, next(150))).collect();
+    points.sort();
+    points
+}
+
 #[test]
-fn a_study_killed_midway_resumes_to_the_outputs_of_an_uninterrupted_study() {
+fn a_study_killed_at_several_points_resumes_to_the_outputs_of_an_uninterrupted_study() {
     let (a, b) = (scratch("plain"), scratch("killed"));
     ok(study(&fixture(), &a).output().unwrap());
     let (da, db) = (a.join("tiny-modulus"), b.join("tiny-modulus"));
     assert_eq!(runs(&da).len(), 9);
 
-    let mut child = study(&fixture(), &b).stdout(Stdio::null()).stderr(Stdio::null()).spawn().unwrap();
-    let t0 = Instant::now();
-    while runs_or_empty(&db) < 3 {
-        assert!(t0.elapsed() < Duration::from_secs(120), "no runs appeared");
-        assert!(child.try_wait().unwrap().is_none(), "the study ended before it was killed");
-        std::thread::sleep(Duration::from_millis(10));
+    let mut before = Vec::new();
+    for (target, delay) in kill_points() {
+        let mut child = study(&fixture(), &b).stdout(Stdio::null()).stderr(Stdio::null()).spawn().unwrap();
+        let t0 = Instant::now();
+        while runs_or_empty(&db) < target {
+            assert!(t0.elapsed() < Duration::from_secs(120), "no runs appeared");
+            assert!(child.try_wait().unwrap().is_none(), "the study ended before it was killed");
+            std::thread::sleep(Duration::from_millis(10));
+        }
+        std::thread::sleep(Duration::from_millis(delay));
+        child.kill().unwrap(); // SIGKILL
+        assert!(!child.wait().unwrap().success());
+        let now = runs(&db);
+        assert!(now.len() >= target && now.len() < 9, "killed midway: {} of 9 runs", now.len());
+        for (name, run) in &before {
+            assert!(now.iter().any(|(n, r)| n == name && r == run), "{name} kept across kills");
+        }
+        before = now;
+        assert!(!db.join("summary.json").exists());
     }
-    child.kill().unwrap(); // SIGKILL
-    assert!(!child.wait().unwrap().success());
-    let before = runs(&db);
-    assert!(before.len() >= 3 && before.len() < 9, "killed midway: {} of 9 runs", before.len());
-    assert!(!db.join("summary.json").exists());
 
     let o = ok(study(&fixture(), &b).output().unwrap());
     let log = String::from_utf8_lossy(&o.stderr);

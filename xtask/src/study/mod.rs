@@ -6,7 +6,10 @@
 mod failure;
 mod json_path;
 pub(crate) mod modulus;
+pub mod run_file;
 pub mod runner;
+#[cfg(test)]
+mod runner_tests;
 mod spec;
 mod strength;
 pub(crate) mod table1;

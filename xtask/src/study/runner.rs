@@ -1,5 +1,5 @@
-//! Runs a study's jobs in parallel, each finished run written atomically to
-//! `<dir>/runs/<id>.json`; a rerun loads finished runs instead of recomputing them, so a
+//! Runs a study's jobs in parallel, each finished run written atomically and sealed to
+//! `<dir>/runs/<id>.json` ([`super::run_file`]); a rerun loads finished runs instead of recomputing them, so a
 //! killed study resumes where it stopped. Callers put a [`fingerprint`] of the settings into
 //! `dir`, so changed settings start a fresh cache. A job that fails or panics is recorded as failed
 //! (`<id>.failed.txt`) without stopping the others.
@@ -65,11 +65,9 @@ pub fn run_jobs<T: Serialize + DeserializeOwned + Send>(
         mine.par_iter()
             .map(|job| {
                 let path = path_of(&job.id);
-                if let Ok(text) = std::fs::read_to_string(&path) {
-                    if let Ok(v) = serde_json::from_str::<T>(&text) {
-                        done.fetch_add(1, Ordering::SeqCst);
-                        return (job.id.clone(), Ok(v));
-                    }
+                if let Some(v) = super::run_file::read::<T>(&path) {
+                    done.fetch_add(1, Ordering::SeqCst);
+                    return (job.id.clone(), Ok(v));
                 }
                 if opts.merge {
                     return (
@@ -88,10 +86,7 @@ pub fn run_jobs<T: Serialize + DeserializeOwned + Send>(
                         Err(format!("panicked: {msg}"))
                     });
                 let outcome = match outcome {
-                    Ok(v) => match serde_json::to_string_pretty(&v).map_err(|e| e.to_string()) {
-                        Ok(text) => write_atomic(&path, &text).map(|_| v),
-                        Err(e) => Err(e),
-                    },
+                    Ok(v) => super::run_file::write(&path, &v).map(|_| v),
                     Err(e) => {
                         let _ = write_atomic(&runs.join(format!("{}.failed.txt", job.id)), &e);
                         Err(e)

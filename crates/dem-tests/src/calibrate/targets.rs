@@ -130,9 +130,11 @@ impl Target {
             (false, None, Some(a)) if a > 0.0 && (a * property.unit_to_si()).is_finite() => {
                 a * property.unit_to_si()
             }
-            (true, r, a) => return Err(bad(format!(
+            (true, r, a) => {
+                return Err(bad(format!(
                 "needs 'rel_tol' in [{MIN_REL_TOL:e}, 1) and no 'abs_tol' (rel_tol = {r:?}, abs_tol = {a:?})"
-            ))),
+            )))
+            }
             (false, r, a) => {
                 return Err(bad(format!(
                     "needs finite 'abs_tol' > 0 and no 'rel_tol' (rel_tol = {r:?}, abs_tol = {a:?})"
