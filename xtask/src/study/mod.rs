@@ -11,6 +11,8 @@ pub mod runner;
 #[cfg(test)]
 mod runner_tests;
 mod spec;
+#[cfg(test)]
+mod spec_props;
 mod strength;
 pub(crate) mod table1;
 mod table4;
