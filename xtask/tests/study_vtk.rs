@@ -21,7 +21,10 @@ fn runs(out: &Path) -> Vec<(String, Value)> {
         .flatten()
         .filter(|e| e.file_name().to_string_lossy().ends_with(".json"))
         .map(|e| {
-            let mut run: Value = serde_json::from_str(&std::fs::read_to_string(e.path()).unwrap()).unwrap();
+            let text = std::fs::read_to_string(e.path()).unwrap();
+            // A sealed run file: a header line (length, checksum), then the run's JSON.
+            let json = text.split_once('\n').map_or(&text[..], |(_, rest)| rest);
+            let mut run: Value = serde_json::from_str(json).unwrap();
             run.as_object_mut().unwrap().remove("seconds");
             (e.file_name().to_string_lossy().into_owned(), run)
         })

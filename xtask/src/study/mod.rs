@@ -7,10 +7,15 @@ mod cost;
 mod failure;
 mod json_path;
 pub(crate) mod modulus;
+pub mod run_file;
 pub mod runner;
+#[cfg(test)]
+mod runner_tests;
 mod shard;
 mod slurm;
 mod spec;
+#[cfg(test)]
+mod spec_props;
 mod specimens;
 mod strength;
 pub(crate) mod table1;

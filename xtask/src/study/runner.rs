@@ -1,5 +1,5 @@
-//! Runs a study's jobs in parallel, each finished run written atomically to
-//! `<dir>/runs/<id>.json`; a rerun loads finished runs instead of recomputing them, so a
+//! Runs a study's jobs in parallel, each finished run written atomically and sealed to
+//! `<dir>/runs/<id>.json` ([`super::run_file`]); a rerun loads finished runs instead of recomputing them, so a
 //! killed study resumes where it stopped. Callers put a [`fingerprint`] of the settings into
 //! `dir`, so changed settings start a fresh cache. A job that fails or panics is recorded as failed
 //! (`<id>.failed.txt`) without stopping the others. Shards split the jobs by expected cost
@@ -63,8 +63,7 @@ pub fn write_atomic(path: &Path, text: &str) -> Result<(), String> {
 
 /// Whether the run file of a job is in the cache and readable as a `T`.
 fn cached<T: DeserializeOwned>(path: &Path) -> Option<T> {
-    let text = std::fs::read_to_string(path).ok()?;
-    serde_json::from_str::<T>(&text).ok()
+    super::run_file::read::<T>(path)
 }
 
 /// Runs the jobs of shard `i` of `n` (`opts.shard`, assigned by [`super::shard::assign`] over
@@ -132,10 +131,7 @@ pub fn run_jobs<T: Serialize + DeserializeOwned + Send>(
                         Err(format!("panicked: {msg}"))
                     });
                 let outcome = match outcome {
-                    Ok(v) => match serde_json::to_string_pretty(&v).map_err(|e| e.to_string()) {
-                        Ok(text) => write_atomic(&path, &text).map(|_| v),
-                        Err(e) => Err(e),
-                    },
+                    Ok(v) => super::run_file::write(&path, &v).map(|_| v),
                     Err(e) => {
                         let _ = write_atomic(&runs.join(format!("{}.failed.txt", job.id)), &e);
                         Err(e)
