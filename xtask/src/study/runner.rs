@@ -130,10 +130,15 @@ pub fn run_jobs<T: Serialize + DeserializeOwned + Send>(
                             .unwrap_or_else(|| "unknown panic".into());
                         Err(format!("panicked: {msg}"))
                     });
+                let failure_note = runs.join(format!("{}.failed.txt", job.id));
                 let outcome = match outcome {
-                    Ok(v) => super::run_file::write(&path, &v).map(|_| v),
+                    Ok(v) => super::run_file::write(&path, &v).map(|_| {
+                        // A retried run that now succeeds leaves no stale failure note.
+                        let _ = std::fs::remove_file(&failure_note);
+                        v
+                    }),
                     Err(e) => {
-                        let _ = write_atomic(&runs.join(format!("{}.failed.txt", job.id)), &e);
+                        let _ = write_atomic(&failure_note, &e);
                         Err(e)
                     }
                 };

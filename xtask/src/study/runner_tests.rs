@@ -96,6 +96,18 @@ fn a_failing_and_a_panicking_job_are_recorded_and_the_others_finish() {
     let again = run_jobs(&dir, jobs(&calls), &opts()).unwrap();
     assert_eq!(calls.load(Ordering::SeqCst), 2);
     assert_eq!(again.iter().filter(|(_, r)| r.is_ok()).count(), 4);
+
+    // A retried job that now succeeds leaves its run file and no failure note.
+    let fixed: Vec<Job<Run>> = vec![Job {
+        id: "diverged".into(),
+        cost: 1.0,
+        work: Box::new(|| Ok(Run { id: "diverged".into(), value: 2.0 })),
+    }];
+    let out = run_jobs(&dir, fixed, &opts()).unwrap();
+    assert!(out[0].1.is_ok());
+    assert!(run_path(&dir, "diverged").exists());
+    assert!(failed("diverged").is_err(), "the stale failure note is removed");
+    assert!(failed("panics").is_ok(), "other notes stay");
     std::fs::remove_dir_all(&dir).unwrap();
 }
 
