@@ -38,6 +38,27 @@ pub struct PoreRunKey {
     pub q: f64,
 }
 
+impl PoreRunKey {
+    /// The key of seed `seed` and setting `(aspect ratio, count, paper count, semi-minor axis)`
+    /// with the pore measures of its carve report.
+    pub(super) fn new(
+        seed: u64,
+        setting: (f64, usize, usize, f64),
+        report: &dem_defects::CarveReport,
+    ) -> Self {
+        let (aspect_ratio, count, paper_count, semi_minor) = setting;
+        PoreRunKey {
+            seed,
+            aspect_ratio,
+            count,
+            paper_count,
+            semi_minor,
+            p: report.content,
+            q: report.eccentricity,
+        }
+    }
+}
+
 /// One elastic run.
 #[derive(Debug, Clone, Serialize, Deserialize)]
 pub struct ModulusRun {
@@ -276,15 +297,7 @@ fn measure(
     let e = r.properties.youngs_modulus.ok_or("too few samples in the modulus window")?;
     let eg = r.properties.youngs_modulus_gauge.ok_or("too few samples in the modulus window")?;
     Ok(ModulusRun {
-        key: PoreRunKey {
-            seed,
-            aspect_ratio,
-            count,
-            paper_count,
-            semi_minor,
-            p: report.content,
-            q: report.eccentricity,
-        },
+        key: PoreRunKey::new(seed, (aspect_ratio, count, paper_count, semi_minor), &report),
         removed_fraction: report.removed_solid_fraction,
         youngs_modulus: e,
         youngs_modulus_gauge: eg,

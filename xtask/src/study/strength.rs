@@ -159,15 +159,7 @@ fn measure(
     let p = r.properties;
     let every = (r.samples.len() / 300).max(1);
     Ok(StrengthRun {
-        key: PoreRunKey {
-            seed,
-            aspect_ratio,
-            count,
-            paper_count,
-            semi_minor,
-            p: report.content,
-            q: report.eccentricity,
-        },
+        key: PoreRunKey::new(seed, (aspect_ratio, count, paper_count, semi_minor), &report),
         youngs_modulus: p.youngs_modulus,
         ucs: p.peak_stress,
         crack_initiation: p.crack_initiation_stress,
