@@ -6,12 +6,11 @@ use crate::error::{CoreError, Result};
 use serde::{Deserialize, Serialize};
 use std::path::{Path, PathBuf};
 
-/// The temporary sibling `<path>.<pid>.tmp` used by [`write_atomic`]: named after the
-/// process, so that two processes saving the same file (e.g. cluster shards packing the same
-/// specimen) never write into one temporary file.
+/// The temporary sibling `<path>.tmp` used by [`write_atomic`]: a fixed name, so a run that
+/// resumes after being killed mid-write overwrites the leftover instead of leaving it.
 pub fn temp_path(path: &Path) -> PathBuf {
     let mut name = path.file_name().map(|n| n.to_os_string()).unwrap_or_default();
-    name.push(format!(".{}.tmp", std::process::id()));
+    name.push(".tmp");
     path.with_file_name(name)
 }
 
@@ -19,16 +18,29 @@ fn file_error(path: &Path, reason: impl std::fmt::Display) -> CoreError {
     CoreError::File { path: path.display().to_string(), reason: reason.to_string() }
 }
 
-/// Writes `bytes` to `<path>.<pid>.tmp`, flushes it to disk, then renames it over `path`: readers
-/// see either the old file or the whole new one, also after a crash or `SIGKILL`.
+/// Writes `bytes` to `<path>.tmp`, flushes it to disk, then renames it over `path`: readers
+/// see either the old file or the whole new one, also after a crash or `SIGKILL`. For a file
+/// that one process writes at a time (checkpoints, snapshots, run files).
 pub fn write_atomic(path: &Path, bytes: &[u8]) -> Result<()> {
+    write_through(path, &temp_path(path), bytes)
+}
+
+/// As [`write_atomic`] through `<path>.<pid>.tmp`, for files that several processes may write
+/// at once with the same content (e.g. cluster shards packing the same specimen): each writes
+/// its own temporary file, and the last rename wins.
+pub fn write_atomic_shared(path: &Path, bytes: &[u8]) -> Result<()> {
+    let mut name = path.file_name().map(|n| n.to_os_string()).unwrap_or_default();
+    name.push(format!(".{}.tmp", std::process::id()));
+    write_through(path, &path.with_file_name(name), bytes)
+}
+
+fn write_through(path: &Path, tmp: &Path, bytes: &[u8]) -> Result<()> {
     use std::io::Write;
-    let tmp = temp_path(path);
-    let mut f = std::fs::File::create(&tmp).map_err(|e| file_error(&tmp, e))?;
-    f.write_all(bytes).map_err(|e| file_error(&tmp, e))?;
-    f.sync_all().map_err(|e| file_error(&tmp, e))?;
+    let mut f = std::fs::File::create(tmp).map_err(|e| file_error(tmp, e))?;
+    f.write_all(bytes).map_err(|e| file_error(tmp, e))?;
+    f.sync_all().map_err(|e| file_error(tmp, e))?;
     drop(f);
-    std::fs::rename(&tmp, path).map_err(|e| file_error(path, e))
+    std::fs::rename(tmp, path).map_err(|e| file_error(path, e))
 }
 
 /// FNV-1a 64-bit hash of `bytes` (a fast checksum against accidental corruption, not a

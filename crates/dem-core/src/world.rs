@@ -763,7 +763,7 @@ impl World {
         Ok(w)
     }
 
-    /// Writes the JSON state atomically: to `<path>.<pid>.tmp`, then renamed over `path`.
+    /// Writes the JSON state atomically: to `<path>.tmp`, then renamed over `path`.
     pub fn save(&self, path: &Path) -> Result<()> {
         let text = self.to_json()?;
         crate::files::write_atomic(path, text.as_bytes()).map_err(|e| CoreError::Checkpoint(e.to_string()))

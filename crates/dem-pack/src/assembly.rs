@@ -2,7 +2,7 @@
 //! saved and loaded as JSON (every `f64` round-trips exactly).
 
 use crate::error::{PackError, Result};
-use dem_core::files::{is_sealed, read_text, seal, unseal, write_atomic};
+use dem_core::files::{is_sealed, read_text, seal, unseal, write_atomic_shared};
 use dem_core::{CoreError, Rect, World};
 use serde::{Deserialize, Serialize};
 use std::path::Path;
@@ -79,7 +79,8 @@ impl Assembly {
         let err = |e: String| PackError::File { path: path.display().to_string(), reason: e };
         let text = serde_json::to_string(self).map_err(|e| err(e.to_string()))?;
         let sealed = seal(ASSEMBLY_FORMAT, ASSEMBLY_VERSION, &text);
-        write_atomic(path, sealed.as_bytes()).map_err(|e| err(reason(e)))
+        // Several cluster shards may save the same specimen at once.
+        write_atomic_shared(path, sealed.as_bytes()).map_err(|e| err(reason(e)))
     }
 
     /// Reads an assembly written by [`Assembly::save`] (or a plain-JSON assembly of earlier
