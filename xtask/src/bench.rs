@@ -1,4 +1,4 @@
-//! `cargo xtask bench step`: engine throughput on a bonded, randomly packed specimen of N
+//! `cargo xtask bench step` (`bench ucs` is in [`crate::bench_ucs`]): engine throughput on a bonded, randomly packed specimen of N
 //! disks at Table 2 radii (packed by dem-pack with a shortened genesis: the bench measures
 //! stepping, not packing quality), printed as one JSON line.
 
@@ -13,6 +13,8 @@ use std::time::Instant;
 pub enum Bench {
     /// Stepping throughput (particle-steps per second).
     Step(StepArgs),
+    /// One UCS test to 80 % post-peak, timed (default: the paper's resolution).
+    Ucs(crate::bench_ucs::UcsBenchArgs),
 }
 
 /// Arguments of `cargo xtask bench step`.
@@ -36,6 +38,7 @@ pub struct StepArgs {
 pub fn run(which: Bench) -> CmdResult {
     match which {
         Bench::Step(a) => step(a),
+        Bench::Ucs(a) => crate::bench_ucs::ucs(a),
     }
 }
 

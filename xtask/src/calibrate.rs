@@ -298,7 +298,7 @@ mod tests {
             free,
             budget: 15,
             scales: BTreeMap::from([("tiny".to_string(), Table1Scale { resolution: 8.0, seeds: vec![1] })]),
-            ucs: UcsSpeed { platen_speed: 0.5 },
+            ucs: UcsSpeed { platen_speed: 0.5, elastic_factor: None },
             bending: BendSpeed { pin_speed: 0.1 },
         }
     }

@@ -10,6 +10,7 @@ use dem_core::Material;
 use dem_defects::{carve, place, CarveReport, Placement, PoreSpec};
 use dem_pack::{pack, Assembly, GenesisReport, PackSpec};
 use dem_tests::bending::{BendConfig, BendRun};
+use dem_tests::loading::AdaptiveLoading;
 use dem_tests::session::{Session, SessionOptions};
 use dem_tests::ucs::{UcsConfig, UcsRun};
 use dem_tests::{LabRun, Tick};
@@ -58,6 +59,10 @@ pub struct LabArgs {
     /// Platen (UCS, each) or pin (bending) speed (m/s); default: the test's default.
     #[arg(long)]
     speed: Option<f64>,
+    /// UCS: platen speed multiplier until the first bond break (1 = constant speed); default:
+    /// 8, the validated `AdaptiveLoading::RECOMMENDED` (docs/validation.md).
+    #[arg(long)]
+    elastic_factor: Option<f64>,
     /// Support span of the bending tests (m); default 3 mm.
     #[arg(long)]
     span: Option<f64>,
@@ -103,6 +108,9 @@ pub struct LabSettings {
     pub pores: Option<String>,
     /// Speed (m/s).
     pub speed: Option<f64>,
+    /// Speed multiplier until the first bond break (UCS), if given.
+    #[serde(default)]
+    pub elastic_factor: Option<f64>,
     /// Bending span (m).
     pub span: Option<f64>,
 }
@@ -282,6 +290,7 @@ pub fn run(a: LabArgs) -> CmdResult {
         specimen: a.specimen.clone(),
         pores: a.pores.clone(),
         speed: a.speed,
+        elastic_factor: a.elastic_factor,
         span: a.span,
     };
     let opts = SessionOptions {
@@ -300,7 +309,10 @@ pub fn run(a: LabArgs) -> CmdResult {
         Test::Ucs => {
             let s = session(&a, &opts, &settings, || {
                 let (specimen, meta) = prepare(&a, &settings)?;
-                let mut cfg = UcsConfig::default();
+                let mut cfg = UcsConfig {
+                    adaptive: AdaptiveLoading::recommended_with(a.elastic_factor),
+                    ..UcsConfig::default()
+                };
                 if let Some(v) = a.speed {
                     cfg.platen_speed = v;
                 }

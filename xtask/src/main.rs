@@ -2,6 +2,7 @@
 //! only composition of the library crates, I/O and reports.
 //!
 //! - `cargo xtask bench step --particles N --steps S --threads T`: engine throughput (JSON line)
+//! - `cargo xtask bench ucs [--resolution F]`: one timed UCS run (JSON line)
 //! - `cargo xtask pack [--width W --height H --resolution F --seed S --out FILE --lammps FILE]`:
 //!   one specimen
 //! - `cargo xtask lab <ucs|3pb|senb> [--resolution F --seed S --pores N,AR,B --speed V
@@ -10,6 +11,7 @@
 //! - `cargo xtask calibrate --targets FILE [--scale quick|paper]`: fit micro-parameters
 
 mod bench;
+mod bench_ucs;
 mod calibrate;
 mod crackmap;
 mod lab;

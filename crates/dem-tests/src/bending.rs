@@ -7,6 +7,7 @@
 
 use crate::error::{check, LabError, Result};
 use crate::lab_run::{LabRun, Tick};
+use crate::loading::AdaptiveLoading;
 use dem_core::{BreakEvent, DVec2, DampingParams, Stepper, Wall, World};
 use dem_pack::Assembly;
 use serde::{Deserialize, Serialize};
@@ -22,6 +23,8 @@ pub struct BendConfig {
     pub pin_speed: f64,
     /// Steps over which the pin speed ramps up linearly.
     pub ramp_steps: u64,
+    /// Faster loading until the first bond break ([`AdaptiveLoading::OFF`] = constant speed).
+    pub adaptive: AdaptiveLoading,
     /// Friction of the pin and support contacts (-).
     pub contact_friction: f64,
     /// Damping of the particles.
@@ -46,6 +49,7 @@ impl Default for BendConfig {
             span: 3e-3,
             pin_speed: 0.05,
             ramp_steps: 1000,
+            adaptive: AdaptiveLoading::OFF,
             contact_friction: 0.0,
             damping: DampingParams::QUASI_STATIC,
             sample_every: 100,
@@ -78,6 +82,7 @@ impl BendConfig {
         )?;
         check("deflection_cap", self.deflection_cap, self.deflection_cap > 0.0, "> 0")?;
         check("sample_every", self.sample_every as f64, self.sample_every >= 1, ">= 1")?;
+        self.adaptive.validate()?;
         check("notch_depth", self.notch_depth, self.notch_depth >= 0.0, ">= 0 m")?;
         check("notch_width", self.notch_width, self.notch_width >= 0.0, ">= 0 m")?;
         check("max_steps", self.max_steps as f64, self.max_steps >= 1, ">= 1")?;
@@ -182,6 +187,9 @@ pub struct BendRun {
     pub peak: f64,
     /// Whether and how it stopped: `Some(true)` by the post-peak rule, `Some(false)` by a cap.
     pub stopped: Option<bool>,
+    /// Step count at which the first bond break was seen (the end of the adaptive phase).
+    #[serde(default)]
+    pub first_break_step: Option<u64>,
 }
 
 impl BendRun {
@@ -250,6 +258,7 @@ impl BendRun {
             samples: Vec::new(),
             peak: 0.0,
             stopped: None,
+            first_break_step: None,
         })
     }
 
@@ -270,14 +279,14 @@ impl BendRun {
         }
         let (left, right, pin) = self.walls;
         let step = self.steps;
-        let ramp = if config.ramp_steps == 0 {
-            1.0
-        } else {
-            ((step + 1) as f64 / config.ramp_steps as f64).min(1.0)
-        };
-        self.world.set_wall_velocity(pin, DVec2::new(0.0, -config.pin_speed * ramp))?;
+        let speed =
+            config.pin_speed * config.adaptive.speed_factor(step, config.ramp_steps, self.first_break_step);
+        self.world.set_wall_velocity(pin, DVec2::new(0.0, -speed))?;
         stepper.step(&mut self.world)?;
         self.steps += 1;
+        if self.first_break_step.is_none() && self.world.broken_counts() != (0, 0) {
+            self.first_break_step = Some(self.steps);
+        }
         let mut tick = Tick::default();
         if self.steps % config.sample_every == 0 {
             let w = self.world.walls();

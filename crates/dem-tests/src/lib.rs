@@ -32,6 +32,7 @@ pub mod calibrate;
 pub mod error;
 pub mod fit;
 pub mod lab_run;
+pub mod loading;
 pub mod modes;
 pub mod session;
 pub mod ucs;

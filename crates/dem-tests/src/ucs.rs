@@ -6,6 +6,7 @@
 use crate::error::{check, LabError, Result};
 use crate::fit::slope;
 use crate::lab_run::{LabRun, Tick};
+use crate::loading::AdaptiveLoading;
 use dem_core::{BreakEvent, DVec2, DampingParams, Stepper, Wall, World};
 use dem_pack::Assembly;
 use serde::{Deserialize, Serialize};
@@ -42,6 +43,8 @@ pub struct UcsConfig {
     pub platen_speed: f64,
     /// Steps over which the platen speed ramps up linearly from zero (0 = no ramp).
     pub ramp_steps: u64,
+    /// Faster loading until the first bond break ([`AdaptiveLoading::OFF`] = constant speed).
+    pub adaptive: AdaptiveLoading,
     /// Friction coefficient of the platen contacts (-).
     pub platen_friction: f64,
     /// Damping of the particles during the test.
@@ -62,8 +65,9 @@ pub struct UcsConfig {
 impl Default for UcsConfig {
     fn default() -> Self {
         UcsConfig {
-            platen_speed: 0.5,
+            platen_speed: 0.25,
             ramp_steps: 1000,
+            adaptive: AdaptiveLoading::OFF,
             platen_friction: 0.0,
             damping: DampingParams::QUASI_STATIC,
             sample_every: 100,
@@ -89,6 +93,7 @@ impl UcsConfig {
             "in (0, 1]",
         )?;
         self.damping.validate()?;
+        self.adaptive.validate()?;
         match self.stop {
             StopRule::PostPeak { fraction, strain_cap } => {
                 check("stop.fraction", fraction, fraction > 0.0 && fraction < 1.0, "in (0, 1)")?;
@@ -257,6 +262,9 @@ pub struct UcsRun {
     pub peak: f64,
     /// Why it stopped, once it has.
     pub stop: Option<UcsStop>,
+    /// Step count at which the first bond break was seen (the end of the adaptive phase).
+    #[serde(default)]
+    pub first_break_step: Option<u64>,
 }
 
 fn mean_y(set: &[usize], pos: &[DVec2]) -> f64 {
@@ -329,6 +337,7 @@ impl UcsRun {
             samples: Vec::new(),
             peak: 0.0,
             stop: None,
+            first_break_step: None,
         })
     }
 
@@ -351,16 +360,15 @@ impl UcsRun {
         let (ib, it) = self.platens;
         let world = &mut self.world;
         let step = self.steps;
-        let ramp = if config.ramp_steps == 0 {
-            1.0
-        } else {
-            ((step + 1) as f64 / config.ramp_steps as f64).min(1.0)
-        };
-        let v = config.platen_speed * ramp;
+        let v = config.platen_speed
+            * config.adaptive.speed_factor(step, config.ramp_steps, self.first_break_step);
         world.set_wall_velocity(ib, DVec2::new(0.0, v))?;
         world.set_wall_velocity(it, DVec2::new(0.0, -v))?;
         stepper.step(world)?;
         self.steps += 1;
+        if self.first_break_step.is_none() && world.broken_counts() != (0, 0) {
+            self.first_break_step = Some(self.steps);
+        }
         let step = self.steps;
         let mut tick = Tick::default();
         if step % config.sample_every == 0 {

@@ -133,3 +133,48 @@ fn bad_settings_are_refused_naming_the_field() {
     );
     assert_eq!(field(UcsConfig { sample_every: 0, ..Default::default() }), "sample_every");
 }
+
+/// The adaptive phase: the platens close at `elastic_factor` times the nominal speed until
+/// the first bond break, then at the nominal speed; the elastic modulus it measures agrees
+/// with a constant-speed run (the response before any break is linear elastic).
+#[test]
+fn adaptive_loading_is_fast_until_the_first_break_then_nominal() {
+    use dem_tests::loading::AdaptiveLoading;
+    use dem_tests::ucs::UcsRun;
+    let mut a = specimen().clone();
+    let mut m = *a.world.material();
+    m.bond.tensile_strength = 1e8;
+    m.bond.cohesion = 1e8;
+    a.world.set_material(m).unwrap();
+    // Slow enough for the platen stress to follow the specimen (the P wave crosses the 2 mm
+    // in ~370 steps; the ramp spans ~3 crossings).
+    let nominal = 0.05;
+    let base =
+        UcsConfig { platen_speed: nominal, ramp_steps: 1000, sample_every: 20, ..UcsConfig::default() };
+    let adaptive =
+        UcsConfig { adaptive: AdaptiveLoading { elastic_factor: 2.0, slowdown_steps: 100 }, ..base };
+    let mut run = UcsRun::new(&a, &adaptive).unwrap();
+    let mut stepper = dem_core::Stepper::new();
+    let (bottom, _) = run.platens;
+    let mut speeds = Vec::new();
+    while !run.is_done() {
+        run.step(&mut stepper).unwrap();
+        speeds.push((run.steps, run.first_break_step, run.world.walls()[bottom].velocity.y));
+    }
+    let first = run.first_break_step.expect("weak bonds break");
+    assert!(first > 1000, "the first break came during the ramp (step {first})");
+    // Past the ramp and before the first break: 2x; 100 steps after it: nominal.
+    for &(step, fb, v) in &speeds {
+        if step > 1000 && fb.is_none() {
+            assert_eq!(v, 2.0 * nominal, "step {step}");
+        }
+        if fb.is_some_and(|s0| step > s0 + 101) {
+            assert_eq!(v, nominal, "step {step}");
+        }
+    }
+    let fast = run.finish(0.0).0;
+    let slow = run_ucs(&a, &base).unwrap();
+    assert!(fast.steps < slow.steps, "{} vs {} steps", fast.steps, slow.steps);
+    let (ef, es) = (fast.properties.youngs_modulus.unwrap(), slow.properties.youngs_modulus.unwrap());
+    assert!((ef / es - 1.0).abs() < 0.01, "E {ef:e} (adaptive) vs {es:e} (constant)");
+}

@@ -22,10 +22,30 @@ pub struct Job<T> {
     pub work: Box<dyn Fn() -> Result<T, String> + Send + Sync>,
 }
 
-/// A short, stable fingerprint of a run configuration (FNV-1a 64 of its JSON): run caches are
-/// kept per fingerprint, so editing a study file never reuses runs made with other settings.
+/// Revision of the results: bump it with any change that alters what the same settings
+/// compute (a new genesis or contact algorithm, say). Changed defaults need no bump: the
+/// [`fingerprint`] covers them.
+pub const RESULTS_REVISION: u32 = 2;
+
+/// The defaults every run inherits (genesis, Table 2, UCS and bending settings) and
+/// [`RESULTS_REVISION`], as JSON.
+fn model_defaults() -> String {
+    let defaults = serde_json::json!({
+        "revision": RESULTS_REVISION,
+        "pack": dem_pack::PackSpec::default(),
+        "material": dem_core::Material::table2(),
+        "ucs": dem_tests::ucs::UcsConfig::default(),
+        "adaptive": dem_tests::loading::AdaptiveLoading::RECOMMENDED,
+        "bending": dem_tests::bending::BendConfig::default(),
+    });
+    defaults.to_string()
+}
+
+/// A short, stable fingerprint of a run configuration and of the model defaults (FNV-1a 64 of
+/// their JSON): run caches are kept per fingerprint, so neither an edited study file nor a
+/// new version with other defaults reuses runs made with other settings.
 pub fn fingerprint<T: Serialize>(config: &T) -> String {
-    let text = serde_json::to_string(config).unwrap_or_default();
+    let text = serde_json::to_string(config).unwrap_or_default() + &model_defaults();
     let mut h: u64 = 0xcbf2_9ce4_8422_2325;
     for b in text.bytes() {
         h ^= b as u64;

@@ -13,6 +13,7 @@ use crate::plot::{self, Figure, Kind, Series};
 use dem_core::Rect;
 use dem_defects::carve;
 use dem_pack::Assembly;
+use dem_tests::loading::AdaptiveLoading;
 use dem_tests::modes::Microcrack;
 use dem_tests::session::{Session, SessionOptions};
 use dem_tests::ucs::{run_ucs, UcsConfig, UcsRun};
@@ -30,6 +31,23 @@ pub struct UcsTest {
     pub ramp_steps: u64,
     /// Steps between samples.
     pub sample_every: u64,
+    /// Platen speed multiplier until the first bond break (`dem_tests::loading`); absent:
+    /// that of `AdaptiveLoading::RECOMMENDED`.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub elastic_factor: Option<f64>,
+}
+
+impl UcsTest {
+    /// The UCS settings of these test settings (defaults for the rest).
+    pub fn config(&self) -> UcsConfig {
+        UcsConfig {
+            platen_speed: self.platen_speed,
+            ramp_steps: self.ramp_steps,
+            sample_every: self.sample_every,
+            adaptive: AdaptiveLoading::recommended_with(self.elastic_factor),
+            ..UcsConfig::default()
+        }
+    }
 }
 
 /// Axial strain a UCS run is expected to reach (past the peak), for the cost estimate only.
@@ -90,6 +108,9 @@ impl StrengthStudy {
             "> 0 m/s",
         );
         p.check(t.sample_every >= 1, "test.sample_every", t.sample_every, ">= 1");
+        if let Some(f) = t.elastic_factor {
+            p.check((1.0..=100.0).contains(&f), "test.elastic_factor", f, "in [1, 100]");
+        }
         p.into_result(file)
     }
 }
@@ -139,12 +160,7 @@ fn measure(
     let mut a = asm.clone();
     let area = a.specimen.area();
     let report = carve(&mut a.world, pores, area).map_err(|e| e.to_string())?;
-    let cfg = UcsConfig {
-        platen_speed: test.platen_speed,
-        ramp_steps: test.ramp_steps,
-        sample_every: test.sample_every,
-        ..UcsConfig::default()
-    };
+    let cfg = test.config();
     let radii = a.world.particles().radius();
     let mean_radius = radii.iter().sum::<f64>() / radii.len().max(1) as f64;
     let r = match vtk {

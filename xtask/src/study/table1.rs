@@ -10,6 +10,7 @@ use crate::plot::{self, Figure, Kind, Series};
 use dem_core::Material;
 use dem_pack::{pack, PackSpec};
 use dem_tests::bending::{run_bend, BendConfig};
+use dem_tests::loading::AdaptiveLoading;
 use dem_tests::ucs::{run_ucs, UcsConfig};
 use serde::{Deserialize, Serialize};
 use std::collections::BTreeMap;
@@ -43,6 +44,21 @@ pub struct Table1Scale {
 pub struct UcsSpeed {
     /// Platen speed (m/s each).
     pub platen_speed: f64,
+    /// Platen speed multiplier until the first bond break (`dem_tests::loading`); absent:
+    /// that of `AdaptiveLoading::RECOMMENDED`.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub elastic_factor: Option<f64>,
+}
+
+impl UcsSpeed {
+    /// The UCS settings at this speed (defaults for the rest).
+    pub fn config(&self) -> UcsConfig {
+        UcsConfig {
+            platen_speed: self.platen_speed,
+            adaptive: AdaptiveLoading::recommended_with(self.elastic_factor),
+            ..UcsConfig::default()
+        }
+    }
 }
 
 /// Loading speed of the bending tests.
@@ -92,6 +108,9 @@ impl Table1Study {
         let (u, b) = (self.ucs.platen_speed, self.bending.pin_speed);
         p.check(u.is_finite() && u > 0.0, "ucs.platen_speed", u, "> 0 m/s");
         p.check(b.is_finite() && b > 0.0, "bending.pin_speed", b, "> 0 m/s");
+        if let Some(f) = self.ucs.elastic_factor {
+            p.check((1.0..=100.0).contains(&f), "ucs.elastic_factor", f, "in [1, 100]");
+        }
         p.into_result(file)
     }
 }
@@ -142,7 +161,7 @@ pub(crate) fn one(
     let mut values = BTreeMap::new();
     let (particles, steps, seconds, curve) = match test {
         "ucs" => {
-            let cfg = UcsConfig { platen_speed: ucs.platen_speed, ..UcsConfig::default() };
+            let cfg = ucs.config();
             let r = run_ucs(&specimen, &cfg).map_err(|e| e.to_string())?;
             let p = r.properties;
             if let Some(e) = p.youngs_modulus {
