@@ -299,7 +299,7 @@ mod tests {
             budget: 15,
             scales: BTreeMap::from([("tiny".to_string(), Table1Scale { resolution: 8.0, seeds: vec![1] })]),
             ucs: UcsSpeed { platen_speed: 0.5, elastic_factor: None },
-            bending: BendSpeed { pin_speed: 0.1 },
+            bending: BendSpeed { pin_speed: 0.1, elastic_factor: None },
         }
     }
 

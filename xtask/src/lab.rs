@@ -59,8 +59,9 @@ pub struct LabArgs {
     /// Platen (UCS, each) or pin (bending) speed (m/s); default: the test's default.
     #[arg(long)]
     speed: Option<f64>,
-    /// UCS: platen speed multiplier until the first bond break (1 = constant speed); default:
-    /// 8, the validated `AdaptiveLoading::RECOMMENDED` (docs/validation.md).
+    /// Speed multiplier until the first bond break (1 = constant speed); default: the
+    /// validated `AdaptiveLoading::RECOMMENDED` (UCS: 8) and `RECOMMENDED_BENDING` (3PB,
+    /// SENB: 16, with a rewind), see docs/validation.md.
     #[arg(long)]
     elastic_factor: Option<f64>,
     /// Support span of the bending tests (m); default 3 mm.
@@ -108,7 +109,7 @@ pub struct LabSettings {
     pub pores: Option<String>,
     /// Speed (m/s).
     pub speed: Option<f64>,
-    /// Speed multiplier until the first bond break (UCS), if given.
+    /// Speed multiplier until the first bond break, if given.
     #[serde(default)]
     pub elastic_factor: Option<f64>,
     /// Bending span (m).
@@ -351,6 +352,7 @@ pub fn run(a: LabArgs) -> CmdResult {
                 let (specimen, meta) = prepare(&a, &settings)?;
                 let mut cfg =
                     if matches!(a.test, Test::Senb) { BendConfig::senb() } else { BendConfig::default() };
+                cfg.adaptive = AdaptiveLoading::recommended_bending_with(a.elastic_factor);
                 if let Some(v) = a.speed {
                     cfg.pin_speed = v;
                 }

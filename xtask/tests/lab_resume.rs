@@ -13,8 +13,20 @@ const XTASK: &str = env!("CARGO_BIN_EXE_xtask");
 
 /// A 0.5 x 1 mm UCS at resolution 4 (~260 disks), slow enough (~44,000 steps, ~2 s) to be
 /// killed mid-run.
-const UCS: &[&str] =
-    &["lab", "ucs", "--width", "0.5e-3", "--height", "1e-3", "--resolution", "4", "--speed", "0.1"];
+const UCS: &[&str] = &[
+    "lab",
+    "ucs",
+    "--width",
+    "0.5e-3",
+    "--height",
+    "1e-3",
+    "--resolution",
+    "4",
+    "--speed",
+    "0.1",
+    "--elastic-factor",
+    "1",
+];
 
 fn scratch(name: &str) -> PathBuf {
     let d = PathBuf::from(env!("CARGO_TARGET_TMPDIR")).join(format!("lab-{name}-{}", std::process::id()));

@@ -7,7 +7,7 @@
 
 use crate::error::{check, LabError, Result};
 use crate::lab_run::{LabRun, Tick};
-use crate::loading::AdaptiveLoading;
+use crate::loading::{AdaptiveLoading, AdaptivePhase};
 use dem_core::{BreakEvent, DVec2, DampingParams, Stepper, Wall, World};
 use dem_pack::Assembly;
 use serde::{Deserialize, Serialize};
@@ -123,8 +123,12 @@ pub struct BendResult {
     pub bending_strength: f64,
     /// `K_IC` (Pa m^0.5) for a notched beam.
     pub fracture_toughness: Option<f64>,
-    /// Steps and wall-clock seconds.
+    /// Steps of the recorded history.
     pub steps: u64,
+    /// Steps computed and discarded by an adaptive-loading rewind (the cost is `steps` plus
+    /// these).
+    #[serde(default)]
+    pub discarded_steps: u64,
     /// Wall-clock seconds.
     pub seconds: f64,
     /// True if the post-peak rule ended the run (false: deflection or step cap).
@@ -187,9 +191,9 @@ pub struct BendRun {
     pub peak: f64,
     /// Whether and how it stopped: `Some(true)` by the post-peak rule, `Some(false)` by a cap.
     pub stopped: Option<bool>,
-    /// Step count at which the first bond break was seen (the end of the adaptive phase).
+    /// The adaptive loading phase (first break, saved states, discarded steps).
     #[serde(default)]
-    pub first_break_step: Option<u64>,
+    pub phase: AdaptivePhase,
 }
 
 impl BendRun {
@@ -258,7 +262,7 @@ impl BendRun {
             samples: Vec::new(),
             peak: 0.0,
             stopped: None,
-            first_break_step: None,
+            phase: AdaptivePhase::default(),
         })
     }
 
@@ -279,13 +283,19 @@ impl BendRun {
         }
         let (left, right, pin) = self.walls;
         let step = self.steps;
-        let speed =
-            config.pin_speed * config.adaptive.speed_factor(step, config.ramp_steps, self.first_break_step);
+        let speed = config.pin_speed * self.phase.speed_factor(&config.adaptive, step, config.ramp_steps);
         self.world.set_wall_velocity(pin, DVec2::new(0.0, -speed))?;
         stepper.step(&mut self.world)?;
         self.steps += 1;
-        if self.first_break_step.is_none() && self.world.broken_counts() != (0, 0) {
-            self.first_break_step = Some(self.steps);
+        if self.phase.first_break_step.is_none() && self.world.broken_counts() != (0, 0) {
+            let load = self.world.walls()[pin].force.y;
+            if let Some(back) = self.phase.first_break(&config.adaptive, self.steps, load) {
+                self.world = back.world;
+                self.steps = back.steps;
+                self.samples.truncate(back.samples);
+                self.peak = self.samples.iter().map(|s| s.load).fold(0.0, f64::max);
+                return Ok(Tick::default());
+            }
         }
         let mut tick = Tick::default();
         if self.steps % config.sample_every == 0 {
@@ -298,6 +308,7 @@ impl BendRun {
                 cracks: self.world.broken_counts(),
             };
             self.samples.push(s);
+            self.phase.after_sample(&config.adaptive, &self.world, self.steps, self.samples.len(), s.load);
             tick.sampled = true;
             tick.new_peak = s.load > self.peak;
             self.peak = self.peak.max(s.load);
@@ -334,6 +345,7 @@ impl BendRun {
             bending_strength: bending_strength(peak, config.span, t, depth),
             fracture_toughness,
             steps: self.steps,
+            discarded_steps: self.phase.discarded_steps,
             seconds,
             post_peak_stop: self.stopped == Some(true),
             samples: self.samples,

@@ -6,7 +6,7 @@
 use crate::error::{check, LabError, Result};
 use crate::fit::slope;
 use crate::lab_run::{LabRun, Tick};
-use crate::loading::AdaptiveLoading;
+use crate::loading::{AdaptiveLoading, AdaptivePhase};
 use dem_core::{BreakEvent, DVec2, DampingParams, Stepper, Wall, World};
 use dem_pack::Assembly;
 use serde::{Deserialize, Serialize};
@@ -198,8 +198,12 @@ pub struct UcsResult {
     pub bonds: usize,
     /// Initial specimen width and height (m).
     pub size: (f64, f64),
-    /// Steps taken.
+    /// Steps of the recorded history.
     pub steps: u64,
+    /// Steps computed and discarded by an adaptive-loading rewind (the cost is `steps` plus
+    /// these).
+    #[serde(default)]
+    pub discarded_steps: u64,
     /// Wall-clock seconds.
     pub seconds: f64,
     /// Why it stopped.
@@ -262,9 +266,9 @@ pub struct UcsRun {
     pub peak: f64,
     /// Why it stopped, once it has.
     pub stop: Option<UcsStop>,
-    /// Step count at which the first bond break was seen (the end of the adaptive phase).
+    /// The adaptive loading phase (first break, saved states, discarded steps).
     #[serde(default)]
-    pub first_break_step: Option<u64>,
+    pub phase: AdaptivePhase,
 }
 
 fn mean_y(set: &[usize], pos: &[DVec2]) -> f64 {
@@ -337,7 +341,7 @@ impl UcsRun {
             samples: Vec::new(),
             peak: 0.0,
             stop: None,
-            first_break_step: None,
+            phase: AdaptivePhase::default(),
         })
     }
 
@@ -360,14 +364,23 @@ impl UcsRun {
         let (ib, it) = self.platens;
         let world = &mut self.world;
         let step = self.steps;
-        let v = config.platen_speed
-            * config.adaptive.speed_factor(step, config.ramp_steps, self.first_break_step);
+        let v = config.platen_speed * self.phase.speed_factor(&config.adaptive, step, config.ramp_steps);
         world.set_wall_velocity(ib, DVec2::new(0.0, v))?;
         world.set_wall_velocity(it, DVec2::new(0.0, -v))?;
         stepper.step(world)?;
         self.steps += 1;
-        if self.first_break_step.is_none() && world.broken_counts() != (0, 0) {
-            self.first_break_step = Some(self.steps);
+        if self.phase.first_break_step.is_none() && world.broken_counts() != (0, 0) {
+            let (w0, _) = self.size;
+            let t = world.config().thickness;
+            let walls = world.walls();
+            let load = 0.5 * (walls[it].force.y - walls[ib].force.y) / (w0 * t);
+            if let Some(back) = self.phase.first_break(&config.adaptive, self.steps, load) {
+                self.world = back.world;
+                self.steps = back.steps;
+                self.samples.truncate(back.samples);
+                self.peak = self.samples.iter().map(|s| s.axial_stress).fold(0.0, f64::max);
+                return Ok(Tick::default());
+            }
         }
         let step = self.steps;
         let mut tick = Tick::default();
@@ -401,6 +414,7 @@ impl UcsRun {
                 unbalanced_ratio: dem_core::measure::unbalanced_force_ratio(world),
             };
             self.samples.push(s);
+            self.phase.after_sample(&config.adaptive, world, step, self.samples.len(), s.axial_stress);
             tick.sampled = true;
             tick.new_peak = s.axial_stress > self.peak;
             self.peak = self.peak.max(s.axial_stress);
@@ -437,6 +451,7 @@ impl UcsRun {
             bonds: self.initial.1,
             size: self.size,
             steps: self.steps,
+            discarded_steps: self.phase.discarded_steps,
             seconds,
             stop: self.stop.unwrap_or(UcsStop::StepCap),
             samples: self.samples,

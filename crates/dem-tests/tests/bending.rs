@@ -3,7 +3,7 @@
 //! pin load balanced by the support reactions, and bad settings are refused.
 
 use dem_pack::{pack, Assembly, PackSpec};
-use dem_tests::bending::{run_bend, BendConfig};
+use dem_tests::bending::{run_bend, BendConfig, BendRun};
 use dem_tests::LabError;
 use std::sync::OnceLock;
 
@@ -70,4 +70,55 @@ fn bad_bending_settings_are_refused() {
     assert_eq!(field(BendConfig { span: 4e-3, ..Default::default() }), "span");
     assert_eq!(field(BendConfig { notch_depth: 0.8e-3, ..Default::default() }), "notch_depth");
     assert_eq!(field(BendConfig { post_peak_fraction: 1.0, ..Default::default() }), "post_peak_fraction");
+}
+
+/// Adaptive loading with a rewind: fast until the first break, back to a saved state at
+/// most 80 % of that load, then the nominal speed. Against a constant-speed run on the same
+/// beam: the same strength within 2 % (seed-to-seed chaos of single beams is of this order,
+/// the validation runs agree to 0.6 %), fewer steps, and no crack in the history before the
+/// state the run returned to.
+#[test]
+fn a_rewinding_adaptive_run_gives_the_constant_speed_strength_in_fewer_steps() {
+    use dem_tests::loading::AdaptiveLoading;
+    let constant = BendConfig { pin_speed: 0.1, ramp_steps: 500, sample_every: 50, ..BendConfig::default() };
+    let adaptive = BendConfig {
+        adaptive: AdaptiveLoading { elastic_factor: 8.0, slowdown_steps: 500, rewind_to: Some(0.8) },
+        ..constant
+    };
+    let slow = run_bend(beam(), &constant).unwrap();
+    let mut run = BendRun::new(beam(), &adaptive).unwrap();
+    let mut stepper = dem_core::Stepper::new();
+    while !run.is_done() {
+        run.step(&mut stepper).unwrap();
+    }
+    let back_to = run.phase.first_break_step.expect("a break happened");
+    // A run serialised with saved states (a checkpoint) continues to the same end.
+    let mut copy = BendRun::new(beam(), &adaptive).unwrap();
+    let mut stepper = dem_core::Stepper::new();
+    while copy.phase.snapshots.len() < 2 {
+        copy.step(&mut stepper).unwrap();
+    }
+    let mut copy: BendRun = serde_json::from_str(&serde_json::to_string(&copy).unwrap()).unwrap();
+    let mut stepper = dem_core::Stepper::new();
+    while !copy.is_done() {
+        copy.step(&mut stepper).unwrap();
+    }
+    assert!(copy == run, "the resumed run differs");
+    let fast = run.finish(0.0);
+    assert!(fast.post_peak_stop);
+    assert!(fast.discarded_steps > 0, "no rewind happened");
+    assert!(
+        fast.steps + fast.discarded_steps < slow.steps,
+        "{} + {} vs {}",
+        fast.steps,
+        fast.discarded_steps,
+        slow.steps
+    );
+    let ratio = fast.bending_strength / slow.bending_strength;
+    assert!((ratio - 1.0).abs() < 0.02, "{:e} vs {:e} Pa", fast.bending_strength, slow.bending_strength);
+    // The history restarts from the saved state: consecutive samples, and every crack of the
+    // final history formed after the state the run returned to.
+    assert!(fast.samples.windows(2).all(|w| w[1].step == w[0].step + 50));
+    assert!(fast.cracks.iter().all(|c| c.step > back_to), "a crack from the discarded branch");
+    assert!(fast.samples.iter().filter(|s| s.step <= back_to).all(|s| s.cracks == (0, 0)));
 }

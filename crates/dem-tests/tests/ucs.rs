@@ -151,17 +151,19 @@ fn adaptive_loading_is_fast_until_the_first_break_then_nominal() {
     let nominal = 0.05;
     let base =
         UcsConfig { platen_speed: nominal, ramp_steps: 1000, sample_every: 20, ..UcsConfig::default() };
-    let adaptive =
-        UcsConfig { adaptive: AdaptiveLoading { elastic_factor: 2.0, slowdown_steps: 100 }, ..base };
+    let adaptive = UcsConfig {
+        adaptive: AdaptiveLoading { elastic_factor: 2.0, slowdown_steps: 100, rewind_to: None },
+        ..base
+    };
     let mut run = UcsRun::new(&a, &adaptive).unwrap();
     let mut stepper = dem_core::Stepper::new();
     let (bottom, _) = run.platens;
     let mut speeds = Vec::new();
     while !run.is_done() {
         run.step(&mut stepper).unwrap();
-        speeds.push((run.steps, run.first_break_step, run.world.walls()[bottom].velocity.y));
+        speeds.push((run.steps, run.phase.first_break_step, run.world.walls()[bottom].velocity.y));
     }
-    let first = run.first_break_step.expect("weak bonds break");
+    let first = run.phase.first_break_step.expect("weak bonds break");
     assert!(first > 1000, "the first break came during the ramp (step {first})");
     // Past the ramp and before the first break: 2x; 100 steps after it: nominal.
     for &(step, fb, v) in &speeds {

@@ -36,6 +36,7 @@ fn model_defaults() -> String {
         "material": dem_core::Material::table2(),
         "ucs": dem_tests::ucs::UcsConfig::default(),
         "adaptive": dem_tests::loading::AdaptiveLoading::RECOMMENDED,
+        "adaptive_bending": dem_tests::loading::AdaptiveLoading::RECOMMENDED_BENDING,
         "bending": dem_tests::bending::BendConfig::default(),
     });
     defaults.to_string()

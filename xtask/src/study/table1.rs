@@ -67,6 +67,21 @@ impl UcsSpeed {
 pub struct BendSpeed {
     /// Pin speed (m/s).
     pub pin_speed: f64,
+    /// Pin speed multiplier until the first bond break (`dem_tests::loading`); absent: that of
+    /// `AdaptiveLoading::RECOMMENDED_BENDING`.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub elastic_factor: Option<f64>,
+}
+
+impl BendSpeed {
+    /// The settings of a bending test at this speed, from `base` (3PB or SENB).
+    pub fn config(&self, base: BendConfig) -> BendConfig {
+        BendConfig {
+            pin_speed: self.pin_speed,
+            adaptive: AdaptiveLoading::recommended_bending_with(self.elastic_factor),
+            ..base
+        }
+    }
 }
 
 /// The study file.
@@ -108,8 +123,13 @@ impl Table1Study {
         let (u, b) = (self.ucs.platen_speed, self.bending.pin_speed);
         p.check(u.is_finite() && u > 0.0, "ucs.platen_speed", u, "> 0 m/s");
         p.check(b.is_finite() && b > 0.0, "bending.pin_speed", b, "> 0 m/s");
-        if let Some(f) = self.ucs.elastic_factor {
-            p.check((1.0..=100.0).contains(&f), "ucs.elastic_factor", f, "in [1, 100]");
+        for (field, factor) in [
+            ("ucs.elastic_factor", self.ucs.elastic_factor),
+            ("bending.elastic_factor", self.bending.elastic_factor),
+        ] {
+            if let Some(f) = factor {
+                p.check((1.0..=100.0).contains(&f), field, f, "in [1, 100]");
+            }
         }
         p.into_result(file)
     }
@@ -154,9 +174,24 @@ pub(crate) fn one(
     let spec = PackSpec { resolution: f, seed, material: genesis.unwrap_or(set.material), ..base };
     let mut specimen = pack(&spec).map_err(|e| e.to_string())?;
     if genesis.is_some() {
+        // The genesis scaled its gap with F; a larger gap of the set bonds the further pairs.
+        let genesis_gap = specimen.world.material().bond_gap;
+        let gap = set.material.bond_gap * f;
+        if gap < genesis_gap * (1.0 - 1e-9) {
+            return Err(format!(
+                "{}: bond_gap = {:e} m is below the gap {:e} m the common specimens were bonded \
+                 with; they can gain bonds, not lose them",
+                set.name,
+                set.material.bond_gap,
+                genesis_gap / f
+            ));
+        }
         let mut m = set.material;
-        m.bond_gap = specimen.world.material().bond_gap;
+        m.bond_gap = gap.max(genesis_gap);
         specimen.world.set_material_keeping_strains(m).map_err(|e| e.to_string())?;
+        if gap > genesis_gap {
+            specimen.world.install_bonds();
+        }
     }
     let mut values = BTreeMap::new();
     let (particles, steps, seconds, curve) = match test {
@@ -185,7 +220,7 @@ pub(crate) fn one(
         }
         _ => {
             let base = if test == "senb" { BendConfig::senb() } else { BendConfig::default() };
-            let cfg = BendConfig { pin_speed: bending.pin_speed, ..base };
+            let cfg = bending.config(base);
             let r = run_bend(&specimen, &cfg).map_err(|e| e.to_string())?;
             if test == "senb" {
                 values.insert("KIC_MPa_sqrt_m".into(), r.fracture_toughness.unwrap_or(f64::NAN) / 1e6);

@@ -35,6 +35,15 @@ pub enum MicroParam {
     /// Bond radius multiplier `lambda`.
     #[serde(rename = "bond.radius_multiplier")]
     RadiusMultiplier,
+    /// Moment-contribution factor `beta` of the bond's peak tensile stress (eq 8), in
+    /// `[0, 1]` (PFC's `pb_mcf`; Table 2 does not give it, PFC's default is 1).
+    #[serde(rename = "bond.moment_factor")]
+    MomentFactor,
+    /// Bond installation gap `g` (m, at resolution 1; the genesis scales it with F). On the
+    /// common specimens of a calibration a larger gap bonds the further pairs it reaches
+    /// (new bonds carry no load), so it can grow from the genesis value but not shrink.
+    #[serde(rename = "bond_gap")]
+    BondGap,
 }
 
 impl MicroParam {
@@ -50,6 +59,8 @@ impl MicroParam {
             MicroParam::Cohesion => m.bond.cohesion,
             MicroParam::FrictionAngle => m.bond.friction_angle,
             MicroParam::RadiusMultiplier => m.bond.radius_multiplier,
+            MicroParam::MomentFactor => m.bond.moment_factor,
+            MicroParam::BondGap => m.bond_gap,
         }
     }
 
@@ -65,14 +76,17 @@ impl MicroParam {
             MicroParam::Cohesion => &mut m.bond.cohesion,
             MicroParam::FrictionAngle => &mut m.bond.friction_angle,
             MicroParam::RadiusMultiplier => &mut m.bond.radius_multiplier,
+            MicroParam::MomentFactor => &mut m.bond.moment_factor,
+            MicroParam::BondGap => &mut m.bond_gap,
         };
         *slot = value;
     }
 
     /// Whether the parameter is searched on a log scale (strictly positive quantities) rather
-    /// than a linear one (the friction angle and the friction coefficient, which may be 0).
+    /// than a linear one (the friction angle, the friction coefficient and the moment factor,
+    /// which may be 0).
     pub fn logarithmic(self) -> bool {
-        !matches!(self, MicroParam::FrictionAngle | MicroParam::ContactFriction)
+        !matches!(self, MicroParam::FrictionAngle | MicroParam::ContactFriction | MicroParam::MomentFactor)
     }
 }
 

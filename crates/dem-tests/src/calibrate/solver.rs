@@ -97,7 +97,11 @@ pub type Measure<'a> = dyn FnMut(&Material) -> std::result::Result<BTreeMap<Macr
 /// bending and toughness mostly by tensile strength) and E does not; nu of a disk lattice is
 /// `(kappa - 1) / (3 kappa + 1)` (plane strain lattice of normal and shear springs), whose
 /// slope `4 kappa / (3 kappa + 1)^2` is about 0.2 near kappa = 1.2, split between contacts
-/// and bonds; the bond radius multiplier scales bond area (stiffness and strength).
+/// and bonds; the bond radius multiplier scales bond area (stiffness and strength). The bond
+/// gap and the moment factor have no such scaling; their entries were measured at F = 4
+/// (seed 1, `docs/calibration.md`): g from 0.2 to 0.6 um raised E by 8 %, the UCS by 40 % and
+/// the bending strength by 13 %; beta from 1 to 0.3 raised the UCS by 123 % and the bending
+/// strength by 27 %.
 pub fn prior_sensitivity(property: MacroProperty, param: MicroParam) -> f64 {
     use MacroProperty as Y;
     use MicroParam as X;
@@ -115,6 +119,11 @@ pub fn prior_sensitivity(property: MacroProperty, param: MicroParam) -> f64 {
         (Y::BendingStrength | Y::Toughness, X::FrictionAngle) => 0.1,
         // Contact friction resists sliding on closed microcracks: it matters in compression.
         (Y::CompressiveStrength, X::ContactFriction) => 0.3,
+        (Y::YoungsModulus, X::BondGap) => 0.07,
+        (Y::CompressiveStrength, X::BondGap) => 0.3,
+        (Y::BendingStrength | Y::Toughness, X::BondGap) => 0.11,
+        (Y::CompressiveStrength, X::MomentFactor) => -1.15,
+        (Y::BendingStrength | Y::Toughness, X::MomentFactor) => -0.34,
         _ => 0.0,
     }
 }
