@@ -124,7 +124,8 @@ pub fn measure(
     cache: &Path,
     opts: &StudyOptions,
 ) -> Result<BTreeMap<MacroProperty, f64>, String> {
-    let set = MaterialSet { name: "candidate".into(), note: String::new(), material: *material };
+    let set =
+        MaterialSet { name: "candidate".into(), note: String::new(), material: *material, genesis: None };
     let mut jobs: Vec<Job<Table1Run>> = Vec::new();
     for &test in tests {
         let name = match test {

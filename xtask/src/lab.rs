@@ -3,6 +3,7 @@
 //! continues a killed run); writes `<out>/result.json` and prints a one-line JSON summary.
 
 use crate::study::runner::write_atomic;
+use crate::study::table1::MaterialSet;
 use crate::CmdResult;
 use clap::{Args, ValueEnum};
 use dem_core::vtk::Encoding;
@@ -35,7 +36,8 @@ pub enum Test {
 pub struct LabArgs {
     /// The test.
     test: Test,
-    /// `table2` (the paper's micro-parameters) or a JSON file holding a `Material`.
+    /// `table2` (the paper's micro-parameters), `calibrated` (`studies/materials/calibrated.json`,
+    /// packed with its genesis material) or a JSON file holding a `Material`.
     #[arg(long, default_value = "table2")]
     material: String,
     /// Resolution factor F (1 = paper).
@@ -97,6 +99,9 @@ pub struct LabSettings {
     pub test: Test,
     /// The micro-parameters.
     pub material: Material,
+    /// The material the specimen was packed with, if not `material` (then given `material`).
+    #[serde(default)]
+    pub genesis: Option<Material>,
     /// Resolution factor.
     pub resolution: f64,
     /// Seed.
@@ -130,15 +135,29 @@ pub struct LabMeta {
     pub prepare_seconds: f64,
 }
 
-fn material(name: &str) -> Result<Material, String> {
+/// The calibrated material set (`studies/materials/calibrated.json`).
+pub const CALIBRATED: &str = "studies/materials/calibrated.json";
+
+/// The material of `--material` and, for a set measured on specimens packed with another
+/// material (a calibration), that genesis material.
+fn material(name: &str) -> Result<(Material, Option<Material>), String> {
     match name {
-        "table2" => Ok(Material::table2()),
-        "calibrated" => Err("the calibrated set does not exist yet (see docs/validation.md)".into()),
+        "table2" => Ok((Material::table2(), None)),
+        "calibrated" => {
+            let path = crate::project_root().join(CALIBRATED);
+            let text = std::fs::read_to_string(&path).map_err(|e| format!("{}: {e}", path.display()))?;
+            let set: MaterialSet =
+                serde_json::from_str(&text).map_err(|e| format!("{}: {e}", path.display()))?;
+            for m in std::iter::once(&set.material).chain(set.genesis.as_ref()) {
+                m.validate().map_err(|e| format!("{}: {e}", path.display()))?;
+            }
+            Ok((set.material, set.genesis))
+        }
         path => {
             let text = std::fs::read_to_string(path).map_err(|e| format!("{path}: {e}"))?;
             let m: Material = serde_json::from_str(&text).map_err(|e| format!("{path}: {e}"))?;
             m.validate().map_err(|e| format!("{path}: {e}"))?;
-            Ok(m)
+            Ok((m, None))
         }
     }
 }
@@ -173,7 +192,7 @@ fn prepare(a: &LabArgs, s: &LabSettings) -> Result<(Assembly, LabMeta), String> 
             let spec = PackSpec {
                 resolution: a.resolution,
                 seed: a.seed,
-                material: s.material,
+                material: s.genesis.unwrap_or(s.material),
                 width: a.width.unwrap_or(base.width),
                 height: a.height.unwrap_or(base.height),
                 ..base
@@ -185,7 +204,12 @@ fn prepare(a: &LabArgs, s: &LabSettings) -> Result<(Assembly, LabMeta), String> 
                 spec.resolution,
                 spec.seed
             );
-            pack(&spec).map_err(|e| e.to_string())?
+            let mut asm = pack(&spec).map_err(|e| e.to_string())?;
+            if s.genesis.is_some() {
+                let added = asm.apply_material(s.material).map_err(|e| e.to_string())?;
+                eprintln!("  packed with the genesis material, then given the set's ({added} bonds added)");
+            }
+            asm
         }
     };
     let r = &specimen.report;
@@ -282,9 +306,11 @@ pub fn run(a: LabArgs) -> CmdResult {
             }
         }
     }
+    let (material, genesis) = material(&a.material)?;
     let settings = LabSettings {
         test: a.test,
-        material: material(&a.material)?,
+        material,
+        genesis,
         resolution: a.resolution,
         seed: a.seed,
         size: (a.width, a.height),

@@ -3,6 +3,7 @@
 
 use crate::error::{PackError, Result};
 use dem_core::files::{is_sealed, read_text, seal, unseal, write_atomic_shared};
+use dem_core::Material;
 use dem_core::{CoreError, Rect, World};
 use serde::{Deserialize, Serialize};
 use std::path::Path;
@@ -73,6 +74,31 @@ pub const ASSEMBLY_FORMAT: &str = "ceramdem-assembly";
 pub const ASSEMBLY_VERSION: u32 = 1;
 
 impl Assembly {
+    /// Gives the specimen another material (the micro-parameters of a calibration, say),
+    /// keeping its strains (`World::set_material_keeping_strains`). `material.bond_gap` is at
+    /// resolution 1, like a [`crate::PackSpec`]'s: scaled by the specimen's resolution, a gap
+    /// larger than the one the genesis bonded with bonds, without load, the further pairs it
+    /// reaches; a smaller one is an error (bonds are not removed). Returns the bonds added.
+    pub fn apply_material(&mut self, material: Material) -> Result<usize> {
+        let genesis_gap = self.world.material().bond_gap;
+        let gap = material.bond_gap * self.report.resolution;
+        if gap < genesis_gap * (1.0 - 1e-9) || !gap.is_finite() {
+            return Err(PackError::InvalidParameter {
+                field: "material.bond_gap",
+                value: material.bond_gap,
+                allowed: format!(
+                    ">= {:e} m, the gap the specimen was bonded with (bonds are added, not removed)",
+                    genesis_gap / self.report.resolution
+                ),
+            });
+        }
+        let mut m = material;
+        m.bond_gap = gap.max(genesis_gap);
+        let stage = "apply material";
+        self.world.set_material_keeping_strains(m).map_err(|source| PackError::Engine { stage, source })?;
+        Ok(if gap > genesis_gap { self.world.install_bonds() } else { 0 })
+    }
+
     /// Writes the assembly atomically (temporary file, flush, rename) as a sealed file: a
     /// header line with the payload's length and checksum, then the JSON.
     pub fn save(&self, path: &Path) -> Result<()> {

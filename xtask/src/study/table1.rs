@@ -26,6 +26,10 @@ pub struct MaterialSet {
     pub note: String,
     /// The micro-parameters.
     pub material: Material,
+    /// Pack with this material instead, then give the specimens `material` (keeping their
+    /// strains, bonding the further pairs a larger gap reaches): how a calibration measured it.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub genesis: Option<Material>,
 }
 
 /// Resolution and seeds of a scale.
@@ -119,6 +123,9 @@ impl Table1Study {
             if let Err(e) = m.material.validate() {
                 p.0.push(format!("field `materials[{k}].material` ({}): {e}", m.name));
             }
+            if let Some(Err(e)) = m.genesis.map(|g| g.validate()) {
+                p.0.push(format!("field `materials[{k}].genesis` ({}): {e}", m.name));
+            }
         }
         let (u, b) = (self.ucs.platen_speed, self.bending.pin_speed);
         p.check(u.is_finite() && u > 0.0, "ucs.platen_speed", u, "> 0 m/s");
@@ -174,24 +181,7 @@ pub(crate) fn one(
     let spec = PackSpec { resolution: f, seed, material: genesis.unwrap_or(set.material), ..base };
     let mut specimen = pack(&spec).map_err(|e| e.to_string())?;
     if genesis.is_some() {
-        // The genesis scaled its gap with F; a larger gap of the set bonds the further pairs.
-        let genesis_gap = specimen.world.material().bond_gap;
-        let gap = set.material.bond_gap * f;
-        if gap < genesis_gap * (1.0 - 1e-9) {
-            return Err(format!(
-                "{}: bond_gap = {:e} m is below the gap {:e} m the common specimens were bonded \
-                 with; they can gain bonds, not lose them",
-                set.name,
-                set.material.bond_gap,
-                genesis_gap / f
-            ));
-        }
-        let mut m = set.material;
-        m.bond_gap = gap.max(genesis_gap);
-        specimen.world.set_material_keeping_strains(m).map_err(|e| e.to_string())?;
-        if gap > genesis_gap {
-            specimen.world.install_bonds();
-        }
+        specimen.apply_material(set.material).map_err(|e| format!("{}: {e}", set.name))?;
     }
     let mut values = BTreeMap::new();
     let (particles, steps, seconds, curve) = match test {
@@ -268,7 +258,7 @@ pub fn run(study: &Table1Study, opts: &StudyOptions, dir: &Path) -> Result<(), S
                 jobs.push(Job {
                     id: format!("{}-s{seed}-{test}", set.name),
                     cost: test_cost(test, f),
-                    work: Box::new(move || one(&set, seed, test, f, s.ucs, s.bending, None)),
+                    work: Box::new(move || one(&set, seed, test, f, s.ucs, s.bending, set.genesis)),
                 });
             }
         }
