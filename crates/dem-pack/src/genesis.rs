@@ -15,6 +15,10 @@ use rand::SeedableRng;
 use rand_pcg::Pcg64;
 use std::time::Instant;
 
+/// Contact stiffness ratio `kn / ks` of the frictionless genesis stages: `ks` is then
+/// negligible in the time-step estimate (and carries no force at zero friction anyway).
+const FRICTIONLESS_KRATIO: f64 = 1e6;
+
 /// Wall indices of the vessel.
 const BOTTOM: usize = 0;
 const TOP: usize = 1;
@@ -61,12 +65,20 @@ pub fn pack_with_progress(spec: &PackSpec, mut progress: impl FnMut(&StageReport
     final_material.bond_gap = bond_gap;
     let mut genesis_material = final_material;
     genesis_material.contact.friction = spec.control.friction;
+    if spec.control.friction == 0.0 {
+        // A frictionless contact's shear spring never carries force (the Coulomb cap is 0), so
+        // it only lowers PFC's time-step estimate (which sums kn + ks); take it out.
+        genesis_material.contact.kratio = FRICTIONLESS_KRATIO;
+    }
     let config = WorldConfig {
         damping: DampingParams::QUASI_STATIC,
         timestep: TimeStep::Auto { safety: 0.8 },
         ..WorldConfig::default()
     };
-    let mut world = World::new(genesis_material, config).map_err(engine("setup"))?;
+    // The frictionless stages only seek equilibrium: they step at `control.timestep_safety`.
+    let genesis_config =
+        WorldConfig { timestep: TimeStep::Auto { safety: spec.control.timestep_safety }, ..config };
+    let mut world = World::new(genesis_material, genesis_config).map_err(engine("setup"))?;
     for (p, r) in pos.iter().zip(&small) {
         world.add_particle(*p, *r).map_err(engine("setup"))?;
     }
@@ -133,6 +145,7 @@ pub fn pack_with_progress(spec: &PackSpec, mut progress: impl FnMut(&StageReport
     // Stage 5: bonds with the real material (friction back on), then release and relax.
     let t0 = Instant::now();
     world.set_material(final_material).map_err(engine("bonding"))?;
+    world.set_config(config).map_err(engine("bonding"))?;
     let bonds = world.install_bonds();
     world.clear_walls();
     world.zero_velocities();
@@ -249,12 +262,18 @@ fn vessel_rect(world: &World) -> Rect {
 }
 
 /// Installs the isotropic stress as PFC's bonded-material genesis does: all radii change
-/// uniformly inside the vessel (no wave delay), by a secant step
-/// `dR/R = (sigma0 - sigma_mean) / (4 E*)` every 50 steps (at most -0.2 % or +0.1 %). Stops
-/// when the mean wall stress has been within the tolerance for three checks in a row. (The
-/// horizontal and vertical stresses can stay apart: at `sigma0 / E* ~ 1e-4` the frictionless
-/// packing sits just above jamming and its sparse force network holds a deviator; waiting
-/// 10^4 more steps did not remove it at 16,700 disks.)
+/// uniformly inside the vessel (no wave delay), every 50 steps. Stops when the mean wall
+/// stress has been within the tolerance for three checks in a row.
+///
+/// The radius step is a secant (Newton) step on the measured stress-radius relation (ours):
+/// `d ln R = (sigma_aim - sigma) / K`, with `K = d sigma / d ln R` the secant modulus of the
+/// packing measured over the last shrinking step (bounded to `[1e-3, 4] E*`, starting at
+/// `4 E*`, the fixed gain of earlier versions), `sigma_aim = max(sigma0, sigma / 2)` while the
+/// stress is above the target (the overcompressed packing unloads in halvings, so it does not
+/// overshoot into the unjammed state) and `sigma0` below it; each step is clamped to
+/// `[-1 %, +0.1 %]`. (The horizontal and vertical stresses can stay apart: at
+/// `sigma0 / E* ~ 1e-4` the frictionless packing sits just above jamming and its sparse force
+/// network holds a deviator; waiting 10^4 more steps did not remove it at 16,700 disks.)
 fn servo(world: &mut World, stepper: &mut Stepper, spec: &PackSpec) -> Result<(u64, String)> {
     let target = spec.isotropic_stress;
     let emod = spec.material.contact.emod;
@@ -264,6 +283,11 @@ fn servo(world: &mut World, stepper: &mut Stepper, spec: &PackSpec) -> Result<(u
     let tol_abs = (tol * target).max(1e-6 * emod);
     let mut settled = 0;
     let stage = "isotropic stress";
+    let (k_min, k_max) = (1e-3 * emod, 4.0 * emod);
+    let mut modulus = k_max;
+    // Mean stress and log radius scale at the previous check.
+    let mut last: Option<(f64, f64)> = None;
+    let mut log_scale = 0.0;
     while steps < cap {
         relax_steps(world, stepper, spec, 50).map_err(engine(stage))?;
         steps += 50;
@@ -277,8 +301,20 @@ fn servo(world: &mut World, stepper: &mut Stepper, spec: &PackSpec) -> Result<(u
             }
             return Ok((steps, format!("mean stress {mean:.3e} Pa (sx {sx:.3e}, sy {sy:.3e})")));
         }
+        if let Some((m0, l0)) = last {
+            let dl = log_scale - l0;
+            let k = (mean - m0) / dl;
+            // Only unloading steps measure the modulus cleanly: after a growth the packing
+            // also rearranges, which hides most of the stress rise.
+            if dl < -1e-6 && mean > target && k > 0.0 {
+                modulus = k.clamp(k_min, k_max);
+            }
+        }
+        last = Some((mean, log_scale));
+        let aim = if mean > target { target.max(0.5 * mean) } else { target };
         // Shrinking is fast (it only unloads contacts), growing is gentle.
-        let factor = (1.0 + (target - mean) / (4.0 * emod)).clamp(0.995, 1.001);
+        let factor = (1.0 + (aim - mean) / modulus).clamp(0.99, 1.001);
+        log_scale += factor.ln();
         let grown = if factor >= 1.0 { world.grow_radii(factor) } else { world.scale_radii(factor) };
         grown.map_err(engine(stage))?;
     }
@@ -332,17 +368,29 @@ fn eliminate_floaters(
             return Ok((round, 0, steps));
         }
         let p = world.particles();
-        let mut gaps: Vec<Vec<f64>> = vec![Vec::new(); p.len()];
+        // Gaps to the listed neighbours, gathered for the floaters only.
+        const NONE: u32 = u32::MAX;
+        let mut slot = vec![NONE; p.len()];
+        for (s, &k) in floaters.iter().enumerate() {
+            slot[k] = s as u32;
+        }
+        let mut gaps: Vec<Vec<f64>> = vec![Vec::new(); floaters.len()];
         for c in world.pairs() {
             let (i, j) = (c.i as usize, c.j as usize);
+            if slot[i] == NONE && slot[j] == NONE {
+                continue;
+            }
             let g = p.pos()[i].distance(p.pos()[j]) - p.radius()[i] - p.radius()[j];
-            gaps[i].push(g);
-            gaps[j].push(g);
+            for q in [i, j] {
+                if slot[q] != NONE {
+                    gaps[slot[q] as usize].push(g);
+                }
+            }
         }
         let mut grow = Vec::with_capacity(floaters.len());
-        for &k in &floaters {
+        for (s, &k) in floaters.iter().enumerate() {
             let r = p.radius()[k];
-            let g = &mut gaps[k];
+            let g = &mut gaps[s];
             g.sort_by(f64::total_cmp);
             let step = match g.get(2) {
                 Some(&g3) => (g3 - 0.5 * gap).max(0.0),

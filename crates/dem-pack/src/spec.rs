@@ -37,13 +37,22 @@ pub struct GenesisControl {
     /// Relax with FIRE (fast inertial relaxation) instead of damped dynamics in the hold,
     /// isotropic-stress and floater stages (denser, better-connected packings).
     pub fire: bool,
+    /// Safety factor of the `Auto` time step in the expansion, isotropic-stress and floater
+    /// stages (-), in `(0, 1]`; they only seek equilibrium, so only stability matters. The
+    /// release and the specimen use the engine's default 0.8.
+    #[serde(default = "default_timestep_safety")]
+    pub timestep_safety: f64,
+}
+
+fn default_timestep_safety() -> f64 {
+    1.0
 }
 
 impl Default for GenesisControl {
     fn default() -> Self {
         GenesisControl {
             initial_fraction: 0.4,
-            growth_steps: 1000,
+            growth_steps: 500,
             equilibrium_ratio: 1e-2,
             max_relax_steps: 10_000,
             max_servo_steps: 6000,
@@ -53,6 +62,7 @@ impl Default for GenesisControl {
             overcompression: 0.04,
             hold_steps: 1000,
             fire: true,
+            timestep_safety: default_timestep_safety(),
         }
     }
 }
@@ -177,6 +187,12 @@ impl PackSpec {
         )?;
         check("control.friction", c.friction, c.friction >= 0.0, ">= 0")?;
         check("control.growth_steps", c.growth_steps as f64, c.growth_steps >= 10, ">= 10")?;
+        check(
+            "control.timestep_safety",
+            c.timestep_safety,
+            c.timestep_safety > 0.0 && c.timestep_safety <= 1.0,
+            "in (0, 1]",
+        )?;
         self.material.validate().map_err(|e| PackError::Engine { stage: "validate", source: e })?;
         Ok(())
     }

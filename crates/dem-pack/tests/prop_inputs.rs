@@ -26,9 +26,9 @@ fn wild() -> impl Strategy<Value = f64> {
 /// value with probability 1/3.
 fn spec() -> impl Strategy<Value = PackSpec> {
     let f = || prop_oneof![2 => Just(None), 1 => wild().prop_map(Some)];
-    (proptest::collection::vec(f(), 12), any::<u8>()).prop_map(|(v, g)| {
+    (proptest::collection::vec(f(), 13), any::<u8>()).prop_map(|(v, g)| {
         let mut s = PackSpec { width: 0.5e-3, height: 0.5e-3, resolution: 4.0, ..PackSpec::default() };
-        let slots: [&mut f64; 12] = [
+        let slots: [&mut f64; 13] = [
             &mut s.width,
             &mut s.height,
             &mut s.r_min,
@@ -41,6 +41,7 @@ fn spec() -> impl Strategy<Value = PackSpec> {
             &mut s.control.stress_tolerance,
             &mut s.control.overcompression,
             &mut s.control.friction,
+            &mut s.control.timestep_safety,
         ];
         for (slot, x) in slots.into_iter().zip(v) {
             if let Some(x) = x {
@@ -79,6 +80,7 @@ fn first_bad_field(s: &PackSpec) -> Option<&'static str> {
         ("control.overcompression", (0.0..=0.15).contains(&c.overcompression)),
         ("control.friction", fin(c.friction) && c.friction >= 0.0),
         ("control.growth_steps", c.growth_steps >= 10),
+        ("control.timestep_safety", c.timestep_safety > 0.0 && c.timestep_safety <= 1.0),
     ]
     .into_iter()
     .find(|(_, ok)| !ok)
