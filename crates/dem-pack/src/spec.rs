@@ -52,7 +52,7 @@ impl Default for GenesisControl {
     fn default() -> Self {
         GenesisControl {
             initial_fraction: 0.4,
-            growth_steps: 500,
+            growth_steps: 1000,
             equilibrium_ratio: 1e-2,
             max_relax_steps: 10_000,
             max_servo_steps: 6000,
