@@ -2,6 +2,8 @@
 //! only composition of the library crates, I/O and reports.
 //!
 //! - `cargo xtask bench step --particles N --steps S --threads T`: engine throughput (JSON line)
+//! - `cargo xtask bench scaling [--sizes N,N,.. --steps S --threads T --plot STEM]`: throughput
+//!   and peak RSS against N (one JSON line per size, then a summary)
 //! - `cargo xtask pack [--width W --height H --resolution F --seed S --out FILE --lammps FILE]`:
 //!   one specimen
 //! - `cargo xtask lab <ucs|3pb|senb> [--resolution F --seed S --pores N,AR,B --speed V
