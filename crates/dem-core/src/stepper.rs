@@ -2,14 +2,21 @@
 //! (interaction force slots and the per-particle gather adjacency). Stage order: rebuild the
 //! neighbour list if the skin is exceeded -> contact and bond forces, bond breaks ->
 //! gather per particle -> wall forces -> integrate -> move walls. Each stage is timed.
+//!
+//! Force accumulation: the pair list is sorted by `(i, j)`, so the pairs of particle `i` as
+//! the lower index are contiguous. The interaction stage runs over fixed chunks of particles
+//! ([`CHUNK`]) with their pairs; it starts each particle's force at `m g` (moment 0) and adds
+//! the `i` side of its pairs directly, in pair order. The `j` side of each pair goes to a force
+//! slot, and the gather adds a particle's `j`-side slots in pair order. The summation order
+//! of every particle is thus fixed by the pair list alone, whatever the thread count.
 
 use crate::bond::{line_angle, update_bond, Bond, BondLaw, BreakEvent};
 use crate::contact::{ball_ball_stiffness_with, ball_wall_stiffness, linear_contact, ContactInput};
 use crate::error::{CoreError, Result};
 use crate::fire::{Fire, FireMix};
 use crate::integrate::advance;
-use crate::kinematics::{PairForce, PairFrame};
-use crate::pairs::NO_BOND;
+use crate::kinematics::PairFrame;
+use crate::pairs::{Pair, NO_BOND};
 use crate::par::ordered_sum;
 use crate::par::CHUNK;
 use crate::params::DampingParams;
@@ -34,18 +41,33 @@ pub struct StageTimes {
     pub integrate: Duration,
 }
 
+/// The part of a pair's force that acts on its higher particle `j`: force and moment.
+#[derive(Debug, Default, Clone, Copy)]
+struct JSlot {
+    force: DVec2,
+    moment: f64,
+}
+
+/// One particle chunk's share of the interaction stage: the index of its first bond, its
+/// bonds, its pairs and their slots.
+type ChunkWork<'a> = (u32, &'a mut [Bond], &'a mut [Pair], &'a mut [JSlot]);
+
 /// Scratch state for stepping a [`World`]. Holds nothing that the world's future depends
 /// on: any fresh stepper continues a world bit-identically.
 #[derive(Debug, Default)]
 pub struct Stepper {
     topology: Option<u64>,
     mass_epoch: Option<u64>,
-    /// `adj_start[p]..adj_start[p+1]` indexes `adj`; entries are `slot << 1 | side`
-    /// (side 1: the particle is `j` of the interaction).
+    /// `adj_start[p]..adj_start[p+1]` indexes `adj`: the slots of the pairs whose `j` is `p`,
+    /// in pair order.
     adj_start: Vec<u32>,
     adj: Vec<u32>,
-    slots: Vec<PairForce>,
-    /// Chunk `c` of the pair list owns `bonds[bond_split[c]..bond_split[c + 1]]`.
+    /// Force and moment on `j` of every pair of the list.
+    slots: Vec<JSlot>,
+    /// Particle chunk `c` (particles `c * CHUNK..`) owns the pairs
+    /// `pair_split[c]..pair_split[c + 1]` (those whose `i` lies in the chunk).
+    pair_split: Vec<u32>,
+    /// Particle chunk `c` owns `bonds[bond_split[c]..bond_split[c + 1]]`.
     bond_split: Vec<u32>,
     inv_mass: Vec<f64>,
     inv_inertia: Vec<f64>,
@@ -100,6 +122,9 @@ impl Stepper {
     fn step_inner(&mut self, world: &mut World, fire: Option<&mut Fire>) -> Result<()> {
         let t0 = Instant::now();
         if world.needs_rebuild() {
+            // The topology changes: free the scratch first, so that it does not add to the
+            // rebuild's peak memory (both pair lists are alive during the merge).
+            self.release_scratch();
             world.rebuild()?;
         }
         if self.topology != Some(world.verlet.topology) {
@@ -135,35 +160,48 @@ impl Stepper {
         result
     }
 
+    /// Frees the buffers that depend on the topology or the masses; the next step rebuilds them.
+    fn release_scratch(&mut self) {
+        self.topology = None;
+        self.mass_epoch = None;
+        self.adj_start = Vec::new();
+        self.adj = Vec::new();
+        self.slots = Vec::new();
+        self.inv_mass = Vec::new();
+        self.inv_inertia = Vec::new();
+    }
+
     fn build_adjacency(&mut self, world: &World) {
         let n = world.particles.len();
-        let mut count = vec![0u32; n + 1];
-        for c in &world.pairs {
-            count[c.i as usize + 1] += 1;
-            count[c.j as usize + 1] += 1;
+        let pairs = &world.pairs;
+        // The j side: a counting sort of the slots by j, stable, so in pair order.
+        let mut start = vec![0u32; n + 1];
+        for c in pairs {
+            start[c.j as usize + 1] += 1;
         }
         for k in 0..n {
-            count[k + 1] += count[k];
+            start[k + 1] += start[k];
         }
-        let mut fill = count.clone();
-        let mut adj = vec![0u32; count[n] as usize];
-        for (slot, c) in world.pairs.iter().enumerate() {
-            let s = (slot as u32) << 1;
-            adj[fill[c.i as usize] as usize] = s;
-            fill[c.i as usize] += 1;
-            adj[fill[c.j as usize] as usize] = s | 1;
-            fill[c.j as usize] += 1;
+        let mut adj = vec![0u32; pairs.len()];
+        // `start[j]` runs ahead while filling and ends at the next particle's start.
+        for (slot, c) in pairs.iter().enumerate() {
+            let j = c.j as usize;
+            adj[start[j] as usize] = slot as u32;
+            start[j] += 1;
         }
-        self.adj_start = count;
+        start.copy_within(0..n, 1);
+        start[0] = 0;
+        self.adj_start = start;
         self.adj = adj;
-        self.slots.clear();
-        self.slots.resize(world.pairs.len(), PairForce::default());
-        // Bond ranges per pair chunk: bond indices increase along the sorted pair list, so
-        // chunk c owns bonds[bond_split[c]..bond_split[c + 1]].
-        let nchunks = world.pairs.len().div_ceil(CHUNK);
+        self.slots = vec![JSlot::default(); pairs.len()];
+        // Pairs per particle chunk (sorted by i), and the bonds they refer to: bond indices
+        // increase along the sorted pair list, so chunk c owns bonds[bond_split[c]..bond_split[c + 1]].
+        let nchunks = n.div_ceil(CHUNK);
+        self.pair_split =
+            (0..=nchunks).map(|c| pairs.partition_point(|p| (p.i as usize) < c * CHUNK) as u32).collect();
         let mut split = vec![world.bonds.len() as u32; nchunks + 1];
         for c in (0..nchunks).rev() {
-            let first = world.pairs[c * CHUNK..((c + 1) * CHUNK).min(world.pairs.len())]
+            let first = pairs[self.pair_split[c] as usize..self.pair_split[c + 1] as usize]
                 .iter()
                 .find(|p| p.bond != NO_BOND)
                 .map(|p| p.bond);
@@ -184,11 +222,13 @@ impl Stepper {
         self.inv_inertia.par_iter_mut().zip(&p.inertia).for_each(|(inv, i)| *inv = 1.0 / i);
     }
 
-    /// Contact and bond forces of every pair, in parallel over fixed chunks of pairs; each
-    /// chunk owns the contiguous range of bonds its pairs refer to. Breaks are recorded in
-    /// pair order (which is bond order).
+    /// Contact and bond forces of every pair, in parallel over fixed chunks of particles with
+    /// the pairs whose `i` they hold; each chunk owns the contiguous range of bonds its pairs
+    /// refer to. The chunk's particle forces start at `m g` and take the `i` side of their
+    /// pairs; the `j` side goes to the slots. Breaks are recorded in pair order (bond order).
     fn interactions(&mut self, world: &mut World) {
-        let p = &world.particles;
+        let g = world.config.gravity;
+        let p = &mut world.particles;
         let (pos, vel, omega, radius, mass) =
             (&p.pos[..], &p.vel[..], &p.omega[..], &p.radius[..], &p.mass[..]);
         let cp = world.material.contact;
@@ -197,20 +237,34 @@ impl Stepper {
         let damped = cp.damp_normal != 0.0 || cp.damp_shear != 0.0;
         let t = world.config.thickness;
         let dt = world.clock.dt;
-        let mut bond_chunks: Vec<(u32, &mut [Bond])> = Vec::with_capacity(self.bond_split.len());
-        let mut rest: &mut [Bond] = &mut world.bonds;
-        for c in 0..self.bond_split.len().saturating_sub(1) {
+        let nchunks = self.pair_split.len().saturating_sub(1);
+        let mut work: Vec<ChunkWork> = Vec::with_capacity(nchunks);
+        let mut rest_bonds: &mut [Bond] = &mut world.bonds;
+        let mut rest_pairs: &mut [Pair] = &mut world.pairs;
+        let mut rest_slots: &mut [JSlot] = &mut self.slots;
+        for c in 0..nchunks {
             let (lo, hi) = (self.bond_split[c], self.bond_split[c + 1]);
-            let (head, tail) = std::mem::take(&mut rest).split_at_mut((hi - lo) as usize);
-            bond_chunks.push((lo, head));
-            rest = tail;
+            let (bonds, tail) = std::mem::take(&mut rest_bonds).split_at_mut((hi - lo) as usize);
+            rest_bonds = tail;
+            let len = (self.pair_split[c + 1] - self.pair_split[c]) as usize;
+            let (pairs, tail) = std::mem::take(&mut rest_pairs).split_at_mut(len);
+            rest_pairs = tail;
+            let (slots, tail) = std::mem::take(&mut rest_slots).split_at_mut(len);
+            rest_slots = tail;
+            work.push((lo, bonds, pairs, slots));
         }
-        let breaks: Vec<Vec<BreakEvent>> = world
-            .pairs
+        let breaks: Vec<Vec<BreakEvent>> = p
+            .force
             .par_chunks_mut(CHUNK)
-            .zip(self.slots.par_chunks_mut(CHUNK))
-            .zip(bond_chunks.into_par_iter())
-            .map(|((pairs, out), (bond_base, bonds))| {
+            .zip(p.moment.par_chunks_mut(CHUNK))
+            .zip(work.into_par_iter())
+            .enumerate()
+            .map(|(chunk, ((force, moment), (bond_base, bonds, pairs, out)))| {
+                let base = chunk * CHUNK;
+                for (k, (f, m)) in force.iter_mut().zip(moment.iter_mut()).enumerate() {
+                    *f = g * mass[base + k];
+                    *m = 0.0;
+                }
                 let mut events = Vec::new();
                 for (c, slot) in pairs.iter_mut().zip(out.iter_mut()) {
                     let (i, j) = (c.i as usize, c.j as usize);
@@ -218,14 +272,15 @@ impl Stepper {
                     let (xi, xj) = (pos[i], pos[j]);
                     let reach = ri + rj;
                     if c.bond == NO_BOND && xi.distance_squared(xj) >= reach * reach {
+                        // No force: the i side would add zeros.
                         c.shear = 0.0;
-                        *slot = PairForce::default();
+                        *slot = JSlot::default();
                         continue;
                     }
                     let frame = PairFrame::ball_ball(xi, xj, ri, rj);
                     let vrel = frame.relative_velocity(vel[i], vel[j], omega[i], omega[j]);
                     let (r_small, inv_sum) = (ri.min(rj), 1.0 / reach);
-                    let mut force = PairForce::default();
+                    let mut pf = crate::kinematics::PairForce::default();
                     if frame.overlap > 0.0 {
                         let k = ball_ball_stiffness_with(cp.emod, inv_kratio, r_small, inv_sum, t);
                         let (dn, ds) =
@@ -240,7 +295,7 @@ impl Stepper {
                         };
                         let out = linear_contact(&frame, c.shear, &inp);
                         c.shear = out.shear;
-                        force = out.force;
+                        pf = out.force;
                     } else {
                         c.shear = 0.0;
                     }
@@ -252,9 +307,9 @@ impl Stepper {
                         b.normal = u.normal;
                         b.shear = u.shear;
                         b.moment = u.moment;
-                        force.force_j += u.force.force_j;
-                        force.moment_i += u.force.moment_i;
-                        force.moment_j += u.force.moment_j;
+                        pf.force_j += u.force.force_j;
+                        pf.moment_i += u.force.moment_i;
+                        pf.moment_j += u.force.moment_j;
                         if let Some(mode) = u.broke {
                             b.broken = true;
                             events.push(BreakEvent {
@@ -271,7 +326,10 @@ impl Stepper {
                             c.bond = NO_BOND;
                         }
                     }
-                    *slot = force;
+                    let li = i - base;
+                    force[li] -= pf.force_j;
+                    moment[li] += pf.moment_i;
+                    *slot = JSlot { force: pf.force_j, moment: pf.moment_j };
                 }
                 events
             })
@@ -284,24 +342,21 @@ impl Stepper {
         }
     }
 
+    /// Adds the `j` side of every pair to its particle, in pair order (parallel over fixed
+    /// chunks of particles).
     fn gather(&mut self, world: &mut World) {
-        let g = world.config.gravity;
         let p = &mut world.particles;
         let (adj_start, adj, slots) = (&self.adj_start, &self.adj, &self.slots);
-        let mass = &p.mass;
         p.force.par_chunks_mut(CHUNK).zip(p.moment.par_chunks_mut(CHUNK)).enumerate().for_each(
             |(chunk, (force, moment))| {
+                let base = chunk * CHUNK;
+                let starts = &adj_start[base..=base + force.len()];
                 for (k, (f, m)) in force.iter_mut().zip(moment.iter_mut()).enumerate() {
-                    let q = chunk * CHUNK + k;
-                    let mut fsum = g * mass[q];
-                    let mut msum = 0.0;
-                    // Branch-free (the side bit is unpredictable): -f for side i, +f for side j;
-                    // `a + (-1.0 * b)` equals `a - b` exactly.
-                    for &e in &adj[adj_start[q] as usize..adj_start[q + 1] as usize] {
-                        let s = &slots[(e >> 1) as usize];
-                        let side = (e & 1) as usize;
-                        fsum += s.force_j * [-1.0, 1.0][side];
-                        msum += [s.moment_i, s.moment_j][side];
+                    let (mut fsum, mut msum) = (*f, *m);
+                    for &e in &adj[starts[k] as usize..starts[k + 1] as usize] {
+                        let s = &slots[e as usize];
+                        fsum += s.force;
+                        msum += s.moment;
                     }
                     *f = fsum;
                     *m = msum;
