@@ -6,7 +6,8 @@
 //! - `cargo xtask bench scaling`: throughput and peak memory against N on a bonded hexagonal
 //!   lattice (packing a million disks with dem-pack would take far longer than stepping them).
 //!   Each size runs in a fresh child process (`bench scaling-child`), so that its peak resident
-//!   set size (`VmHWM` of `/proc/self/status`) belongs to that size alone.
+//!   set size (`VmHWM` of `/proc/self/status`) belongs to that size alone. After the timed
+//!   steps the child forces one neighbour-list rebuild, so the peak includes one.
 
 use crate::CmdResult;
 use clap::{Args, Subcommand};
@@ -218,15 +219,21 @@ fn scaling_child(a: ChildArgs) -> CmdResult {
     let peak_build = proc_status_bytes("VmHWM:");
     let reset = reset_peak_rss();
     let mut stepper = Stepper::new();
-    let result: Result<(f64, dem_core::StageTimes), String> = pool.install(|| {
+    let result: Result<(f64, dem_core::StageTimes, dem_core::StageTimes), String> = pool.install(|| {
         // The first step builds the neighbour list and the stepper's buffers (not timed).
         stepper.step(&mut world).map_err(|e| e.to_string())?;
         let before = stepper.stage_times();
         let t = Instant::now();
         stepper.run(&mut world, a.steps).map_err(|e| e.to_string())?;
-        Ok((t.elapsed().as_secs_f64(), before))
+        let elapsed = t.elapsed().as_secs_f64();
+        let timed = stepper.stage_times();
+        // One more step with a forced neighbour-list rebuild (untimed): long runs rebuild
+        // every few hundred steps, so the peak RSS must include one.
+        world.set_config(*world.config()).map_err(|e| e.to_string())?;
+        stepper.step(&mut world).map_err(|e| e.to_string())?;
+        Ok((elapsed, before, timed))
     });
-    let (seconds, before) = result?;
+    let (seconds, before, st) = result?;
     let peak_stepping = if reset { proc_status_bytes("VmHWM:") } else { None };
     let peak = match (peak_build, peak_stepping) {
         (Some(b), Some(s)) => Some(b.max(s)),
@@ -234,7 +241,6 @@ fn scaling_child(a: ChildArgs) -> CmdResult {
         (None, s) => s,
     };
     let n = world.particles().len();
-    let st = stepper.stage_times();
     let per = |now: std::time::Duration, then: std::time::Duration| {
         (now - then).as_secs_f64() * 1e9 / (n as f64 * a.steps as f64)
     };

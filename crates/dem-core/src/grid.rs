@@ -104,15 +104,32 @@ impl CellGrid {
 /// All pairs `(i, j)`, `i < j`, whose surface gap `d - R_i - R_j` is below `range`, sorted by
 /// `(i, j)`. Parallel over fixed chunks of particles, so the result is the same for any pool.
 pub fn neighbour_pairs(pos: &[DVec2], radius: &[f64], range: f64) -> Vec<(u32, u32)> {
+    let chunks = pos.len().div_ceil(CHUNK);
+    map_neighbour_chunks(pos, radius, range, vec![(); chunks], |_, near, ()| near.to_vec()).concat()
+}
+
+/// The pairs of [`neighbour_pairs`] one chunk of particles at a time: `f(particles, near,
+/// item)` gets the index range of chunk `c` ([`CHUNK`] particles), the sorted pairs whose
+/// lower index lies in it, and `items[c]`; the results are returned in chunk order. Parallel
+/// over the chunks, so no list of all pairs is ever held. Panics unless there is one item per
+/// chunk (`pos.len().div_ceil(CHUNK)`).
+pub fn map_neighbour_chunks<I, T, F>(pos: &[DVec2], radius: &[f64], range: f64, items: Vec<I>, f: F) -> Vec<T>
+where
+    I: Send,
+    T: Send,
+    F: Fn(std::ops::Range<usize>, &[(u32, u32)], I) -> T + Sync,
+{
+    assert_eq!(items.len(), pos.len().div_ceil(CHUNK), "one item per chunk of particles");
     let rmax = radius.iter().copied().fold(0.0, f64::max);
     let grid = CellGrid::new(pos, 2.0 * rmax + range.max(0.0));
-    let chunks: Vec<Vec<(u32, u32)>> = (0..pos.len())
-        .collect::<Vec<_>>()
-        .par_chunks(CHUNK)
-        .map(|idx| {
+    items
+        .into_par_iter()
+        .enumerate()
+        .map(|(c, item)| {
+            let idx = c * CHUNK..((c + 1) * CHUNK).min(pos.len());
             let mut out = Vec::new();
             let mut mine: Vec<u32> = Vec::new();
-            for &i in idx {
+            for i in idx.clone() {
                 mine.clear();
                 let (pi, ri) = (pos[i], radius[i]);
                 grid.for_each_near(pi, |j| {
@@ -127,8 +144,7 @@ pub fn neighbour_pairs(pos: &[DVec2], radius: &[f64], range: f64) -> Vec<(u32, u
                 mine.sort_unstable();
                 out.extend(mine.iter().map(|&j| (i as u32, j)));
             }
-            out
+            f(idx, &out, item)
         })
-        .collect();
-    chunks.concat()
+        .collect()
 }

@@ -3,6 +3,7 @@
 //! the pair's bond. A rebuild merges the old list into the new one so that contacts keep
 //! their shear history.
 
+use crate::bond::Bond;
 use serde::{Deserialize, Serialize};
 
 /// Marker of a pair without an intact bond.
@@ -65,6 +66,48 @@ pub fn merge(old: &[Pair], keys: &[(u32, u32)], bonds: &[(u32, u32, bool)]) -> V
     out
 }
 
+/// One chunk of a rebuild, in a single linear merge: appends to `out` the union of the sorted
+/// `near` keys and the intact `bonds` (a sorted slice of the world's bond list starting at
+/// index `bond_base`), each linked to its intact bond and carrying the shear force of the same
+/// pair in the sorted `old` list; `emit` gets the pairs in order. Equal to [`merge`] of
+/// [`union`] over the same pairs.
+pub fn merge_chunk(
+    mut emit: impl FnMut(Pair),
+    old: &[Pair],
+    near: &[(u32, u32)],
+    bonds: &[Bond],
+    bond_base: u32,
+) {
+    let (mut a, mut b, mut k) = (0, 0, 0);
+    loop {
+        while b < bonds.len() && bonds[b].broken {
+            b += 1;
+        }
+        let ka = near.get(a).copied();
+        let kb = bonds.get(b).map(|x| (x.i, x.j));
+        let key = match (ka, kb) {
+            (None, None) => break,
+            (Some(x), None) => x,
+            (None, Some(y)) => y,
+            (Some(x), Some(y)) => x.min(y),
+        };
+        if ka == Some(key) {
+            a += 1;
+        }
+        let bond = if kb == Some(key) {
+            b += 1;
+            bond_base + (b - 1) as u32
+        } else {
+            NO_BOND
+        };
+        while k < old.len() && (old[k].i, old[k].j) < key {
+            k += 1;
+        }
+        let shear = if k < old.len() && (old[k].i, old[k].j) == key { old[k].shear } else { 0.0 };
+        emit(Pair { i: key.0, j: key.1, shear, bond });
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -79,6 +122,30 @@ mod tests {
         assert_eq!(shears, vec![0.0, 2.0, 0.0, 3.0]);
         let links: Vec<u32> = new.iter().map(|p| p.bond).collect();
         assert_eq!(links, vec![NO_BOND, 0, NO_BOND, 2]);
+    }
+
+    #[test]
+    fn merge_chunk_equals_union_then_merge() {
+        let p = |i, j, shear| Pair { i, j, shear, bond: NO_BOND };
+        let old = vec![p(0, 1, 1.0), p(0, 3, 2.0), p(2, 3, 3.0), p(3, 4, 4.0)];
+        let mut bonds = vec![Bond::new(0, 3), Bond::new(1, 2), Bond::new(2, 3), Bond::new(2, 5)];
+        bonds[1].broken = true;
+        let near = [(0, 2), (0, 3), (1, 2), (3, 4)];
+        let bonded: Vec<(u32, u32)> = bonds.iter().filter(|b| !b.broken).map(|b| (b.i, b.j)).collect();
+        let links: Vec<(u32, u32, bool)> = bonds.iter().map(|b| (b.i, b.j, !b.broken)).collect();
+        let expected = merge(&old, &union(&near, &bonded), &links);
+        let mut whole = Vec::new();
+        merge_chunk(|p| whole.push(p), &old, &near, &bonds, 0);
+        assert_eq!(whole, expected);
+        // Split at particle 2: the second chunk sees bonds from index 1 on.
+        let mut split = Vec::new();
+        merge_chunk(|p| split.push(p), &old[..2], &near[..3], &bonds[..1], 0);
+        merge_chunk(|p| split.push(p), &old[2..], &near[3..], &bonds[1..], 1);
+        assert_eq!(split, expected);
+        assert_eq!(
+            expected.iter().map(|c| c.bond).collect::<Vec<_>>(),
+            vec![NO_BOND, 0, NO_BOND, 2, 3, NO_BOND]
+        );
     }
 
     #[test]

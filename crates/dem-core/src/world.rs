@@ -6,7 +6,7 @@
 use crate::bond::{bond_strain_energy, Bond, BondSection, BreakEvent, BreakMode};
 use crate::contact::{ball_ball_stiffness, ball_wall_stiffness, contact_strain_energy};
 use crate::error::{in_range, non_negative, positive, CoreError, Result};
-use crate::grid::{neighbour_pairs, CellGrid};
+use crate::grid::{map_neighbour_chunks, neighbour_pairs, CellGrid};
 use crate::kinematics::PairFrame;
 use crate::pairs::{self, Pair};
 use crate::par::ordered_sum;
@@ -612,11 +612,42 @@ impl World {
         }
         let p = &self.particles;
         let skin = self.config.skin_fraction * p.min_radius();
-        let near = neighbour_pairs(&p.pos, &p.radius, skin);
-        let bonded: Vec<(u32, u32)> = self.bonds.iter().filter(|b| !b.broken).map(|b| (b.i, b.j)).collect();
-        let keys = pairs::union(&near, &bonded);
-        let links: Vec<(u32, u32, bool)> = self.bonds.iter().map(|b| (b.i, b.j, !b.broken)).collect();
-        self.pairs = pairs::merge(&self.pairs, &keys, &links);
+        // Chunk by chunk of particles (pairs and bonds are sorted by i), in two passes: count
+        // the new pairs, then write them into a list of the exact length. Only the old and the
+        // new list exist at once (no per-chunk copies that the allocator may keep resident).
+        let old = std::mem::take(&mut self.pairs);
+        let bonds = &self.bonds;
+        let merge = |range: std::ops::Range<usize>, near: &[(u32, u32)], emit: &mut dyn FnMut(Pair)| {
+            let (lo, hi) = (range.start as u32, range.end as u32);
+            let (b0, b1) = (bonds.partition_point(|b| b.i < lo), bonds.partition_point(|b| b.i < hi));
+            let (o0, o1) = (old.partition_point(|c| c.i < lo), old.partition_point(|c| c.i < hi));
+            pairs::merge_chunk(emit, &old[o0..o1], near, &bonds[b0..b1], b0 as u32);
+        };
+        let nchunks = p.len().div_ceil(crate::par::CHUNK);
+        let counts = map_neighbour_chunks(&p.pos, &p.radius, skin, vec![(); nchunks], |range, near, ()| {
+            let mut n = 0usize;
+            merge(range, near, &mut |_| n += 1);
+            n
+        });
+        let blank = Pair { i: 0, j: 0, shear: 0.0, bond: pairs::NO_BOND };
+        let mut list = vec![blank; counts.iter().sum()];
+        let mut parts: Vec<&mut [Pair]> = Vec::with_capacity(nchunks);
+        let mut rest: &mut [Pair] = &mut list;
+        for &n in &counts {
+            let (head, tail) = std::mem::take(&mut rest).split_at_mut(n);
+            parts.push(head);
+            rest = tail;
+        }
+        map_neighbour_chunks(&p.pos, &p.radius, skin, parts, |range, near, part| {
+            let mut k = 0;
+            merge(range, near, &mut |c| {
+                part[k] = c;
+                k += 1;
+            });
+            assert_eq!(k, part.len(), "both passes see the same pairs");
+        });
+        drop(old);
+        self.pairs = list;
         for (w, wall) in self.walls.iter().enumerate() {
             let old = std::mem::take(&mut self.wall_contacts[w]);
             let mut k = 0;
