@@ -48,6 +48,19 @@ struct JSlot {
     moment: f64,
 }
 
+/// Pairs per block of the interaction loop (frames first, then the laws).
+const BLOCK: usize = 16;
+
+/// Placeholder of the frame buffer.
+const FRAME_ZERO: PairFrame = PairFrame {
+    normal: DVec2::ZERO,
+    tangent: DVec2::ZERO,
+    distance: 0.0,
+    overlap: 0.0,
+    arm_i: 0.0,
+    arm_j: 0.0,
+};
+
 /// One particle chunk's share of the interaction stage: the index of its first bond, its
 /// bonds, its pairs and their slots.
 type ChunkWork<'a> = (u32, &'a mut [Bond], &'a mut [Pair], &'a mut [JSlot]);
@@ -229,8 +242,10 @@ impl Stepper {
     fn interactions(&mut self, world: &mut World) {
         let g = world.config.gravity;
         let p = &mut world.particles;
+        // All of length n, so one bounds check of an index covers every array.
+        let n = p.pos.len();
         let (pos, vel, omega, radius, mass) =
-            (&p.pos[..], &p.vel[..], &p.omega[..], &p.radius[..], &p.mass[..]);
+            (&p.pos[..], &p.vel[..n], &p.omega[..n], &p.radius[..n], &p.mass[..n]);
         let cp = world.material.contact;
         let law = BondLaw::new(world.material.bond);
         let inv_kratio = 1.0 / cp.kratio;
@@ -266,70 +281,84 @@ impl Stepper {
                     *m = 0.0;
                 }
                 let mut events = Vec::new();
-                for (c, slot) in pairs.iter_mut().zip(out.iter_mut()) {
-                    let (i, j) = (c.i as usize, c.j as usize);
-                    let (ri, rj) = (radius[i], radius[j]);
-                    let (xi, xj) = (pos[i], pos[j]);
-                    let reach = ri + rj;
-                    if c.bond == NO_BOND && xi.distance_squared(xj) >= reach * reach {
-                        // No force: the i side would add zeros.
-                        c.shear = 0.0;
-                        *slot = JSlot::default();
-                        continue;
+                let mut frames = [FRAME_ZERO; BLOCK];
+                let mut inv_sums = [0.0; BLOCK];
+                for (pairs, out) in pairs.chunks_mut(BLOCK).zip(out.chunks_mut(BLOCK)) {
+                    // First the frames of a block of pairs: they do not depend on each other, so
+                    // their square roots and divisions overlap instead of forming one chain per pair.
+                    for (k, c) in pairs.iter().enumerate() {
+                        let (i, j) = (c.i as usize, c.j as usize);
+                        let (ri, rj) = (radius[i], radius[j]);
+                        frames[k] = PairFrame::ball_ball(pos[i], pos[j], ri, rj);
+                        inv_sums[k] = 1.0 / (ri + rj);
                     }
-                    let frame = PairFrame::ball_ball(xi, xj, ri, rj);
-                    let vrel = frame.relative_velocity(vel[i], vel[j], omega[i], omega[j]);
-                    let (r_small, inv_sum) = (ri.min(rj), 1.0 / reach);
-                    let mut pf = crate::kinematics::PairForce::default();
-                    if frame.overlap > 0.0 {
-                        let k = ball_ball_stiffness_with(cp.emod, inv_kratio, r_small, inv_sum, t);
-                        let (dn, ds) =
-                            if damped { dashpots(&cp, k.kn, k.ks, mass[i], mass[j]) } else { (0.0, 0.0) };
-                        let inp = ContactInput {
-                            stiffness: k,
-                            friction: cp.friction,
-                            relative_velocity: vrel,
-                            dt,
-                            dashpot_normal: dn,
-                            dashpot_shear: ds,
-                        };
-                        let out = linear_contact(&frame, c.shear, &inp);
-                        c.shear = out.shear;
-                        pf = out.force;
-                    } else {
-                        c.shear = 0.0;
-                    }
-                    if c.bond != NO_BOND {
-                        let b = &mut bonds[(c.bond - bond_base) as usize];
-                        let s = law.section(r_small, inv_sum, t);
-                        let state = (b.normal, b.shear, b.moment);
-                        let u = update_bond(&law, &s, &frame, state, vrel, omega[j] - omega[i], dt);
-                        b.normal = u.normal;
-                        b.shear = u.shear;
-                        b.moment = u.moment;
-                        pf.force_j += u.force.force_j;
-                        pf.moment_i += u.force.moment_i;
-                        pf.moment_j += u.force.moment_j;
-                        if let Some(mode) = u.broke {
-                            b.broken = true;
-                            events.push(BreakEvent {
-                                bond: c.bond,
-                                i: b.i,
-                                j: b.j,
-                                step: 0,
-                                time: 0.0,
-                                midpoint: xi + frame.arm_i * frame.normal,
-                                orientation: line_angle(frame.tangent),
-                                length: 2.0 * s.radius,
-                                mode,
-                            });
-                            c.bond = NO_BOND;
+                    for (k, (c, slot)) in pairs.iter_mut().zip(out.iter_mut()).enumerate() {
+                        let (i, j) = (c.i as usize, c.j as usize);
+                        let (ri, rj) = (radius[i], radius[j]);
+                        let (xi, xj) = (pos[i], pos[j]);
+                        let reach = ri + rj;
+                        if c.bond == NO_BOND && xi.distance_squared(xj) >= reach * reach {
+                            // No force: the i side would add zeros.
+                            c.shear = 0.0;
+                            *slot = JSlot::default();
+                            continue;
                         }
+                        let frame = frames[k];
+                        let vrel = frame.relative_velocity(vel[i], vel[j], omega[i], omega[j]);
+                        let (r_small, inv_sum) = (ri.min(rj), inv_sums[k]);
+                        let mut pf = crate::kinematics::PairForce::default();
+                        if frame.overlap > 0.0 {
+                            let k = ball_ball_stiffness_with(cp.emod, inv_kratio, r_small, inv_sum, t);
+                            let (dn, ds) =
+                                if damped { dashpots(&cp, k.kn, k.ks, mass[i], mass[j]) } else { (0.0, 0.0) };
+                            let inp = ContactInput {
+                                stiffness: k,
+                                friction: cp.friction,
+                                relative_velocity: vrel,
+                                dt,
+                                dashpot_normal: dn,
+                                dashpot_shear: ds,
+                            };
+                            let out = linear_contact(&frame, c.shear, &inp);
+                            c.shear = out.shear;
+                            pf = out.force;
+                        } else {
+                            c.shear = 0.0;
+                        }
+                        if c.bond != NO_BOND {
+                            let b = &mut bonds[(c.bond - bond_base) as usize];
+                            let s = law.section(r_small, inv_sum, t);
+                            let state = (b.normal, b.shear, b.moment);
+                            let u = update_bond(&law, &s, &frame, state, vrel, omega[j] - omega[i], dt);
+                            b.normal = u.normal;
+                            b.shear = u.shear;
+                            b.moment = u.moment;
+                            pf.force_j += u.force.force_j;
+                            pf.moment_i += u.force.moment_i;
+                            pf.moment_j += u.force.moment_j;
+                            if let Some(mode) = u.broke {
+                                b.broken = true;
+                                events.push(BreakEvent {
+                                    bond: c.bond,
+                                    i: b.i,
+                                    j: b.j,
+                                    step: 0,
+                                    time: 0.0,
+                                    midpoint: xi + frame.arm_i * frame.normal,
+                                    orientation: line_angle(frame.tangent),
+                                    length: 2.0 * s.radius,
+                                    mode,
+                                });
+                                c.bond = NO_BOND;
+                            }
+                        }
+                        // Read-modify-write: summing in registers with a branch at each new
+                        // particle was slower (mispredictions).
+                        let li = i - base;
+                        force[li] -= pf.force_j;
+                        moment[li] += pf.moment_i;
+                        *slot = JSlot { force: pf.force_j, moment: pf.moment_j };
                     }
-                    let li = i - base;
-                    force[li] -= pf.force_j;
-                    moment[li] += pf.moment_i;
-                    *slot = JSlot { force: pf.force_j, moment: pf.moment_j };
                 }
                 events
             })
@@ -460,9 +489,18 @@ fn integrate(world: &mut World, inv_mass: &[f64], inv_inertia: &[f64], fire: Opt
             let mut r = ChunkReport::default();
             let mut max_travel2: f64 = 0.0;
             let base = chunk * CHUNK;
-            for k in 0..pos.len() {
+            // Chunk slices of one length: no bounds checks in the loop.
+            let len = pos.len();
+            let (vel, angle, omega) = (&mut vel[..len], &mut angle[..len], &mut omega[..len]);
+            let range = base..base + len;
+            let (force, moment, fixity) =
+                (&force[range.clone()], &moment[range.clone()], &fixity[range.clone()]);
+            let (mass, inertia, radius) =
+                (&mass[range.clone()], &inertia[range.clone()], &radius[range.clone()]);
+            let (inv_mass, inv_inertia) = (&inv_mass[range.clone()], &inv_inertia[range]);
+            for k in 0..len {
                 let q = base + k;
-                let (f, m, fx) = (force[q], moment[q], fixity[q]);
+                let (f, m, fx) = (force[k], moment[k], fixity[k]);
                 let v0 = match fire {
                     None => vel[k],
                     Some(mix) => {
@@ -474,11 +512,11 @@ fn integrate(world: &mut World, inv_mass: &[f64], inv_inertia: &[f64], fire: Opt
                     }
                 };
                 let w0 = omega[k];
-                let dt_m = dt * inv_mass[q];
-                let (vx, fdx) = advance(&translational, f.x, v0.x, mass[q], dt_m, fx.contains(Fixity::X));
-                let (vy, fdy) = advance(&translational, f.y, v0.y, mass[q], dt_m, fx.contains(Fixity::Y));
-                let dt_i = dt * inv_inertia[q];
-                let (w, md) = advance(&damping, m, w0, inertia[q], dt_i, fx.contains(Fixity::ROTATION));
+                let dt_m = dt * inv_mass[k];
+                let (vx, fdx) = advance(&translational, f.x, v0.x, mass[k], dt_m, fx.contains(Fixity::X));
+                let (vy, fdy) = advance(&translational, f.y, v0.y, mass[k], dt_m, fx.contains(Fixity::Y));
+                let dt_i = dt * inv_inertia[k];
+                let (w, md) = advance(&damping, m, w0, inertia[k], dt_i, fx.contains(Fixity::ROTATION));
                 let v = DVec2::new(vx, vy);
                 let step = v * dt;
                 pos[k] += step;
@@ -492,7 +530,7 @@ fn integrate(world: &mut World, inv_mass: &[f64], inv_inertia: &[f64], fire: Opt
                 max_travel2 = max_travel2.max(travel2);
                 // One sum catches any NaN or infinity among these (inf - inf is NaN too).
                 let probe = f.x + f.y + m + pos[k].x + pos[k].y + vx + vy + w;
-                let limit = runaway * radius[q];
+                let limit = runaway * radius[k];
                 if r.fault.is_none() && (!probe.is_finite() || travel2 > limit * limit) {
                     r.fault = Some((
                         q,
