@@ -33,6 +33,9 @@ impl Bond {
     }
 }
 
+/// `1/3`, so that the second moment of area costs a multiplication, not a division.
+const THIRD: f64 = 1.0 / 3.0;
+
 /// Cross-section properties and stiffnesses of one bond (2D, thickness `t`).
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct BondSection {
@@ -55,7 +58,7 @@ impl BondSection {
         let radius = p.radius_multiplier * ri.min(rj);
         let kn = p.emod / (ri + rj);
         let area = 2.0 * radius * thickness;
-        BondSection { radius, area, inertia: area * radius * radius / 3.0, kn, ks: kn / p.kratio }
+        BondSection { radius, area, inertia: area * radius * radius * THIRD, kn, ks: kn / p.kratio }
     }
 }
 
@@ -102,7 +105,7 @@ impl BondLaw {
         let radius = self.params.radius_multiplier * r_small;
         let kn = self.params.emod * inv_sum;
         let area = 2.0 * radius * thickness;
-        BondSection { radius, area, inertia: area * radius * radius / 3.0, kn, ks: kn * self.inv_kratio }
+        BondSection { radius, area, inertia: area * radius * radius * THIRD, kn, ks: kn * self.inv_kratio }
     }
 }
 
