@@ -70,7 +70,6 @@ type ChunkWork<'a> = (u32, &'a mut [Bond], &'a mut [Pair], &'a mut [JSlot]);
 #[derive(Debug, Default)]
 pub struct Stepper {
     topology: Option<u64>,
-    mass_epoch: Option<u64>,
     /// `adj_start[p]..adj_start[p+1]` indexes `adj`: the slots of the pairs whose `j` is `p`,
     /// in pair order.
     adj_start: Vec<u32>,
@@ -82,8 +81,6 @@ pub struct Stepper {
     pair_split: Vec<u32>,
     /// Particle chunk `c` owns `bonds[bond_split[c]..bond_split[c + 1]]`.
     bond_split: Vec<u32>,
-    inv_mass: Vec<f64>,
-    inv_inertia: Vec<f64>,
     times: StageTimes,
 }
 
@@ -143,11 +140,6 @@ impl Stepper {
         if self.topology != Some(world.verlet.topology) {
             self.build_adjacency(world);
             self.topology = Some(world.verlet.topology);
-            self.mass_epoch = None;
-        }
-        if self.mass_epoch != Some(world.verlet.mass_epoch) {
-            self.refresh_inverse_masses(world);
-            self.mass_epoch = Some(world.verlet.mass_epoch);
         }
         let t1 = Instant::now();
         self.times.rebuild += t1 - t0;
@@ -168,7 +160,7 @@ impl Stepper {
             let f2 = ordered_sum(n, |k| p.force[k].length_squared());
             f.mix(power, v2.sqrt(), f2.sqrt())
         });
-        let result = integrate(world, &self.inv_mass, &self.inv_inertia, mix);
+        let result = integrate(world, mix);
         self.times.integrate += t5.elapsed();
         result
     }
@@ -176,12 +168,9 @@ impl Stepper {
     /// Frees the buffers that depend on the topology or the masses; the next step rebuilds them.
     fn release_scratch(&mut self) {
         self.topology = None;
-        self.mass_epoch = None;
         self.adj_start = Vec::new();
         self.adj = Vec::new();
         self.slots = Vec::new();
-        self.inv_mass = Vec::new();
-        self.inv_inertia = Vec::new();
     }
 
     fn build_adjacency(&mut self, world: &World) {
@@ -224,15 +213,6 @@ impl Stepper {
             *s0 = 0;
         }
         self.bond_split = split;
-    }
-
-    /// `1/m` and `1/I` of every particle (parallel, elementwise: order-free).
-    fn refresh_inverse_masses(&mut self, world: &World) {
-        let p = &world.particles;
-        self.inv_mass.resize(p.len(), 0.0);
-        self.inv_inertia.resize(p.len(), 0.0);
-        self.inv_mass.par_iter_mut().zip(&p.mass).for_each(|(inv, m)| *inv = 1.0 / m);
-        self.inv_inertia.par_iter_mut().zip(&p.inertia).for_each(|(inv, i)| *inv = 1.0 / i);
     }
 
     /// Contact and bond forces of every pair, in parallel over fixed chunks of particles with
@@ -452,8 +432,8 @@ fn wall_forces(world: &mut World) {
 }
 
 /// Integrates every particle (parallel over fixed chunks), checks for faults, then moves the
-/// walls and advances the clock. `inv_mass` and `inv_inertia` are `1/m` and `1/I`.
-fn integrate(world: &mut World, inv_mass: &[f64], inv_inertia: &[f64], fire: Option<FireMix>) -> Result<()> {
+/// walls and advances the clock.
+fn integrate(world: &mut World, fire: Option<FireMix>) -> Result<()> {
     let dt = world.clock.dt;
     let damping = world.config.damping;
     // Under FIRE the translational damping is FIRE's mixing.
@@ -497,7 +477,6 @@ fn integrate(world: &mut World, inv_mass: &[f64], inv_inertia: &[f64], fire: Opt
                 (&force[range.clone()], &moment[range.clone()], &fixity[range.clone()]);
             let (mass, inertia, radius) =
                 (&mass[range.clone()], &inertia[range.clone()], &radius[range.clone()]);
-            let (inv_mass, inv_inertia) = (&inv_mass[range.clone()], &inv_inertia[range]);
             for k in 0..len {
                 let q = base + k;
                 let (f, m, fx) = (force[k], moment[k], fixity[k]);
@@ -512,10 +491,12 @@ fn integrate(world: &mut World, inv_mass: &[f64], inv_inertia: &[f64], fire: Opt
                     }
                 };
                 let w0 = omega[k];
-                let dt_m = dt * inv_mass[k];
+                // Divided here rather than stored as 1/m and 1/I: saves 16 B per particle, and
+                // the loop is limited by memory traffic, not by the divider.
+                let dt_m = dt / mass[k];
                 let (vx, fdx) = advance(&translational, f.x, v0.x, mass[k], dt_m, fx.contains(Fixity::X));
                 let (vy, fdy) = advance(&translational, f.y, v0.y, mass[k], dt_m, fx.contains(Fixity::Y));
-                let dt_i = dt * inv_inertia[k];
+                let dt_i = dt / inertia[k];
                 let (w, md) = advance(&damping, m, w0, inertia[k], dt_i, fx.contains(Fixity::ROTATION));
                 let v = DVec2::new(vx, vy);
                 let step = v * dt;
