@@ -56,19 +56,20 @@ impl CellGrid {
             let cy = (((p.y - lo.y) / cell) as usize).min(ny - 1);
             cy * nx + cx
         };
+        // Counting sort: `start[c]` counts cell c, then holds the end of its range, and
+        // filling backwards moves it to the start (members of a cell stay in index order).
         let mut start = vec![0u32; nx * ny + 1];
         let cells: Vec<u32> = pos.iter().map(|&p| cell_of(p) as u32).collect();
         for &c in &cells {
-            start[c as usize + 1] += 1;
+            start[c as usize] += 1;
         }
-        for c in 0..nx * ny {
-            start[c + 1] += start[c];
+        for c in 1..=nx * ny {
+            start[c] += start[c - 1];
         }
-        let mut fill = start.clone();
         let mut members = vec![0u32; pos.len()];
-        for (k, &c) in cells.iter().enumerate() {
-            members[fill[c as usize] as usize] = k as u32;
-            fill[c as usize] += 1;
+        for (k, &c) in cells.iter().enumerate().rev() {
+            start[c as usize] -= 1;
+            members[start[c as usize] as usize] = k as u32;
         }
         CellGrid { origin: lo, cell, nx, ny, start, members }
     }
@@ -105,23 +106,37 @@ impl CellGrid {
 /// `(i, j)`. Parallel over fixed chunks of particles, so the result is the same for any pool.
 pub fn neighbour_pairs(pos: &[DVec2], radius: &[f64], range: f64) -> Vec<(u32, u32)> {
     let chunks = pos.len().div_ceil(CHUNK);
-    map_neighbour_chunks(pos, radius, range, vec![(); chunks], |_, near, ()| near.to_vec()).concat()
+    let grid = neighbour_grid(pos, radius, range);
+    map_neighbour_chunks(&grid, pos, radius, range, vec![(); chunks], |_, near, ()| near.to_vec()).concat()
+}
+
+/// The grid that [`map_neighbour_chunks`] needs for pairs closer than `range` (cells of
+/// `2 max(R) + range`).
+pub fn neighbour_grid(pos: &[DVec2], radius: &[f64], range: f64) -> CellGrid {
+    let rmax = radius.iter().copied().fold(0.0, f64::max);
+    CellGrid::new(pos, 2.0 * rmax + range.max(0.0))
 }
 
 /// The pairs of [`neighbour_pairs`] one chunk of particles at a time: `f(particles, near,
 /// item)` gets the index range of chunk `c` ([`CHUNK`] particles), the sorted pairs whose
 /// lower index lies in it, and `items[c]`; the results are returned in chunk order. Parallel
 /// over the chunks, so no list of all pairs is ever held. Panics unless there is one item per
-/// chunk (`pos.len().div_ceil(CHUNK)`).
-pub fn map_neighbour_chunks<I, T, F>(pos: &[DVec2], radius: &[f64], range: f64, items: Vec<I>, f: F) -> Vec<T>
+/// chunk (`pos.len().div_ceil(CHUNK)`). `grid` must come from [`neighbour_grid`] with the
+/// same arguments.
+pub fn map_neighbour_chunks<I, T, F>(
+    grid: &CellGrid,
+    pos: &[DVec2],
+    radius: &[f64],
+    range: f64,
+    items: Vec<I>,
+    f: F,
+) -> Vec<T>
 where
     I: Send,
     T: Send,
     F: Fn(std::ops::Range<usize>, &[(u32, u32)], I) -> T + Sync,
 {
     assert_eq!(items.len(), pos.len().div_ceil(CHUNK), "one item per chunk of particles");
-    let rmax = radius.iter().copied().fold(0.0, f64::max);
-    let grid = CellGrid::new(pos, 2.0 * rmax + range.max(0.0));
     items
         .into_par_iter()
         .enumerate()

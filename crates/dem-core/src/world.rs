@@ -6,7 +6,7 @@
 use crate::bond::{bond_strain_energy, Bond, BondSection, BreakEvent, BreakMode};
 use crate::contact::{ball_ball_stiffness, ball_wall_stiffness, contact_strain_energy};
 use crate::error::{in_range, non_negative, positive, CoreError, Result};
-use crate::grid::{map_neighbour_chunks, neighbour_pairs, CellGrid};
+use crate::grid::{map_neighbour_chunks, neighbour_grid, neighbour_pairs, CellGrid};
 use crate::kinematics::PairFrame;
 use crate::pairs::{self, Pair};
 use crate::par::ordered_sum;
@@ -624,11 +624,13 @@ impl World {
             pairs::merge_chunk(emit, &old[o0..o1], near, &bonds[b0..b1], b0 as u32);
         };
         let nchunks = p.len().div_ceil(crate::par::CHUNK);
-        let counts = map_neighbour_chunks(&p.pos, &p.radius, skin, vec![(); nchunks], |range, near, ()| {
-            let mut n = 0usize;
-            merge(range, near, &mut |_| n += 1);
-            n
-        });
+        let grid = neighbour_grid(&p.pos, &p.radius, skin);
+        let counts =
+            map_neighbour_chunks(&grid, &p.pos, &p.radius, skin, vec![(); nchunks], |range, near, ()| {
+                let mut n = 0usize;
+                merge(range, near, &mut |_| n += 1);
+                n
+            });
         let blank = Pair { i: 0, j: 0, shear: 0.0, bond: pairs::NO_BOND };
         let mut list = vec![blank; counts.iter().sum()];
         let mut parts: Vec<&mut [Pair]> = Vec::with_capacity(nchunks);
@@ -638,7 +640,7 @@ impl World {
             parts.push(head);
             rest = tail;
         }
-        map_neighbour_chunks(&p.pos, &p.radius, skin, parts, |range, near, part| {
+        map_neighbour_chunks(&grid, &p.pos, &p.radius, skin, parts, |range, near, part| {
             let mut k = 0;
             merge(range, near, &mut |c| {
                 part[k] = c;
@@ -646,6 +648,7 @@ impl World {
             });
             assert_eq!(k, part.len(), "both passes see the same pairs");
         });
+        drop(grid);
         drop(old);
         self.pairs = list;
         for (w, wall) in self.walls.iter().enumerate() {
