@@ -165,7 +165,7 @@ impl Stepper {
         result
     }
 
-    /// Frees the buffers that depend on the topology or the masses; the next step rebuilds them.
+    /// Frees the buffers that depend on the topology; the next step rebuilds them.
     fn release_scratch(&mut self) {
         self.topology = None;
         self.adj_start = Vec::new();

@@ -120,7 +120,8 @@ pub(crate) struct Verlet {
     pub topology: u64,
     /// Critical step of the current list (s).
     pub critical_dt: f64,
-    /// Incremented whenever masses change without a topology change.
+    /// Incremented whenever masses change without a topology change. The stepper no longer
+    /// caches anything per mass; the field stays so that checkpoints keep their layout.
     pub mass_epoch: u64,
 }
 
