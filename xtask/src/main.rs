@@ -3,6 +3,8 @@
 //!
 //! - `cargo xtask bench step --particles N --steps S --threads T`: engine throughput (JSON line)
 //! - `cargo xtask bench ucs [--resolution F]`: one timed UCS run (JSON line)
+//! - `cargo xtask bench scaling [--sizes N,N,.. --steps S --threads T --plot STEM]`: throughput
+//!   and peak RSS against N (one JSON line per size, then a summary)
 //! - `cargo xtask pack [--width W --height H --resolution F --seed S --out FILE --lammps FILE]`:
 //!   one specimen
 //! - `cargo xtask lab <ucs|3pb|senb> [--resolution F --seed S --pores N,AR,B --speed V

@@ -17,6 +17,14 @@ fn specimen() -> &'static Assembly {
     })
 }
 
+/// The 2 x 4 mm specimen at resolution 4 (~4,200 disks): wide enough for the interior
+/// region of the modulus check to hold some 1,000 disks (on the 1 x 2 mm specimen the
+/// interior stress of single specimens scattered by 2-3 % about the platen stress).
+fn full_specimen() -> &'static Assembly {
+    static A: OnceLock<Assembly> = OnceLock::new();
+    A.get_or_init(|| pack(&PackSpec { resolution: 4.0, seed: 5, ..Default::default() }).unwrap())
+}
+
 /// Slow elastic loading: ~40 P-wave transits of the specimen before `strain` is reached;
 /// the modulus is fitted between 50 % and 100 % of it (after the start-up transient, in
 /// which the two platen stresses still differ by a few per cent).
@@ -53,7 +61,7 @@ fn interior_strain_yy(before: &[DVec2], after: &[DVec2], region: &Rect) -> f64 {
 
 #[test]
 fn platen_modulus_matches_an_independent_interior_measurement() {
-    let a = specimen();
+    let a = full_specimen();
     let cfg = elastic(4e-4);
     let (r, world) = run_ucs_with_progress(a, &cfg, |_| {}).unwrap();
     assert_eq!(r.stop, UcsStop::Strain);
@@ -77,6 +85,7 @@ fn platen_modulus_matches_an_independent_interior_measurement() {
     // Platen stress over gauge strain vs interior stress over interior strain: two stress
     // measurements (boundary forces, internal contact forces) that equilibrium ties together.
     let diff = (e_gauge / e_interior - 1.0).abs();
+    eprintln!("gauge E {e_gauge:e}, interior E {e_interior:e}, platen E {e_platen:e}");
     assert!(diff < 0.02, "gauge E {e_gauge:e} vs interior {e_interior:e} ({:.2} %)", 100.0 * diff);
     // The platen-gap strain also holds the platen contacts and the looser end layers, so it
     // reads a lower modulus (bedding error, ~7 % at this coarse resolution), never higher.
