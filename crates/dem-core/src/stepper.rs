@@ -48,6 +48,10 @@ struct JSlot {
     moment: f64,
 }
 
+/// Above this many pairs the stepper frees its scratch before a neighbour rebuild (peak
+/// memory); below it keeps the buffers for reuse (about 350k disks of a bonded packing).
+const RELEASE_SCRATCH_PAIRS: usize = 1 << 20;
+
 /// Pairs per block of the interaction loop (frames first, then the laws).
 const BLOCK: usize = 16;
 
@@ -132,9 +136,13 @@ impl Stepper {
     fn step_inner(&mut self, world: &mut World, fire: Option<&mut Fire>) -> Result<()> {
         let t0 = Instant::now();
         if world.needs_rebuild() {
-            // The topology changes: free the scratch first, so that it does not add to the
-            // rebuild's peak memory (both pair lists are alive during the merge).
-            self.release_scratch();
+            // The topology changes. In a large world free the scratch first, so that it does
+            // not add to the rebuild's peak memory (both pair lists are alive during the
+            // merge); in a small one keep it: reallocating it at every rebuild cost 7 % of a
+            // genesis, which rebuilds every ~10 steps while it rearranges.
+            if world.pairs.len() > RELEASE_SCRATCH_PAIRS {
+                self.release_scratch();
+            }
             world.rebuild()?;
         }
         if self.topology != Some(world.verlet.topology) {

@@ -76,8 +76,11 @@ pub fn pack_with_progress(spec: &PackSpec, mut progress: impl FnMut(&StageReport
         ..WorldConfig::default()
     };
     // The frictionless stages only seek equilibrium: they step at `control.timestep_safety`.
-    let genesis_config =
-        WorldConfig { timestep: TimeStep::Auto { safety: spec.control.timestep_safety }, ..config };
+    let genesis_config = WorldConfig {
+        timestep: TimeStep::Auto { safety: spec.control.timestep_safety },
+        skin_fraction: spec.control.skin_fraction,
+        ..config
+    };
     let mut world = World::new(genesis_material, genesis_config).map_err(engine("setup"))?;
     for (p, r) in pos.iter().zip(&small) {
         world.add_particle(*p, *r).map_err(engine("setup"))?;

@@ -42,10 +42,20 @@ pub struct GenesisControl {
     /// release and the specimen use the engine's default 0.8.
     #[serde(default = "default_timestep_safety")]
     pub timestep_safety: f64,
+    /// Verlet skin of the genesis stages as a fraction of the smallest radius (-), in
+    /// `(0, 2]`: twice the engine's 0.2, because the expansion moves the disks far and
+    /// rebuilt the neighbour list every ~10 steps (0.4 made the paper specimen's genesis 15 %
+    /// faster). The specimen gets the engine's default.
+    #[serde(default = "default_genesis_skin")]
+    pub skin_fraction: f64,
 }
 
 fn default_timestep_safety() -> f64 {
     1.0
+}
+
+fn default_genesis_skin() -> f64 {
+    0.4
 }
 
 impl Default for GenesisControl {
@@ -63,6 +73,7 @@ impl Default for GenesisControl {
             hold_steps: 1000,
             fire: true,
             timestep_safety: default_timestep_safety(),
+            skin_fraction: default_genesis_skin(),
         }
     }
 }
@@ -192,6 +203,12 @@ impl PackSpec {
             c.timestep_safety,
             c.timestep_safety > 0.0 && c.timestep_safety <= 1.0,
             "in (0, 1]",
+        )?;
+        check(
+            "control.skin_fraction",
+            c.skin_fraction,
+            c.skin_fraction > 0.0 && c.skin_fraction <= 2.0,
+            "in (0, 2]",
         )?;
         self.material.validate().map_err(|e| PackError::Engine { stage: "validate", source: e })?;
         Ok(())

@@ -26,9 +26,9 @@ fn wild() -> impl Strategy<Value = f64> {
 /// value with probability 1/3.
 fn spec() -> impl Strategy<Value = PackSpec> {
     let f = || prop_oneof![2 => Just(None), 1 => wild().prop_map(Some)];
-    (proptest::collection::vec(f(), 13), any::<u8>()).prop_map(|(v, g)| {
+    (proptest::collection::vec(f(), 14), any::<u8>()).prop_map(|(v, g)| {
         let mut s = PackSpec { width: 0.5e-3, height: 0.5e-3, resolution: 4.0, ..PackSpec::default() };
-        let slots: [&mut f64; 13] = [
+        let slots: [&mut f64; 14] = [
             &mut s.width,
             &mut s.height,
             &mut s.r_min,
@@ -42,6 +42,7 @@ fn spec() -> impl Strategy<Value = PackSpec> {
             &mut s.control.overcompression,
             &mut s.control.friction,
             &mut s.control.timestep_safety,
+            &mut s.control.skin_fraction,
         ];
         for (slot, x) in slots.into_iter().zip(v) {
             if let Some(x) = x {
@@ -81,6 +82,7 @@ fn first_bad_field(s: &PackSpec) -> Option<&'static str> {
         ("control.friction", fin(c.friction) && c.friction >= 0.0),
         ("control.growth_steps", c.growth_steps >= 10),
         ("control.timestep_safety", c.timestep_safety > 0.0 && c.timestep_safety <= 1.0),
+        ("control.skin_fraction", c.skin_fraction > 0.0 && c.skin_fraction <= 2.0),
     ]
     .into_iter()
     .find(|(_, ok)| !ok)
