@@ -2,6 +2,7 @@
 //! specimen (Table 2 material, default UCS settings with the recommended adaptive loading),
 //! timed, as one JSON line. Progress goes to stderr.
 
+use crate::lab::{print_ucs_sample, throttle};
 use crate::CmdResult;
 use clap::Args;
 use dem_pack::PackSpec;
@@ -55,17 +56,10 @@ pub fn ucs(a: UcsBenchArgs) -> CmdResult {
         let specimen = dem_pack::pack(&spec).map_err(|e| e.to_string())?;
         let pack_seconds = t_pack.elapsed().as_secs_f64();
         eprintln!("  {} disks in {pack_seconds:.1} s; loading ...", specimen.report.particles);
-        let mut last = Instant::now();
+        let mut due = throttle();
         let (r, _) = run_ucs_with_progress(&specimen, &cfg, |s| {
-            if last.elapsed().as_secs_f64() >= 5.0 {
-                last = Instant::now();
-                eprintln!(
-                    "  step {:>8}  strain {:.5}  stress {:>8.1} MPa  cracks {}",
-                    s.step,
-                    s.axial_strain,
-                    s.axial_stress / 1e6,
-                    s.cracks()
-                );
+            if due() {
+                print_ucs_sample(s);
             }
         })
         .map_err(|e| e.to_string())?;

@@ -281,8 +281,19 @@ fn session<R: LabRun>(
     Ok(Session::new(run, meta, opts))
 }
 
-/// A progress printer: at most one line every 2 s.
-fn throttle() -> impl FnMut() -> bool {
+/// One progress line of a UCS run on stderr.
+pub(crate) fn print_ucs_sample(s: &dem_tests::ucs::UcsSample) {
+    eprintln!(
+        "  step {:>8}  strain {:.5}  stress {:>8.1} MPa  cracks {}",
+        s.step,
+        s.axial_strain,
+        s.axial_stress / 1e6,
+        s.cracks()
+    );
+}
+
+/// A progress printer's clock: true at most once every 2 s.
+pub(crate) fn throttle() -> impl FnMut() -> bool {
     let mut last = Instant::now();
     move || {
         if last.elapsed().as_secs_f64() > 2.0 {
@@ -349,14 +360,7 @@ pub fn run(a: LabArgs) -> CmdResult {
             let (run, meta, seconds) = s
                 .run_to_end(&opts, |run: &UcsRun, tick: &Tick| {
                     if tick.sampled && due() {
-                        let s = run.samples.last().expect("sampled");
-                        eprintln!(
-                            "  step {:>8}  strain {:.5}  stress {:>8.1} MPa  cracks {}",
-                            s.step,
-                            s.axial_strain,
-                            s.axial_stress / 1e6,
-                            s.cracks()
-                        );
+                        print_ucs_sample(run.samples.last().expect("sampled"));
                     }
                 })
                 .map_err(|e| e.to_string())?;
