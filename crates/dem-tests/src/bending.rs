@@ -290,10 +290,7 @@ impl BendRun {
         if self.phase.first_break_step.is_none() && self.world.broken_counts() != (0, 0) {
             let load = self.world.walls()[pin].force.y;
             if let Some(back) = self.phase.first_break(&config.adaptive, self.steps, load) {
-                self.world = back.world;
-                self.steps = back.steps;
-                self.samples.truncate(back.samples);
-                self.peak = self.samples.iter().map(|s| s.load).fold(0.0, f64::max);
+                self.peak = back.restore(&mut self.world, &mut self.steps, &mut self.samples, |s| s.load);
                 return Ok(Tick::default());
             }
         }

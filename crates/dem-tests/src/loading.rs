@@ -119,6 +119,23 @@ pub struct Snapshot {
     pub load: f64,
 }
 
+impl Snapshot {
+    /// Puts a run back into this state: `world`, the step count and the samples recorded up
+    /// to then; returns the largest `load` of the samples kept (the run's new peak).
+    pub fn restore<S>(
+        self,
+        world: &mut World,
+        steps: &mut u64,
+        samples: &mut Vec<S>,
+        load: impl Fn(&S) -> f64,
+    ) -> f64 {
+        *world = self.world;
+        *steps = self.steps;
+        samples.truncate(self.samples);
+        samples.iter().map(load).fold(0.0, f64::max)
+    }
+}
+
 /// The state of the adaptive phase of one run; serialises with the run, so a checkpoint
 /// resumes it bit-identically.
 #[derive(Debug, Clone, Default, PartialEq, Serialize, Deserialize)]

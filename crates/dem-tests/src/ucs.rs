@@ -375,10 +375,8 @@ impl UcsRun {
             let walls = world.walls();
             let load = 0.5 * (walls[it].force.y - walls[ib].force.y) / (w0 * t);
             if let Some(back) = self.phase.first_break(&config.adaptive, self.steps, load) {
-                self.world = back.world;
-                self.steps = back.steps;
-                self.samples.truncate(back.samples);
-                self.peak = self.samples.iter().map(|s| s.axial_stress).fold(0.0, f64::max);
+                self.peak =
+                    back.restore(&mut self.world, &mut self.steps, &mut self.samples, |s| s.axial_stress);
                 return Ok(Tick::default());
             }
         }
