@@ -46,7 +46,7 @@ pub struct CalibrateArgs {
 #[derive(Debug, Clone, Serialize, Deserialize)]
 #[serde(untagged)]
 pub enum Start {
-    /// `"table2"`.
+    /// `"table2"`, `"calibrated"` or the path of a `Material` JSON file.
     Named(String),
     /// A full material.
     Inline(Material),
@@ -82,7 +82,7 @@ impl TargetsFile {
     pub fn load(path: &Path) -> Result<TargetsFile, String> {
         let text = std::fs::read_to_string(path).map_err(|e| format!("{}: {e}", path.display()))?;
         let f: TargetsFile = serde_json::from_str(&text).map_err(|e| format!("{}: {e}", path.display()))?;
-        let start = f.start_material().map_err(|e| format!("{}: {e}", path.display()))?;
+        let (start, _) = f.start_material().map_err(|e| format!("{}: {e}", path.display()))?;
         for v in &f.free {
             v.validate(&start).map_err(|e| format!("{}: {e}", path.display()))?;
         }
@@ -93,17 +93,17 @@ impl TargetsFile {
         Ok(f)
     }
 
-    /// The starting material.
-    pub fn start_material(&self) -> Result<Material, String> {
-        let m = match &self.start {
-            Start::Named(n) if n == "table2" => Material::table2(),
-            Start::Named(n) => {
-                return Err(format!("start: unknown material '{n}' (allowed: table2, or inline)"))
-            }
-            Start::Inline(m) => *m,
+    /// The starting material and the genesis material the specimens are packed and bonded
+    /// with: `"table2"` (both Table 2), `"calibrated"` (`studies/materials/calibrated.json`,
+    /// packed with its genesis material) or the path of a `Material` JSON file, both as
+    /// `--material` of `cargo xtask lab` reads them; an inline material is also its genesis.
+    pub fn start_material(&self) -> Result<(Material, Material), String> {
+        let (m, genesis) = match &self.start {
+            Start::Named(n) => crate::lab::material(n).map_err(|e| format!("start: {e}"))?,
+            Start::Inline(m) => (*m, None),
         };
         m.validate().map_err(|e| format!("start: {e}"))?;
-        Ok(m)
+        Ok((m, genesis.unwrap_or(m)))
     }
 }
 
@@ -178,8 +178,9 @@ pub fn run(a: CalibrateArgs) -> CmdResult {
     let out = if a.out.is_absolute() { a.out.clone() } else { crate::project_root().join(&a.out) };
     let dir = out.join(format!("calibrate-{}", file.name)).join(&a.scale);
     std::fs::create_dir_all(&dir).map_err(|e| format!("{}: {e}", dir.display()))?;
+    let (start, genesis) = file.start_material()?;
     let problem = Problem {
-        start: file.start_material()?,
+        start,
         variables: file.free.clone(),
         targets: targets_from_specs(&file.targets).map_err(|e| e.to_string())?,
         budget: a.budget.unwrap_or(file.budget),
@@ -198,7 +199,6 @@ pub fn run(a: CalibrateArgs) -> CmdResult {
     );
     let t0 = std::time::Instant::now();
     let cache = dir.join("cache");
-    let genesis = problem.start;
     let report = calibrate(
         &problem,
         &mut |m| measure(m, &genesis, &tests, &seeds, scale, &file, &cache, &opts),
@@ -206,7 +206,7 @@ pub fn run(a: CalibrateArgs) -> CmdResult {
     )
     .map_err(|e| e.to_string())?;
     let seconds = t0.elapsed().as_secs_f64();
-    write_outputs(&report, &file, &a.scale, &seeds, seconds, &dir)?;
+    write_outputs(&report, &file, &a.scale, &seeds, seconds, &genesis, &dir)?;
     let best = &report.evaluations[report.best];
     println!(
         "{}",
@@ -232,17 +232,34 @@ fn describe(e: &Evaluation) -> String {
     }
 }
 
-/// `material.json` (loadable with `--material FILE`), `report.json` and the convergence plot.
+/// `material.json` (loadable with `--material FILE`), `set.json` (the material with the
+/// genesis material its specimens were packed with, the form of
+/// `studies/materials/calibrated.json`), `report.json` and the convergence plot.
+#[allow(clippy::too_many_arguments)]
 fn write_outputs(
     report: &CalibrationReport,
     file: &TargetsFile,
     scale: &str,
     seeds: &[u64],
     seconds: f64,
+    genesis: &Material,
     dir: &Path,
 ) -> Result<(), String> {
     let material = serde_json::to_string_pretty(&report.material).map_err(|e| e.to_string())?;
     write_atomic(&dir.join("material.json"), &material)?;
+    let set = MaterialSet {
+        name: "calibrated".into(),
+        note: format!(
+            "cargo xtask calibrate --targets {} --scale {scale} (seeds {seeds:?}): {:?} after {} evaluations, {:.0} s",
+            file.name,
+            report.status,
+            report.evaluations.len(),
+            seconds
+        ),
+        material: report.material,
+        genesis: (*genesis != report.material).then_some(*genesis),
+    };
+    write_atomic(&dir.join("set.json"), &serde_json::to_string_pretty(&set).map_err(|e| e.to_string())?)?;
     let full = serde_json::json!({
         "targets_file": file, "scale": scale, "seeds": seeds, "seconds": seconds, "report": report,
     });
@@ -304,6 +321,36 @@ mod tests {
         }
     }
 
+    /// A named start is read as `--material` reads it: `table2` is its own genesis, the
+    /// `calibrated` set starts from its parameters on specimens packed with its genesis
+    /// material, a material-set file likewise, and an unknown name or a bad file is an error
+    /// naming it.
+    #[test]
+    fn start_materials_carry_their_genesis() {
+        let mut f = file(BTreeMap::new(), vec![]);
+        assert_eq!(f.start_material().unwrap(), (Material::table2(), Material::table2()));
+        f.start = Start::Named("calibrated".into());
+        let (start, genesis) = f.start_material().unwrap();
+        let text = std::fs::read_to_string(crate::project_root().join(crate::lab::CALIBRATED)).unwrap();
+        let set: MaterialSet = serde_json::from_str(&text).unwrap();
+        assert_eq!(start, set.material);
+        assert_eq!(Some(genesis), set.genesis);
+        assert_ne!(start, genesis);
+        let dir = std::env::temp_dir().join(format!("xtask-start-{}", std::process::id()));
+        std::fs::create_dir_all(&dir).unwrap();
+        let path = dir.join("set.json");
+        std::fs::write(&path, &text).unwrap();
+        f.start = Start::Named(path.display().to_string());
+        assert_eq!(f.start_material().unwrap(), (start, genesis));
+        std::fs::write(&path, "{\"name\": 1}").unwrap();
+        f.start = Start::Named(path.display().to_string());
+        let err = f.start_material().unwrap_err();
+        assert!(err.contains("set.json") && err.contains("neither a Material nor a material set"), "{err}");
+        f.start = Start::Named("no-such-material.json".into());
+        assert!(f.start_material().unwrap_err().contains("no-such-material.json"));
+        std::fs::remove_dir_all(&dir).ok();
+    }
+
     /// Targets measured on a known material are found again from Table 2, through the real
     /// lab tests on a coarse specimen (about 1,000 disks), and so are the parameters.
     #[test]
@@ -356,7 +403,7 @@ mod tests {
             [MacroProperty::YoungsModulus, MacroProperty::PoissonRatio, MacroProperty::CompressiveStrength];
         let f = file(props.iter().map(|&p| (p, spec(p))).collect(), free);
         let problem = Problem {
-            start: f.start_material().unwrap(),
+            start: f.start_material().unwrap().0,
             variables: f.free.clone(),
             targets: targets_from_specs(&f.targets).unwrap(),
             budget: f.budget,

@@ -37,7 +37,8 @@ pub struct LabArgs {
     /// The test.
     test: Test,
     /// `table2` (the paper's micro-parameters), `calibrated` (`studies/materials/calibrated.json`,
-    /// packed with its genesis material) or a JSON file holding a `Material`.
+    /// packed with its genesis material) or a JSON file holding a `Material` or a material set
+    /// (the `set.json` of `cargo xtask calibrate`).
     #[arg(long, default_value = "table2")]
     material: String,
     /// Resolution factor F (1 = paper).
@@ -140,7 +141,7 @@ pub const CALIBRATED: &str = "studies/materials/calibrated.json";
 
 /// The material of `--material` and, for a set measured on specimens packed with another
 /// material (a calibration), that genesis material.
-fn material(name: &str) -> Result<(Material, Option<Material>), String> {
+pub(crate) fn material(name: &str) -> Result<(Material, Option<Material>), String> {
     match name {
         "table2" => Ok((Material::table2(), None)),
         "calibrated" => {
@@ -155,9 +156,22 @@ fn material(name: &str) -> Result<(Material, Option<Material>), String> {
         }
         path => {
             let text = std::fs::read_to_string(path).map_err(|e| format!("{path}: {e}"))?;
-            let m: Material = serde_json::from_str(&text).map_err(|e| format!("{path}: {e}"))?;
-            m.validate().map_err(|e| format!("{path}: {e}"))?;
-            Ok((m, None))
+            let (m, genesis) = match serde_json::from_str::<Material>(&text) {
+                Ok(m) => (m, None),
+                Err(as_material) => match serde_json::from_str::<MaterialSet>(&text) {
+                    Ok(set) => (set.material, set.genesis),
+                    Err(_) => {
+                        return Err(format!(
+                            "{path}: neither a Material nor a material set (name, note, material, genesis): \
+                             {as_material}"
+                        ))
+                    }
+                },
+            };
+            for m in std::iter::once(&m).chain(genesis.as_ref()) {
+                m.validate().map_err(|e| format!("{path}: {e}"))?;
+            }
+            Ok((m, genesis))
         }
     }
 }
