@@ -1,7 +1,10 @@
 //! `cargo xtask lab <ucs|3pb|senb>`: one virtual test on a freshly packed (or loaded)
 //! specimen, with progress on stderr, optional VTK snapshots and checkpoints (`--resume`
-//! continues a killed run); writes `<out>/result.json` and prints a one-line JSON summary.
+//! continues a killed run); writes `<out>/result.json` (and, for UCS, the failure mode with a
+//! crack map and rose diagram) and prints a one-line JSON summary.
 
+use crate::crackmap::{CrackMap, RoseDiagram};
+use crate::plot;
 use crate::study::runner::write_atomic;
 use crate::study::table1::MaterialSet;
 use crate::CmdResult;
@@ -12,6 +15,7 @@ use dem_defects::{carve, place, CarveReport, Placement, PoreSpec};
 use dem_pack::{pack, Assembly, GenesisReport, PackSpec};
 use dem_tests::bending::{BendConfig, BendRun};
 use dem_tests::loading::AdaptiveLoading;
+use dem_tests::modes::{analyse_microcracks, FailureMode, Microcrack, ModeConfig};
 use dem_tests::session::{Session, SessionOptions};
 use dem_tests::ucs::{UcsConfig, UcsRun};
 use dem_tests::{LabRun, Tick};
@@ -134,6 +138,15 @@ pub struct LabMeta {
     pub pores: Option<CarveReport>,
     /// Seconds spent packing and carving.
     pub prepare_seconds: f64,
+    /// The specimen rectangle before loading (m), for the failure analysis.
+    #[serde(default)]
+    pub region: Option<dem_core::Rect>,
+    /// The pores carved (empty for an intact specimen).
+    #[serde(default)]
+    pub pore_ellipses: Vec<dem_defects::Ellipse>,
+    /// Mean particle radius after carving (m).
+    #[serde(default)]
+    pub mean_radius: Option<f64>,
 }
 
 /// The calibrated material set (`studies/materials/calibrated.json`).
@@ -232,6 +245,7 @@ fn prepare(a: &LabArgs, s: &LabSettings) -> Result<(Assembly, LabMeta), String> 
         r.particles, r.bonds, r.porosity, r.seconds
     );
     let mut carve_report = None;
+    let mut pore_ellipses = Vec::new();
     if let Some(p) = &a.pores {
         let (n, ar, b) = parse_pores(p)?;
         let pore_spec = PoreSpec::new(n, ar, b).map_err(|e| e.to_string())?;
@@ -245,12 +259,18 @@ fn prepare(a: &LabArgs, s: &LabSettings) -> Result<(Assembly, LabMeta), String> 
             n, r.content, r.eccentricity, r.removed_particles
         );
         carve_report = Some(r);
+        pore_ellipses = pores;
     }
+    let radii = specimen.world.particles().radius();
+    let mean_radius = (!radii.is_empty()).then(|| radii.iter().sum::<f64>() / radii.len() as f64);
     let meta = LabMeta {
         settings: s.clone(),
         genesis: specimen.report.clone(),
         pores: carve_report,
         prepare_seconds: t0.elapsed().as_secs_f64(),
+        region: Some(specimen.specimen),
+        pore_ellipses,
+        mean_radius,
     };
     Ok((specimen, meta))
 }
@@ -388,6 +408,7 @@ pub fn run(a: LabArgs) -> CmdResult {
                 "sigma_ci_MPa": p.crack_initiation_stress.map(|s| s / 1e6),
                 "first_break_MPa": p.first_break_stress.map(|s| s / 1e6),
                 "cracks": r.cracks.len(),
+                "mode": failure_pictures(&r.cracks, &meta, &out).map(|m| m.label()),
             });
             (summary, serde_json::to_value(&r).map_err(|e| e.to_string())?, meta, seconds)
         }
@@ -445,6 +466,49 @@ pub fn run(a: LabArgs) -> CmdResult {
     }
     println!("{summary}");
     Ok(())
+}
+
+/// The failure mode of a finished compression test (`dem_tests::modes`, docs/modes.md), with
+/// its crack map and rose diagram written to `<out>/crackmap.{png,svg}` and
+/// `<out>/rose.{png,svg}`; `None` (and a note on stderr) if the checkpoint predates the
+/// stored specimen geometry or the analysis fails.
+fn failure_pictures(cracks: &[dem_core::BreakEvent], meta: &LabMeta, out: &Path) -> Option<FailureMode> {
+    let (Some(region), Some(mean_radius)) = (meta.region, meta.mean_radius) else {
+        eprintln!("no failure analysis: the checkpoint holds no specimen geometry");
+        return None;
+    };
+    let micro: Vec<Microcrack> = cracks.iter().map(Microcrack::from).collect();
+    let config = ModeConfig::default();
+    let analysis = match analyse_microcracks(&micro, &region, &meta.pore_ellipses, mean_radius, &config) {
+        Ok(a) => a,
+        Err(e) => {
+            eprintln!("no failure analysis: {e}");
+            return None;
+        }
+    };
+    let s = &meta.settings;
+    let title = format!("UCS, resolution {}, seed {}", s.resolution, s.seed);
+    let map = CrackMap {
+        title: title.clone(),
+        specimen: region,
+        pores: &meta.pore_ellipses,
+        cracks: &micro,
+        analysis: &analysis,
+    };
+    let rose = RoseDiagram {
+        title: format!("{title}: {}", analysis.mode.label()),
+        cracks: &micro,
+        bins: config.rose_bins,
+    };
+    for written in
+        [plot::write_render(&map, &out.join("crackmap")), plot::write_render(&rose, &out.join("rose"))]
+    {
+        match written {
+            Ok(files) => files.iter().for_each(|f| eprintln!("wrote {}", f.display())),
+            Err(e) => eprintln!("figure skipped: {e}"),
+        }
+    }
+    Some(analysis.mode)
 }
 
 /// Removes the checkpoint of a finished run (its result is written).

@@ -140,6 +140,15 @@ fn a_ucs_killed_with_sigkill_resumes_to_the_uninterrupted_result() {
     assert!(!ckpt.exists(), "the checkpoint of a finished run is removed");
 
     assert_eq!(result(&b), result(&a), "result.json equal apart from wall-clock seconds");
+    // The failure analysis of the finished run: a mode in the summary and the pictures.
+    let mode = result(&a)["summary"]["mode"].as_str().map(str::to_string);
+    let modes = ["brittle fracture", "tensile-shear mix", "axial splitting", "undetermined"];
+    assert!(mode.as_deref().is_some_and(|m| modes.contains(&m)), "summary mode: {mode:?}");
+    for dir in [&a, &b] {
+        for f in ["crackmap.png", "crackmap.svg", "rose.png", "rose.svg"] {
+            assert!(dir.join(f).exists(), "{f} written to {}", dir.display());
+        }
+    }
     let (fa, fb) = (files(&a.join("vtk")), files(&b.join("vtk")));
     assert!(fa.len() > 12, "snapshots written: {}", fa.len());
     assert_eq!(fa.iter().map(|f| &f.0).collect::<Vec<_>>(), fb.iter().map(|f| &f.0).collect::<Vec<_>>());
