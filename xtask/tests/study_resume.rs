@@ -188,3 +188,47 @@ fn bad_study_files_name_the_file_the_field_and_the_problem_before_any_run() {
     assert!(e.contains("pore grid cannot be placed") && e.contains("s1-ar1-n20-b40"), "{e}");
     assert!(e.contains("placement stopped"), "the placement's own reason is kept: {e}");
 }
+
+/// A Table 1 study whose material sets change between two invocations recomputes only the
+/// runs of the changed set: the other set's runs are read from the cache, so updating the
+/// `calibrated` set does not throw away hours of `table2` runs.
+#[test]
+fn a_changed_material_set_recomputes_only_its_own_table1_runs() {
+    let out = scratch("table1-sets");
+    let mut v: Value = serde_json::from_str(
+        &std::fs::read_to_string(PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../studies/table1.json"))
+            .unwrap(),
+    )
+    .unwrap();
+    v["name"] = "tiny-table1".into();
+    v["scales"] = serde_json::json!({"quick": {"resolution": 8.0, "seeds": [1]}});
+    let sets = v["materials"].as_array_mut().unwrap();
+    sets.retain(|m| m["name"] == "table2" || m["name"] == "table2-c5e8");
+    assert_eq!(sets.len(), 2);
+    let file = out.join("tiny-table1.json");
+    let write = |v: &Value| std::fs::write(&file, serde_json::to_string_pretty(v).unwrap()).unwrap();
+    write(&v);
+    let computed = |o: &Output| -> Vec<String> {
+        String::from_utf8_lossy(&o.stderr)
+            .lines()
+            .filter(|l| l.contains(" done in "))
+            .filter_map(|l| l.split_whitespace().nth(2).map(str::to_string))
+            .collect()
+    };
+    let first = computed(&ok(study(&file, &out).output().unwrap()));
+    assert_eq!(first.len(), 6, "two sets x UCS, 3PB, SENB computed: {first:?}");
+    // The same file again: nothing recomputed.
+    assert!(computed(&ok(study(&file, &out).output().unwrap())).is_empty());
+    // The second set becomes Table 2 with stronger bonds: only its three runs again, and its
+    // UCS is above Table 2's.
+    v["materials"][1]["material"] = v["materials"][0]["material"].clone();
+    v["materials"][1]["material"]["bond"]["tensile_strength"] = 1.2e9.into();
+    v["materials"][1]["note"] = "edited".into();
+    write(&v);
+    let again = computed(&ok(study(&file, &out).output().unwrap()));
+    assert_eq!(again.len(), 3, "{again:?}");
+    assert!(again.iter().all(|id| id.starts_with("table2-c5e8-")), "{again:?}");
+    let s = summary(&out.join("tiny-table1"));
+    let ucs = |set: &str| s["material_sets"][set]["UCS_MPa"]["mean"].as_f64().unwrap();
+    assert!(ucs("table2-c5e8") > ucs("table2"), "stronger bonds, higher UCS: {s}");
+}

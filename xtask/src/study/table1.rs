@@ -250,13 +250,16 @@ pub fn run(study: &Table1Study, opts: &StudyOptions, dir: &Path) -> Result<(), S
     for m in &study.materials {
         m.material.validate().map_err(|e| format!("material set '{}': {e}", m.name))?;
     }
+    // Each run's id carries a fingerprint of its material set, and the cache directory one of
+    // the settings shared by all sets: a changed or added set recomputes only its own runs.
     let mut jobs = Vec::new();
     for set in &study.materials {
+        let set_fp = fingerprint(&(set.material, set.genesis));
         for &seed in &seeds {
             for test in ["ucs", "3pb", "senb"] {
                 let (set, s, f) = (set.clone(), study.clone(), scale.resolution);
                 jobs.push(Job {
-                    id: format!("{}-s{seed}-{test}", set.name),
+                    id: format!("{}-{}-s{seed}-{test}", set.name, &set_fp[..8]),
                     cost: test_cost(test, f),
                     work: Box::new(move || one(&set, seed, test, f, s.ucs, s.bending, set.genesis)),
                 });
@@ -270,7 +273,7 @@ pub fn run(study: &Table1Study, opts: &StudyOptions, dir: &Path) -> Result<(), S
         study.materials.len(),
         seeds.len()
     );
-    let fp = fingerprint(&(scale, &study.materials, &study.ucs, &study.bending));
+    let fp = fingerprint(&(scale, &study.ucs, &study.bending));
     let results = run_jobs(&dir.join(format!("cache-{}-{fp}", opts.scale)), jobs, opts)?;
     let failed: Vec<String> = results.iter().filter(|r| r.1.is_err()).map(|r| r.0.clone()).collect();
     let runs: Vec<Table1Run> = results.into_iter().filter_map(|r| r.1.ok()).collect();
