@@ -231,4 +231,11 @@ fn a_changed_material_set_recomputes_only_its_own_table1_runs() {
     let s = summary(&out.join("tiny-table1"));
     let ucs = |set: &str| s["material_sets"][set]["UCS_MPa"]["mean"].as_f64().unwrap();
     assert!(ucs("table2-c5e8") > ucs("table2"), "stronger bonds, higher UCS: {s}");
+    // Each set's UCS specimen is classified (docs/modes.md): one mode counted per seed.
+    for set in ["table2", "table2-c5e8"] {
+        let modes = s["material_sets"][set]["ucs_failure_modes"].as_object().expect("mode counts");
+        assert_eq!(modes.values().map(|n| n.as_u64().unwrap()).sum::<u64>(), 1, "{set}: {modes:?}");
+    }
+    let table = std::fs::read_to_string(out.join("tiny-table1/table1.md")).unwrap();
+    assert!(table.contains("| ucs_failure_mode | brittle fracture |"), "{table}");
 }

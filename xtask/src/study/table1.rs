@@ -11,6 +11,7 @@ use dem_core::Material;
 use dem_pack::{pack, PackSpec};
 use dem_tests::bending::{run_bend, BendConfig};
 use dem_tests::loading::AdaptiveLoading;
+use dem_tests::modes::{analyse, FailureMode, ModeConfig};
 use dem_tests::ucs::{run_ucs, UcsConfig};
 use serde::{Deserialize, Serialize};
 use std::collections::BTreeMap;
@@ -161,6 +162,10 @@ pub struct Table1Run {
     pub steps: u64,
     /// Wall-clock seconds.
     pub seconds: f64,
+    /// Failure mode of a UCS run (`dem_tests::modes`, docs/modes.md); its axial fraction is
+    /// in `values` as `axial_fraction`.
+    #[serde(default)]
+    pub mode: Option<FailureMode>,
 }
 
 /// One lab test (`ucs`, `3pb` or `senb`) of material set `set` on a specimen of seed `seed`
@@ -184,6 +189,7 @@ pub(crate) fn one(
         specimen.apply_material(set.material).map_err(|e| format!("{}: {e}", set.name))?;
     }
     let mut values = BTreeMap::new();
+    let mut mode = None;
     let (particles, steps, seconds, curve) = match test {
         "ucs" => {
             let cfg = ucs.config();
@@ -203,6 +209,14 @@ pub(crate) fn one(
             let (t, s) = r.samples.last().map(|s| (s.cracks_tensile, s.cracks_shear)).unwrap_or((0, 0));
             values.insert("cracks_tensile".into(), t as f64);
             values.insert("cracks_shear".into(), s as f64);
+            let radii = specimen.world.particles().radius();
+            let mean_radius = radii.iter().sum::<f64>() / radii.len().max(1) as f64;
+            let a = analyse(&r.cracks, &specimen.specimen, &[], mean_radius, &ModeConfig::default())
+                .map_err(|e| e.to_string())?;
+            if let Some(f) = a.features.axial_fraction {
+                values.insert("axial_fraction".into(), f);
+            }
+            mode = Some(a.mode);
             let every = (r.samples.len() / 200).max(1);
             let curve =
                 r.samples.iter().step_by(every).map(|s| (s.axial_strain, s.axial_stress / 1e6)).collect();
@@ -226,6 +240,7 @@ pub(crate) fn one(
         test: test.into(),
         values,
         curve,
+        mode,
         particles,
         steps,
         seconds,
@@ -305,6 +320,18 @@ pub fn run(study: &Table1Study, opts: &StudyOptions, dir: &Path) -> Result<(), S
             props.insert(key.into(), serde_json::json!({"mean": mean, "sd": sd, "seeds": v.len()}));
             cells.insert((key, m.name.clone()), format!("{mean:.3} +- {sd:.3}"));
         }
+        // Failure modes of the intact UCS specimens: counts per mode.
+        let mut modes: BTreeMap<&str, usize> = BTreeMap::new();
+        for r in runs.iter().filter(|r| r.material == m.name) {
+            if let Some(mode) = r.mode {
+                *modes.entry(mode.label()).or_default() += 1;
+            }
+        }
+        if !modes.is_empty() {
+            let cell: Vec<String> = modes.iter().map(|(k, n)| format!("{k} {n}")).collect();
+            cells.insert(("ucs_failure_mode", m.name.clone()), cell.join(", "));
+            props.insert("ucs_failure_modes".into(), serde_json::json!(modes));
+        }
         sets.insert(m.name.clone(), serde_json::Value::Object(props));
     }
     for key in keys {
@@ -317,6 +344,14 @@ pub fn run(study: &Table1Study, opts: &StudyOptions, dir: &Path) -> Result<(), S
         }
         table.push('\n');
     }
+    table.push_str("| ucs_failure_mode | brittle fracture |");
+    for m in &study.materials {
+        table.push_str(&format!(
+            " {} |",
+            cells.get(&("ucs_failure_mode", m.name.clone())).cloned().unwrap_or_default()
+        ));
+    }
+    table.push('\n');
     let summary = serde_json::json!({
         "study": study.name, "scale": opts.scale, "resolution": scale.resolution, "seeds": seeds,
         "material_sets": sets, "paper": study.paper,
