@@ -346,6 +346,9 @@ mod tests {
         f.start = Start::Named(path.display().to_string());
         let err = f.start_material().unwrap_err();
         assert!(err.contains("set.json") && err.contains("neither a Material nor a material set"), "{err}");
+        // A workspace-relative path is found from any directory (tests run in xtask/).
+        f.start = Start::Named(crate::lab::CALIBRATED.into());
+        assert_eq!(f.start_material().unwrap(), (start, genesis));
         f.start = Start::Named("no-such-material.json".into());
         assert!(f.start_material().unwrap_err().contains("no-such-material.json"));
         std::fs::remove_dir_all(&dir).ok();

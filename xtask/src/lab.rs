@@ -168,6 +168,15 @@ pub(crate) fn material(name: &str) -> Result<(Material, Option<Material>), Strin
             Ok((set.material, set.genesis))
         }
         path => {
+            // A relative path that is not there from here is read from the workspace root
+            // (the files in `studies/materials/`), wherever cargo was started.
+            let root = crate::project_root().join(path);
+            let path = if Path::new(path).is_relative() && !Path::new(path).exists() && root.exists() {
+                root.to_str().unwrap_or(path).to_string()
+            } else {
+                path.to_string()
+            };
+            let path = path.as_str();
             let text = std::fs::read_to_string(path).map_err(|e| format!("{path}: {e}"))?;
             let (m, genesis) = match serde_json::from_str::<Material>(&text) {
                 Ok(m) => (m, None),
