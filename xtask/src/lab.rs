@@ -270,8 +270,7 @@ fn prepare(a: &LabArgs, s: &LabSettings) -> Result<(Assembly, LabMeta), String> 
         carve_report = Some(r);
         pore_ellipses = pores;
     }
-    let radii = specimen.world.particles().radius();
-    let mean_radius = (!radii.is_empty()).then(|| radii.iter().sum::<f64>() / radii.len() as f64);
+    let mean_radius = Some(specimen.world.particles().mean_radius());
     let meta = LabMeta {
         settings: s.clone(),
         genesis: specimen.report.clone(),
@@ -509,14 +508,8 @@ fn failure_pictures(cracks: &[dem_core::BreakEvent], meta: &LabMeta, out: &Path)
         cracks: &micro,
         bins: config.rose_bins,
     };
-    for written in
-        [plot::write_render(&map, &out.join("crackmap")), plot::write_render(&rose, &out.join("rose"))]
-    {
-        match written {
-            Ok(files) => files.iter().for_each(|f| eprintln!("wrote {}", f.display())),
-            Err(e) => eprintln!("figure skipped: {e}"),
-        }
-    }
+    crate::study::failure::report(plot::write_render(&map, &out.join("crackmap")));
+    crate::study::failure::report(plot::write_render(&rose, &out.join("rose")));
     Some(analysis.mode)
 }
 

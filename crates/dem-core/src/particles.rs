@@ -103,6 +103,26 @@ impl Particles {
     pub fn max_radius(&self) -> f64 {
         self.radius.iter().copied().fold(0.0, f64::max)
     }
+    /// Mean radius (m), summed in index order; 0 if empty.
+    ///
+    /// ```
+    /// use dem_core::{Material, World, WorldConfig};
+    /// use glam::DVec2;
+    ///
+    /// let mut world = World::new(Material::table2(), WorldConfig::default())?;
+    /// assert_eq!(world.particles().mean_radius(), 0.0);
+    /// world.add_particle(DVec2::new(0.0, 0.0), 4e-6)?;
+    /// world.add_particle(DVec2::new(1e-5, 0.0), 6e-6)?;
+    /// assert!((world.particles().mean_radius() - 5e-6).abs() < 1e-18);
+    /// # Ok::<(), dem_core::CoreError>(())
+    /// ```
+    pub fn mean_radius(&self) -> f64 {
+        if self.radius.is_empty() {
+            0.0
+        } else {
+            self.radius.iter().sum::<f64>() / self.radius.len() as f64
+        }
+    }
     /// Smallest radius, infinity if empty.
     pub fn min_radius(&self) -> f64 {
         self.radius.iter().copied().fold(f64::INFINITY, f64::min)

@@ -228,7 +228,7 @@ impl BendRun {
         let xc = 0.5 * (lo.x + hi.x);
         let p = world.particles();
         let rmax = p.max_radius();
-        let r_mean = p.radius().iter().sum::<f64>() / p.len() as f64;
+        let r_mean = p.mean_radius();
         // Notch on the lower (tension) face at mid-span: delete particles whose centres lie in it.
         let notch = if config.notch_depth > 0.0 {
             let width = if config.notch_width > 0.0 { config.notch_width } else { 4.0 * r_mean };

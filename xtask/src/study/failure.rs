@@ -167,7 +167,8 @@ fn write_outputs(
     Ok(())
 }
 
-fn report(result: Result<Vec<std::path::PathBuf>, String>) {
+/// Lists the files a figure wrote, or says why it was skipped (stderr).
+pub(crate) fn report(result: Result<Vec<std::path::PathBuf>, String>) {
     match result {
         Ok(files) => files.iter().for_each(|f| eprintln!("wrote {}", f.display())),
         Err(e) => eprintln!("figure skipped: {e}"),

@@ -4,7 +4,7 @@
 //! of a study file of your own. `--slurm` hands the runs to a Slurm job array instead.
 
 mod cost;
-mod failure;
+pub(crate) mod failure;
 mod json_path;
 pub(crate) mod modulus;
 pub mod run_file;

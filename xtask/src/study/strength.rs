@@ -161,8 +161,7 @@ fn measure(
     let area = a.specimen.area();
     let report = carve(&mut a.world, pores, area).map_err(|e| e.to_string())?;
     let cfg = test.config();
-    let radii = a.world.particles().radius();
-    let mean_radius = radii.iter().sum::<f64>() / radii.len().max(1) as f64;
+    let mean_radius = a.world.particles().mean_radius();
     let r = match vtk {
         None => run_ucs(&a, &cfg).map_err(|e| e.to_string())?,
         Some(opts) => {

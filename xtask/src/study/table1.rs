@@ -209,8 +209,7 @@ pub(crate) fn one(
             let (t, s) = r.samples.last().map(|s| (s.cracks_tensile, s.cracks_shear)).unwrap_or((0, 0));
             values.insert("cracks_tensile".into(), t as f64);
             values.insert("cracks_shear".into(), s as f64);
-            let radii = specimen.world.particles().radius();
-            let mean_radius = radii.iter().sum::<f64>() / radii.len().max(1) as f64;
+            let mean_radius = specimen.world.particles().mean_radius();
             let a = analyse(&r.cracks, &specimen.specimen, &[], mean_radius, &ModeConfig::default())
                 .map_err(|e| e.to_string())?;
             if let Some(f) = a.features.axial_fraction {
