@@ -56,7 +56,10 @@ pub fn fingerprint<T: Serialize>(config: &T) -> String {
 }
 
 /// The outcome of each job: its id and its result or error message.
-pub type Outcomes<T> = Vec<(String, Result<T, String>)>;
+pub type Outcomes<T> = Vec<Outcome<T>>;
+
+/// A job's id and its result or error message.
+pub type Outcome<T> = (String, Result<T, String>);
 
 /// A job as a planner sees it (see [`Plan`]).
 #[derive(Debug, Clone, Serialize)]
@@ -122,69 +125,95 @@ pub fn run_jobs<T: Serialize + DeserializeOwned + Send>(
     let start = Instant::now();
     let log = Mutex::new(());
     let bar = progress_bar(total);
-    let pool = rayon::ThreadPoolBuilder::new().num_threads(threads).build().map_err(|e| e.to_string())?;
-    let results: Outcomes<T> = pool.install(|| {
-        use rayon::prelude::*;
-        mine.par_iter()
-            .map(|job| {
-                let path = path_of(&job.id);
-                if let Some(v) = cached::<T>(&path) {
-                    done.fetch_add(1, Ordering::SeqCst);
-                    if let Some(b) = &bar {
-                        b.inc(1);
-                    }
-                    return (job.id.clone(), Ok(v));
-                }
-                if opts.merge {
-                    return (
-                        job.id.clone(),
-                        Err("not in the cache: run the study (or its shards) first".into()),
-                    );
-                }
-                let t0 = Instant::now();
-                let outcome = std::panic::catch_unwind(std::panic::AssertUnwindSafe(|| (job.work)()))
-                    .unwrap_or_else(|p| {
-                        let msg = p
-                            .downcast_ref::<String>()
-                            .cloned()
-                            .or_else(|| p.downcast_ref::<&str>().map(|s| s.to_string()))
-                            .unwrap_or_else(|| "unknown panic".into());
-                        Err(format!("panicked: {msg}"))
-                    });
-                let failure_note = runs.join(format!("{}.failed.txt", job.id));
-                let outcome = match outcome {
-                    Ok(v) => super::run_file::write(&path, &v).map(|_| {
-                        // A retried run that now succeeds leaves no stale failure note.
-                        let _ = std::fs::remove_file(&failure_note);
-                        v
-                    }),
-                    Err(e) => {
-                        let _ = write_atomic(&failure_note, &e);
-                        Err(e)
-                    }
-                };
-                let k = done.fetch_add(1, Ordering::SeqCst) + 1;
-                let elapsed = start.elapsed().as_secs_f64();
-                let _guard = log.lock();
-                let status = if outcome.is_ok() { "done" } else { "FAILED" };
-                let line = format!(
-                    "  [{k:>3}/{total}] {:<28} {status} in {:>6.1} s   elapsed {:>6.0} s",
-                    job.id,
-                    t0.elapsed().as_secs_f64(),
-                    elapsed
-                );
-                match &bar {
-                    Some(b) => {
-                        b.println(line);
-                        b.inc(1);
-                    }
-                    // Remaining time from the mean time per finished run (cached ones included).
-                    None => eprintln!("{line}   eta {:>6.0} s", elapsed / k as f64 * (total - k) as f64),
-                }
-                (job.id.clone(), outcome)
-            })
-            .collect()
+    // One worker per parallel job, each with its own pool of an equal share of the cores for
+    // the job's parallel loops: in one shared pool a worker waiting inside its job's loop may
+    // steal a whole other job and leave its own suspended until that one ends.
+    let workers = threads.min(total).max(1);
+    let cores = std::thread::available_parallelism().map(|n| n.get()).unwrap_or(1);
+    let pools = (0..workers)
+        .map(|_| rayon::ThreadPoolBuilder::new().num_threads((cores / workers).max(1)).build())
+        .collect::<Result<Vec<_>, _>>()
+        .map_err(|e| e.to_string())?;
+    let run_one = |job: &Job<T>| -> Outcome<T> {
+        let path = path_of(&job.id);
+        if let Some(v) = cached::<T>(&path) {
+            done.fetch_add(1, Ordering::SeqCst);
+            if let Some(b) = &bar {
+                b.inc(1);
+            }
+            return (job.id.clone(), Ok(v));
+        }
+        if opts.merge {
+            return (job.id.clone(), Err("not in the cache: run the study (or its shards) first".into()));
+        }
+        let t0 = Instant::now();
+        let outcome =
+            std::panic::catch_unwind(std::panic::AssertUnwindSafe(|| (job.work)())).unwrap_or_else(|p| {
+                let msg = p
+                    .downcast_ref::<String>()
+                    .cloned()
+                    .or_else(|| p.downcast_ref::<&str>().map(|s| s.to_string()))
+                    .unwrap_or_else(|| "unknown panic".into());
+                Err(format!("panicked: {msg}"))
+            });
+        let failure_note = runs.join(format!("{}.failed.txt", job.id));
+        let outcome = match outcome {
+            Ok(v) => super::run_file::write(&path, &v).map(|_| {
+                // A retried run that now succeeds leaves no stale failure note.
+                let _ = std::fs::remove_file(&failure_note);
+                v
+            }),
+            Err(e) => {
+                let _ = write_atomic(&failure_note, &e);
+                Err(e)
+            }
+        };
+        let k = done.fetch_add(1, Ordering::SeqCst) + 1;
+        let elapsed = start.elapsed().as_secs_f64();
+        let _guard = log.lock();
+        let status = if outcome.is_ok() { "done" } else { "FAILED" };
+        let line = format!(
+            "  [{k:>3}/{total}] {:<28} {status} in {:>6.1} s   elapsed {:>6.0} s",
+            job.id,
+            t0.elapsed().as_secs_f64(),
+            elapsed
+        );
+        match &bar {
+            Some(b) => {
+                b.println(line);
+                b.inc(1);
+            }
+            // Remaining time from the mean time per finished run (cached ones included).
+            None => eprintln!("{line}   eta {:>6.0} s", elapsed / k as f64 * (total - k) as f64),
+        }
+        (job.id.clone(), outcome)
+    };
+    // Largest expected cost first, each worker taking the next job when it is free (longest
+    // processing time first): started in list order, two cheap jobs on one worker could leave
+    // the last expensive job to run alone at the end.
+    let mut order: Vec<usize> = (0..total).collect();
+    order.sort_by(|&a, &b| mine[b].cost.total_cmp(&mine[a].cost).then(a.cmp(&b)));
+    let next = AtomicUsize::new(0);
+    let slots: Vec<Mutex<Option<Outcome<T>>>> = (0..total).map(|_| Mutex::new(None)).collect();
+    std::thread::scope(|scope| {
+        for pool in &pools {
+            scope.spawn(|| loop {
+                let k = next.fetch_add(1, Ordering::SeqCst);
+                let Some(&index) = order.get(k) else { break };
+                let outcome = pool.install(|| run_one(&mine[index]));
+                *slots[index].lock().unwrap_or_else(|e| e.into_inner()) = Some(outcome);
+            });
+        }
     });
+    let results: Outcomes<T> = slots
+        .into_iter()
+        .zip(&mine)
+        .map(|(slot, job)| {
+            slot.into_inner()
+                .unwrap_or_else(|e| e.into_inner())
+                .unwrap_or_else(|| (job.id.clone(), Err("not run".into())))
+        })
+        .collect();
     if let Some(b) = bar {
         b.finish_and_clear();
     }

@@ -143,3 +143,51 @@ fn damaged_or_partial_run_files_are_recomputed_never_read_as_done() {
     assert_ne!(good("good-1"), g1, "the corrupted good-1 was rewritten");
     std::fs::remove_dir_all(&dir).unwrap();
 }
+
+/// Jobs start in decreasing expected cost (ties in list order), so the dearest do not wait
+/// behind cheap ones; the outcomes still come back in list order. With two workers the two
+/// dearest jobs start first and run at the same time.
+#[test]
+fn jobs_start_dearest_first_and_come_back_in_list_order() {
+    use std::sync::Mutex;
+    let costs = [1.0, 5.0, 3.0, 5.0, 2.0];
+    let make = |started: &Arc<Mutex<Vec<usize>>>, running: &Arc<AtomicUsize>, peak: &Arc<AtomicUsize>| {
+        costs
+            .iter()
+            .enumerate()
+            .map(|(k, &cost)| {
+                let (started, running, peak) = (started.clone(), running.clone(), peak.clone());
+                Job {
+                    id: format!("job-{k}"),
+                    cost,
+                    work: Box::new(move || {
+                        started.lock().unwrap().push(k);
+                        let now = running.fetch_add(1, Ordering::SeqCst) + 1;
+                        peak.fetch_max(now, Ordering::SeqCst);
+                        std::thread::sleep(std::time::Duration::from_millis(30 * cost as u64));
+                        running.fetch_sub(1, Ordering::SeqCst);
+                        Ok(Run { id: format!("job-{k}"), value: cost })
+                    }) as Box<dyn Fn() -> Result<Run, String> + Send + Sync>,
+                }
+            })
+            .collect::<Vec<_>>()
+    };
+    let (started, running, peak) =
+        (Arc::new(Mutex::new(Vec::new())), Arc::new(AtomicUsize::new(0)), Arc::new(AtomicUsize::new(0)));
+    let dir = scratch("order-one");
+    let out =
+        run_jobs(&dir, make(&started, &running, &peak), &StudyOptions::local("quick", None, 1)).unwrap();
+    assert_eq!(*started.lock().unwrap(), [1, 3, 2, 4, 0], "one worker: dearest first, ties in list order");
+    let ids: Vec<&str> = out.iter().map(|(id, _)| id.as_str()).collect();
+    assert_eq!(ids, ["job-0", "job-1", "job-2", "job-3", "job-4"], "outcomes in list order");
+    assert_eq!(peak.load(Ordering::SeqCst), 1);
+
+    started.lock().unwrap().clear();
+    let dir2 = scratch("order-two");
+    let out = run_jobs(&dir2, make(&started, &running, &peak), &opts()).unwrap();
+    let first: std::collections::BTreeSet<usize> = started.lock().unwrap()[..2].iter().copied().collect();
+    assert_eq!(first, [1, 3].into(), "two workers: the two dearest start first");
+    assert_eq!(peak.load(Ordering::SeqCst), 2, "and run together");
+    assert!(out.iter().zip(costs).all(|((_, r), c)| r.as_ref().unwrap().value == c));
+    let _ = (std::fs::remove_dir_all(&dir), std::fs::remove_dir_all(&dir2));
+}
