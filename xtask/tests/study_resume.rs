@@ -191,7 +191,8 @@ fn bad_study_files_name_the_file_the_field_and_the_problem_before_any_run() {
 
 /// A Table 1 study whose material sets change between two invocations recomputes only the
 /// runs of the changed set: the other set's runs are read from the cache, so updating the
-/// `calibrated` set does not throw away hours of `table2` runs.
+/// `calibrated` set does not throw away hours of `table2` runs; `--sets` runs some sets
+/// first, and an unknown set name is an error listing the study's sets.
 #[test]
 fn a_changed_material_set_recomputes_only_its_own_table1_runs() {
     let out = scratch("table1-sets");
@@ -215,8 +216,17 @@ fn a_changed_material_set_recomputes_only_its_own_table1_runs() {
             .filter_map(|l| l.split_whitespace().nth(2).map(str::to_string))
             .collect()
     };
+    // One set alone first (`--sets`), then both: the second invocation computes only the
+    // other set's runs.
+    let only = computed(&ok(study(&file, &out).args(["--sets", "table2"]).output().unwrap()));
+    assert_eq!(only.len(), 3, "one set x UCS, 3PB, SENB: {only:?}");
+    assert!(only.iter().all(|id| id.starts_with("table2-") && !id.starts_with("table2-c5e8")), "{only:?}");
     let first = computed(&ok(study(&file, &out).output().unwrap()));
-    assert_eq!(first.len(), 6, "two sets x UCS, 3PB, SENB computed: {first:?}");
+    assert_eq!(first.len(), 3, "only the other set computed: {first:?}");
+    assert!(first.iter().all(|id| id.starts_with("table2-c5e8-")), "{first:?}");
+    let o = study(&file, &out).args(["--sets", "table3"]).output().unwrap();
+    let e = String::from_utf8_lossy(&o.stderr);
+    assert!(!o.status.success() && e.contains("no material set 'table3'") && e.contains("table2-c5e8"), "{e}");
     // The same file again: nothing recomputed.
     assert!(computed(&ok(study(&file, &out).output().unwrap())).is_empty());
     // The second set becomes Table 2 with stronger bonds: only its three runs again, and its

@@ -41,6 +41,10 @@ pub struct StudyArgs {
     /// Runs in parallel.
     #[arg(long, default_value_t = 2)]
     jobs: usize,
+    /// Table 1 studies: run only these material sets (comma-separated names); their runs
+    /// are shared with a later run of all sets.
+    #[arg(long)]
+    sets: Option<String>,
     /// Output directory; each study writes into `<out>/<name>/`.
     #[arg(long, default_value = "results")]
     out: PathBuf,
@@ -92,6 +96,8 @@ pub struct StudyOptions {
     pub plan: Option<runner::Plan>,
     /// Snapshots of the runs computed in this invocation.
     pub vtk: VtkRequest,
+    /// Table 1 studies: only these material sets.
+    pub sets: Option<Vec<String>>,
 }
 
 impl StudyOptions {
@@ -105,6 +111,7 @@ impl StudyOptions {
             merge: false,
             plan: None,
             vtk: VtkRequest::default(),
+            sets: None,
         }
     }
 
@@ -185,6 +192,7 @@ pub fn run(args: StudyArgs) -> CmdResult {
     let mut opts = StudyOptions {
         shard: parse_shard(&args.shard)?,
         vtk: VtkRequest { every: args.vtk_every, events: args.vtk_events || args.vtk_every > 0 },
+        sets: args.sets.as_ref().map(|s| s.split(',').map(|n| n.trim().to_string()).collect()),
         ..StudyOptions::local(&args.scale, args.seeds, args.jobs)
     };
     let name = match (args.name.as_str(), &args.target) {
@@ -271,8 +279,25 @@ fn load_file(file: &Path) -> Result<StudyFile, String> {
 
 /// Runs the study defined by `file`, checked completely before anything is packed or run.
 fn run_file(file: &Path, opts: &StudyOptions, out: &Path) -> CmdResult {
-    match load_file(file)? {
-        StudyFile::Table1(study) => table1::run(&study, opts, &out.join(&study.name)),
+    let study = load_file(file)?;
+    if opts.sets.is_some() && !matches!(study, StudyFile::Table1(_)) {
+        return Err(format!("--sets: {} is not a Table 1 study (it has no material sets)", file.display()));
+    }
+    match study {
+        StudyFile::Table1(mut study) => {
+            if let Some(names) = &opts.sets {
+                let known: Vec<String> = study.materials.iter().map(|m| m.name.clone()).collect();
+                if let Some(bad) = names.iter().find(|n| !known.contains(n)) {
+                    return Err(format!(
+                        "--sets: no material set '{bad}' in {} (has: {})",
+                        file.display(),
+                        known.join(", ")
+                    ));
+                }
+                study.materials.retain(|m| names.contains(&m.name));
+            }
+            table1::run(&study, opts, &out.join(&study.name))
+        }
         StudyFile::Strength(study) => strength::run(&study, opts, file, out, &out.join(&study.name)),
         StudyFile::Modulus(study) => modulus::run(&study, opts, file, &out.join(&study.name)),
     }
