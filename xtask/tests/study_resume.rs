@@ -226,7 +226,10 @@ fn a_changed_material_set_recomputes_only_its_own_table1_runs() {
     assert!(first.iter().all(|id| id.starts_with("table2-c5e8-")), "{first:?}");
     let o = study(&file, &out).args(["--sets", "table3"]).output().unwrap();
     let e = String::from_utf8_lossy(&o.stderr);
-    assert!(!o.status.success() && e.contains("no material set 'table3'") && e.contains("table2-c5e8"), "{e}");
+    assert!(
+        !o.status.success() && e.contains("no material set 'table3'") && e.contains("table2-c5e8"),
+        "{e}"
+    );
     // The same file again: nothing recomputed.
     assert!(computed(&ok(study(&file, &out).output().unwrap())).is_empty());
     // The second set becomes Table 2 with stronger bonds: only its three runs again, and its
