@@ -122,6 +122,8 @@ pub fn run_jobs<T: Serialize + DeserializeOwned + Send>(
         jobs.into_iter().zip(owner).filter(|(_, s)| *s == shard.0).map(|(j, _)| j).collect();
     let total = mine.len();
     let done = AtomicUsize::new(0);
+    // Expected cost computed in this invocation and still to come, for the ETA.
+    let costs = Mutex::new((0.0_f64, mine.iter().map(|j| j.cost).sum::<f64>()));
     let start = Instant::now();
     let log = Mutex::new(());
     let bar = progress_bar(total);
@@ -138,6 +140,7 @@ pub fn run_jobs<T: Serialize + DeserializeOwned + Send>(
         let path = path_of(&job.id);
         if let Some(v) = cached::<T>(&path) {
             done.fetch_add(1, Ordering::SeqCst);
+            costs.lock().unwrap_or_else(|e| e.into_inner()).1 -= job.cost;
             if let Some(b) = &bar {
                 b.inc(1);
             }
@@ -169,6 +172,12 @@ pub fn run_jobs<T: Serialize + DeserializeOwned + Send>(
             }
         };
         let k = done.fetch_add(1, Ordering::SeqCst) + 1;
+        let (computed, remaining) = {
+            let mut c = costs.lock().unwrap_or_else(|e| e.into_inner());
+            c.0 += job.cost;
+            c.1 -= job.cost;
+            *c
+        };
         let elapsed = start.elapsed().as_secs_f64();
         let _guard = log.lock();
         let status = if outcome.is_ok() { "done" } else { "FAILED" };
@@ -183,8 +192,12 @@ pub fn run_jobs<T: Serialize + DeserializeOwned + Send>(
                 b.println(line);
                 b.inc(1);
             }
-            // Remaining time from the mean time per finished run (cached ones included).
-            None => eprintln!("{line}   eta {:>6.0} s", elapsed / k as f64 * (total - k) as f64),
+            // Remaining time from the expected cost still to come at the rate the finished
+            // runs of this invocation went (jobs differ in cost by several times).
+            None => {
+                let eta = if computed > 0.0 { elapsed * remaining.max(0.0) / computed } else { 0.0 };
+                eprintln!("{line}   eta {eta:>6.0} s")
+            }
         }
         (job.id.clone(), outcome)
     };
