@@ -99,14 +99,21 @@ fn platen_modulus_matches_an_independent_interior_measurement() {
     assert!(nu > 0.0 && nu < 0.5, "nu {nu}");
 }
 
-#[test]
-fn post_peak_stop_rule_fires_below_eighty_percent() {
-    // Weak bonds fail early, so the whole curve takes a few thousand steps.
+/// The coarse specimen with weak bonds (tensile strength and cohesion 100 MPa), so that the
+/// whole curve to the post-peak drop takes a few thousand steps.
+fn weak_specimen() -> Assembly {
     let mut a = specimen().clone();
     let mut m = *a.world.material();
     m.bond.tensile_strength = 1e8;
     m.bond.cohesion = 1e8;
     a.world.set_material(m).unwrap();
+    a
+}
+
+#[test]
+fn post_peak_stop_rule_fires_below_eighty_percent() {
+    // Weak bonds fail early, so the whole curve takes a few thousand steps.
+    let a = weak_specimen();
     let cfg = UcsConfig { platen_speed: 1.0, ramp_steps: 200, sample_every: 20, ..UcsConfig::default() };
     let r = run_ucs(&a, &cfg).unwrap();
     assert_eq!(r.stop, UcsStop::PostPeak);
@@ -150,11 +157,7 @@ fn bad_settings_are_refused_naming_the_field() {
 fn adaptive_loading_is_fast_until_the_first_break_then_nominal() {
     use dem_tests::loading::AdaptiveLoading;
     use dem_tests::ucs::UcsRun;
-    let mut a = specimen().clone();
-    let mut m = *a.world.material();
-    m.bond.tensile_strength = 1e8;
-    m.bond.cohesion = 1e8;
-    a.world.set_material(m).unwrap();
+    let a = weak_specimen();
     // Slow enough for the platen stress to follow the specimen (the P wave crosses the 2 mm
     // in ~370 steps; the ramp spans ~3 crossings).
     let nominal = 0.05;
