@@ -15,11 +15,11 @@ pub struct Bond {
     pub i: u32,
     /// Higher particle index.
     pub j: u32,
-    /// Normal force `Fn_bar` (N per thickness), tension positive.
+    /// Normal force `Fn_bar` (N), tension positive.
     pub normal: f64,
-    /// Shear force `Fs_bar` on `j` along the current tangent (N per thickness).
+    /// Shear force `Fs_bar` on `j` along the current tangent (N).
     pub shear: f64,
-    /// Bending moment `Mb_bar` on `j` (N m per thickness).
+    /// Bending moment `Mb_bar` on `j` (N m).
     pub moment: f64,
     /// True once the bond has failed; a broken bond carries no load.
     pub broken: bool,
@@ -180,7 +180,7 @@ pub fn update_bond(
     BondUpdate { force, normal, shear, moment, broke }
 }
 
-/// Strain energy of a bond: `Fn^2/(2 kn A) + Fs^2/(2 ks A) + Mb^2/(2 kn I)` (J per thickness).
+/// Strain energy of a bond: `Fn^2/(2 kn A) + Fs^2/(2 ks A) + Mb^2/(2 kn I)` (J).
 #[inline]
 pub fn bond_strain_energy(s: &BondSection, normal: f64, shear: f64, moment: f64) -> f64 {
     0.5 * normal * normal / (s.kn * s.area)
@@ -191,7 +191,8 @@ pub fn bond_strain_energy(s: &BondSection, normal: f64, shear: f64, moment: f64)
 /// A microcrack: one broken bond, as recorded when it broke.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 pub struct BreakEvent {
-    /// Index of the bond in the world's bond list.
+    /// Index of the bond in the world's bond list at the time of breaking (later bond
+    /// installation, particle removal or reordering renumber the list).
     pub bond: u32,
     /// Lower particle index (at the time of breaking).
     pub i: u32,

@@ -5,7 +5,7 @@
 use crate::kinematics::{PairForce, PairFrame};
 use crate::params::ContactParams;
 
-/// Normal and shear stiffness of one contact (N/m per thickness).
+/// Normal and shear stiffness of one contact (N/m).
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct ContactStiffness {
     /// Normal stiffness `kn`.
@@ -104,7 +104,7 @@ pub fn linear_contact(frame: &PairFrame, shear_old: f64, inp: &ContactInput) -> 
     }
 }
 
-/// Strain energy stored in a linear contact: `Fn^2 / (2 kn) + Fs^2 / (2 ks)` (J per thickness).
+/// Strain energy stored in a linear contact: `Fn^2 / (2 kn) + Fs^2 / (2 ks)` (J).
 #[inline]
 pub fn contact_strain_energy(stiffness: ContactStiffness, normal: f64, shear: f64) -> f64 {
     0.5 * normal * normal / stiffness.kn + 0.5 * shear * shear / stiffness.ks

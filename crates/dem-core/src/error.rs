@@ -26,6 +26,24 @@ pub enum CoreError {
         /// How many objects exist.
         len: usize,
     },
+    /// A per-particle (or per-object) array has the wrong length.
+    #[error("{what} has {len} entries, expected {expected}")]
+    LengthMismatch {
+        /// Which array, e.g. `"removal mask"`.
+        what: &'static str,
+        /// Its length.
+        len: usize,
+        /// The length it must have.
+        expected: usize,
+    },
+    /// A container would exceed the capacity of its index type.
+    #[error("too many {what}: at most {limit}")]
+    TooMany {
+        /// What is counted, e.g. `"particles"`.
+        what: &'static str,
+        /// The largest allowed count.
+        limit: usize,
+    },
     /// Two indices that must differ are equal (a bond of a particle with itself).
     #[error("bond between particle {0} and itself")]
     SelfBond(usize),
@@ -110,6 +128,17 @@ pub(crate) fn positive(field: &'static str, value: f64) -> Result<f64> {
     } else {
         Err(CoreError::InvalidParameter { field, value, allowed: "finite and > 0" })
     }
+}
+
+/// Checks that both components of `v` are finite; the error names the bad component
+/// (`fields` are the names of the x and y components).
+pub(crate) fn finite_vec(fields: [&'static str; 2], v: glam::DVec2) -> Result<glam::DVec2> {
+    for (field, value) in fields.into_iter().zip([v.x, v.y]) {
+        if !value.is_finite() {
+            return Err(CoreError::InvalidParameter { field, value, allowed: "finite" });
+        }
+    }
+    Ok(v)
 }
 
 /// Checks that `value` is finite and `>= 0`.

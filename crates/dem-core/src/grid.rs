@@ -110,7 +110,7 @@ pub fn neighbour_pairs(pos: &[DVec2], radius: &[f64], range: f64) -> Vec<(u32, u
     map_neighbour_chunks(&grid, pos, radius, range, vec![(); chunks], |_, near, ()| near.to_vec()).concat()
 }
 
-/// The grid that [`map_neighbour_chunks`] needs for pairs closer than `range` (cells of
+/// The grid that the chunked neighbour search of the rebuild needs for pairs closer than `range` (cells of
 /// `2 max(R) + range`).
 pub fn neighbour_grid(pos: &[DVec2], radius: &[f64], range: f64) -> CellGrid {
     let rmax = radius.iter().copied().fold(0.0, f64::max);
@@ -123,7 +123,7 @@ pub fn neighbour_grid(pos: &[DVec2], radius: &[f64], range: f64) -> CellGrid {
 /// over the chunks, so no list of all pairs is ever held. Panics unless there is one item per
 /// chunk (`pos.len().div_ceil(CHUNK)`). `grid` must come from [`neighbour_grid`] with the
 /// same arguments.
-pub fn map_neighbour_chunks<I, T, F>(
+pub(crate) fn map_neighbour_chunks<I, T, F>(
     grid: &CellGrid,
     pos: &[DVec2],
     radius: &[f64],

@@ -19,7 +19,7 @@ pub fn local_damping(alpha: f64, force: f64, velocity: f64) -> f64 {
 /// `inertia` is the mass or the moment of inertia, `dt_over_inertia` is `dt / inertia`
 /// (passed in so that callers share the division), `fixed` keeps the velocity as it is.
 #[inline]
-pub fn advance(
+pub(crate) fn advance(
     damping: &DampingParams,
     force: f64,
     velocity: f64,

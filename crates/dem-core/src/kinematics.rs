@@ -79,11 +79,11 @@ impl PairFrame {
 /// couple they give zero about any point.
 #[derive(Debug, Clone, Copy, Default, PartialEq)]
 pub struct PairForce {
-    /// Force on body `j` (N per thickness).
+    /// Force on body `j` (N).
     pub force_j: DVec2,
-    /// Moment on body `i` (N m per thickness).
+    /// Moment on body `i` (N m).
     pub moment_i: f64,
-    /// Moment on body `j` (N m per thickness).
+    /// Moment on body `j` (N m).
     pub moment_j: f64,
 }
 

@@ -6,8 +6,10 @@
 //! critical time step, a Verlet-skin cell hash, and deterministic parallel stepping: the same
 //! input gives bit-identical results for any number of rayon threads.
 //!
-//! Units are SI throughout (m, kg, s, N, Pa); disks have out-of-plane thickness `t`
-//! (1 m by default, as PFC2D), so forces are per unit thickness.
+//! Units are SI throughout (m, kg, s, N, Pa). Disks are slabs of out-of-plane thickness `t`
+//! ([`WorldConfig::thickness`], 1 m by default as in PFC2D): forces, moments, stiffnesses and
+//! energies are those of the slab (N, N m, N/m, J), so at the default they are per metre of
+//! thickness; stresses and motion do not depend on `t`.
 //!
 //! The state lives in a serialisable [`World`]; a [`Stepper`] holds scratch buffers and
 //! advances it. A reloaded [`World`] continues bit-identically.
@@ -34,6 +36,26 @@
 //! assert!(world.particles().vel()[a as usize].x > 0.0, "and pulls the other grain along");
 //! # Ok::<(), dem_core::CoreError>(())
 //! ```
+//!
+//! # Where things are
+//!
+//! | module | what it holds |
+//! |---|---|
+//! | [`world`] | [`World`]: the whole serialisable state; building it (particles, bonds, walls), checkpoints |
+//! | [`stepper`] | [`Stepper`]: one step (rebuild, interactions, gather, walls, integrate), stage timings |
+//! | [`params`] | [`Material`], [`ContactParams`], [`BondParams`], [`DampingParams`] with `validate()` |
+//! | [`contact`] | the linear contact law (eq 4) and the deformability stiffness `kn = A E* / L` |
+//! | [`bond`] | the linear parallel bond (eqs 5-8), its failure, [`BreakEvent`] microcracks |
+//! | [`kinematics`] | contact frames and relative motion, shared by both laws |
+//! | [`integrate`] | central-difference motion with local and viscous damping (eqs 1-2) |
+//! | [`timestep`] | the critical time step (PFC's stiffness estimate) and [`TimeStep`] |
+//! | [`wall`] | rigid segment [`Wall`]s with prescribed velocity, force and work readouts |
+//! | [`particles`] | the struct-of-arrays [`Particles`] and [`Fixity`] flags |
+//! | [`pairs`], [`grid`] | the persistent pair list with contact history, the cell hash |
+//! | [`measure`], [`particle_stress`] | average stress of a region, fabric, coordination, unbalanced force |
+//! | [`fire`] | the FIRE minimiser, an alternative to damping for equilibria |
+//! | [`vtk`], [`files`] | ParaView snapshots; atomic, checksummed files |
+//! | [`error`] | [`CoreError`]: invalid input (field, value, allowed range) and faults (step, particle) |
 #![warn(missing_docs)]
 
 pub mod bond;
@@ -46,7 +68,7 @@ pub mod integrate;
 pub mod kinematics;
 pub mod measure;
 pub mod pairs;
-pub mod par;
+pub(crate) mod par;
 pub mod params;
 pub mod particle_stress;
 pub mod particles;
@@ -60,12 +82,13 @@ pub use bond::{Bond, BondSection, BreakEvent, BreakMode};
 pub use error::{CoreError, Result};
 pub use fire::Fire;
 pub use glam::DVec2;
-pub use measure::Rect;
+pub use measure::{Fabric, Rect, Tensor2};
+pub use pairs::Pair;
 pub use params::{BondParams, ContactParams, DampingParams, Material};
 pub use particles::{Fixity, Particles};
 pub use stepper::{StageTimes, Stepper};
 pub use timestep::TimeStep;
-pub use wall::Wall;
+pub use wall::{Wall, WallContact};
 pub use world::{Clock, Energies, World, WorldConfig};
 
 /// The README's examples, compiled and run as doctests.

@@ -1,6 +1,7 @@
 //! Specimen measures computed from a world's current state: Love-Weber average stress of a
 //! region, contact-normal fabric and its anisotropy, coordination number, floaters, and the
-//! unbalanced-force ratio. Tension is positive; stresses are per unit thickness divided by `t`.
+//! unbalanced-force ratio. Tension is positive; a stress is a slab force divided by the area
+//! it acts on, `length * t` (Pa).
 
 use crate::contact::ball_wall_stiffness;
 use crate::kinematics::PairFrame;

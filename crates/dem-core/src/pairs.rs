@@ -16,14 +16,16 @@ pub struct Pair {
     pub i: u32,
     /// Higher particle index.
     pub j: u32,
-    /// Linear shear force on `j` along the current tangent (N per thickness); 0 when apart.
+    /// Linear shear force on `j` along the current tangent (N); 0 when apart.
     pub shear: f64,
     /// Index of the pair's intact bond in the world's bond list, or [`NO_BOND`].
     pub bond: u32,
 }
 
-/// Union of two sorted, duplicate-free key lists, sorted and duplicate-free.
-pub fn union(a: &[(u32, u32)], b: &[(u32, u32)]) -> Vec<(u32, u32)> {
+/// Union of two sorted, duplicate-free key lists, sorted and duplicate-free (the reference
+/// the chunked rebuild is tested against).
+#[cfg(test)]
+pub(crate) fn union(a: &[(u32, u32)], b: &[(u32, u32)]) -> Vec<(u32, u32)> {
     let mut out = Vec::with_capacity(a.len() + b.len());
     let (mut x, mut y) = (0, 0);
     while x < a.len() || y < b.len() {
@@ -45,7 +47,8 @@ pub fn union(a: &[(u32, u32)], b: &[(u32, u32)]) -> Vec<(u32, u32)> {
 /// Builds the new pair list from sorted `keys`, carrying the shear force of pairs present in
 /// the sorted `old` list, and linking each pair to its intact bond in the sorted `bonds`
 /// list `(i, j, intact)` (linear merges).
-pub fn merge(old: &[Pair], keys: &[(u32, u32)], bonds: &[(u32, u32, bool)]) -> Vec<Pair> {
+#[cfg(test)]
+pub(crate) fn merge(old: &[Pair], keys: &[(u32, u32)], bonds: &[(u32, u32, bool)]) -> Vec<Pair> {
     let mut out = Vec::with_capacity(keys.len());
     let (mut k, mut b) = (0, 0);
     for &(i, j) in keys {
@@ -71,7 +74,7 @@ pub fn merge(old: &[Pair], keys: &[(u32, u32)], bonds: &[(u32, u32, bool)]) -> V
 /// index `bond_base`), each linked to its intact bond and carrying the shear force of the same
 /// pair in the sorted `old` list; `emit` gets the pairs in order. Equal to [`merge`] of
 /// [`union`] over the same pairs.
-pub fn merge_chunk(
+pub(crate) fn merge_chunk(
     mut emit: impl FnMut(Pair),
     old: &[Pair],
     near: &[(u32, u32)],

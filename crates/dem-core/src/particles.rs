@@ -2,7 +2,7 @@
 //! radius, mass, inertia, the force and moment of the last step, and fixity flags.
 //! Disks have unit out-of-plane thickness by default (PFC2D): `m = rho pi R^2 t`, `I = m R^2 / 2`.
 
-use crate::error::{positive, CoreError, Result};
+use crate::error::{finite_vec, positive, CoreError, Result};
 use glam::DVec2;
 use serde::{Deserialize, Serialize};
 
@@ -87,11 +87,11 @@ impl Particles {
     pub fn inertia(&self) -> &[f64] {
         &self.inertia
     }
-    /// Resultant force of the last step without damping (N per thickness).
+    /// Resultant force of the last step without damping (N).
     pub fn force(&self) -> &[DVec2] {
         &self.force
     }
-    /// Resultant moment of the last step without damping (N m per thickness).
+    /// Resultant moment of the last step without damping (N m).
     pub fn moment(&self) -> &[f64] {
         &self.moment
     }
@@ -133,22 +133,11 @@ impl Particles {
     }
 
     pub(crate) fn push(&mut self, pos: DVec2, radius: f64, density: f64, thickness: f64) -> Result<usize> {
-        if !(pos.x.is_finite() && pos.y.is_finite()) {
-            let bad = if pos.x.is_finite() { pos.y } else { pos.x };
-            return Err(CoreError::InvalidParameter {
-                field: "particle.position",
-                value: bad,
-                allowed: "finite coordinates",
-            });
-        }
+        finite_vec(["particle.position.x", "particle.position.y"], pos)?;
         positive("particle.radius", radius)?;
         positive("particle.density", density)?;
         if self.len() >= u32::MAX as usize {
-            return Err(CoreError::IndexOutOfRange {
-                what: "particle",
-                index: self.len(),
-                len: u32::MAX as usize,
-            });
+            return Err(CoreError::TooMany { what: "particles", limit: u32::MAX as usize });
         }
         let mass = density * std::f64::consts::PI * radius * radius * thickness;
         self.pos.push(pos);

@@ -5,7 +5,7 @@
 //!
 //! Force accumulation: the pair list is sorted by `(i, j)`, so the pairs of particle `i` as
 //! the lower index are contiguous. The interaction stage runs over fixed chunks of particles
-//! ([`CHUNK`]) with their pairs; it starts each particle's force at `m g` (moment 0) and adds
+//! (2048 particles, `par::CHUNK`) with their pairs; it starts each particle's force at `m g` (moment 0) and adds
 //! the `i` side of its pairs directly, in pair order. The `j` side of each pair goes to a force
 //! slot, and the gather adds a particle's `j`-side slots in pair order. The summation order
 //! of every particle is thus fixed by the pair list alone, whatever the thread count.

@@ -2,7 +2,7 @@
 //! the particles exert on it and its displacement. Ball-wall contacts use the linear law with
 //! the deformability stiffness `kn = 2 t E*`.
 
-use crate::error::{non_negative, CoreError, Result};
+use crate::error::{finite_vec, non_negative, CoreError, Result};
 use glam::DVec2;
 use serde::{Deserialize, Serialize};
 
@@ -17,31 +17,18 @@ pub struct Wall {
     pub velocity: DVec2,
     /// Friction coefficient of ball-wall contacts; `None` uses the material's.
     pub friction: Option<f64>,
-    /// Force exerted by the particles on the wall in the last step (N per thickness).
+    /// Force exerted by the particles on the wall in the last step (N).
     pub force: DVec2,
     /// Total displacement since creation (m).
     pub displacement: DVec2,
-    /// Work done by the wall on the particles so far (J per thickness).
+    /// Work done by the wall on the particles so far (J).
     pub work: f64,
 }
 
 impl Wall {
     /// A wall segment at rest; errors if the end points coincide or are not finite.
     pub fn segment(p0: DVec2, p1: DVec2) -> Result<Wall> {
-        for v in [p0.x, p0.y, p1.x, p1.y] {
-            if !v.is_finite() {
-                return Err(CoreError::InvalidParameter {
-                    field: "wall.endpoint",
-                    value: v,
-                    allowed: "finite coordinates",
-                });
-            }
-        }
-        let len = (p1 - p0).length();
-        if len <= 0.0 {
-            return Err(CoreError::InvalidParameter { field: "wall.length", value: len, allowed: "> 0" });
-        }
-        Ok(Wall {
+        let wall = Wall {
             p0,
             p1,
             velocity: DVec2::ZERO,
@@ -49,7 +36,26 @@ impl Wall {
             force: DVec2::ZERO,
             displacement: DVec2::ZERO,
             work: 0.0,
-        })
+        };
+        wall.validate()?;
+        Ok(wall)
+    }
+
+    /// Checks the fields a user sets: finite end points at a positive distance, a finite
+    /// velocity and a friction coefficient (if any) that is finite and `>= 0`.
+    /// [`crate::World::add_wall`] calls it, since the fields are public.
+    pub fn validate(&self) -> Result<()> {
+        finite_vec(["wall.p0.x", "wall.p0.y"], self.p0)?;
+        finite_vec(["wall.p1.x", "wall.p1.y"], self.p1)?;
+        let len = (self.p1 - self.p0).length();
+        if len <= 0.0 {
+            return Err(CoreError::InvalidParameter { field: "wall.length", value: len, allowed: "> 0" });
+        }
+        finite_vec(["wall.velocity.x", "wall.velocity.y"], self.velocity)?;
+        if let Some(mu) = self.friction {
+            non_negative("wall.friction", mu)?;
+        }
+        Ok(())
     }
 
     /// Sets a friction coefficient for this wall's contacts (builder style).
@@ -59,7 +65,8 @@ impl Wall {
         Ok(self)
     }
 
-    /// Sets the prescribed velocity (builder style).
+    /// Sets the prescribed velocity (builder style); checked by [`Wall::validate`] when the
+    /// wall is added to a world.
     pub fn with_velocity(mut self, velocity: DVec2) -> Wall {
         self.velocity = velocity;
         self
@@ -91,6 +98,6 @@ impl Wall {
 pub struct WallContact {
     /// Particle index.
     pub particle: u32,
-    /// Linear shear force on the particle along the current tangent (N per thickness).
+    /// Linear shear force on the particle along the current tangent (N).
     pub shear: f64,
 }

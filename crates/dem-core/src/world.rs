@@ -5,7 +5,7 @@
 
 use crate::bond::{bond_strain_energy, Bond, BondSection, BreakEvent, BreakMode};
 use crate::contact::{ball_ball_stiffness, ball_wall_stiffness, contact_strain_energy};
-use crate::error::{in_range, non_negative, positive, CoreError, Result};
+use crate::error::{finite_vec, in_range, non_negative, positive, CoreError, Result};
 use crate::grid::{map_neighbour_chunks, neighbour_grid, neighbour_pairs, CellGrid};
 use crate::kinematics::PairFrame;
 use crate::pairs::{self, Pair};
@@ -79,7 +79,7 @@ impl WorldConfig {
     }
 }
 
-/// Energy terms of the world (J per thickness).
+/// Energy terms of the world (J).
 #[derive(Debug, Clone, Copy, Default, PartialEq, Serialize, Deserialize)]
 pub struct Energies {
     /// Translational plus rotational kinetic energy (half-step velocities).
@@ -174,11 +174,14 @@ impl World {
     }
 
     /// Adds a wall; returns its index.
-    pub fn add_wall(&mut self, wall: Wall) -> usize {
+    /// The wall is validated first ([`Wall::validate`]): its fields are public, so a wall
+    /// built or changed by hand is checked here.
+    pub fn add_wall(&mut self, wall: Wall) -> Result<usize> {
+        wall.validate()?;
         self.walls.push(wall);
         self.wall_contacts.push(Vec::new());
         self.mark_stale();
-        self.walls.len() - 1
+        Ok(self.walls.len() - 1)
     }
 
     /// Removes every wall (e.g. releasing a specimen from its vessel).
@@ -197,9 +200,18 @@ impl World {
         &self.config
     }
     /// Replaces the stepping configuration (validated), e.g. to change damping between stages.
+    /// A new thickness recomputes every mass and inertia (`m = rho pi R^2 t`), as
+    /// [`World::set_material`] does for a new density.
     pub fn set_config(&mut self, config: WorldConfig) -> Result<()> {
         config.validate()?;
+        let new_thickness = config.thickness != self.config.thickness;
         self.config = config;
+        if new_thickness {
+            for k in 0..self.particles.len() {
+                let r = self.particles.radius[k];
+                self.set_mass_from_radius(k, r);
+            }
+        }
         self.mark_stale();
         Ok(())
     }
@@ -326,13 +338,7 @@ impl World {
     /// Sets the (half-step) velocity of particle `k` (m/s).
     pub fn set_velocity(&mut self, k: usize, v: DVec2) -> Result<()> {
         self.check_particle(k)?;
-        if !(v.x.is_finite() && v.y.is_finite()) {
-            return Err(CoreError::InvalidParameter {
-                field: "particle.velocity",
-                value: v.x + v.y,
-                allowed: "finite",
-            });
-        }
+        finite_vec(["particle.velocity.x", "particle.velocity.y"], v)?;
         self.particles.vel[k] = v;
         Ok(())
     }
@@ -350,13 +356,7 @@ impl World {
     /// Moves particle `k` to `pos` (m); the neighbour list is rebuilt before the next step.
     pub fn set_position(&mut self, k: usize, pos: DVec2) -> Result<()> {
         self.check_particle(k)?;
-        if !(pos.x.is_finite() && pos.y.is_finite()) {
-            return Err(CoreError::InvalidParameter {
-                field: "particle.position",
-                value: pos.x + pos.y,
-                allowed: "finite",
-            });
-        }
+        finite_vec(["particle.position.x", "particle.position.y"], pos)?;
         self.particles.pos[k] = pos;
         self.mark_stale();
         Ok(())
@@ -414,13 +414,7 @@ impl World {
     /// Sets the prescribed velocity of wall `k` (m/s).
     pub fn set_wall_velocity(&mut self, k: usize, v: DVec2) -> Result<()> {
         self.check_wall(k)?;
-        if !(v.x.is_finite() && v.y.is_finite()) {
-            return Err(CoreError::InvalidParameter {
-                field: "wall.velocity",
-                value: v.x + v.y,
-                allowed: "finite",
-            });
-        }
+        finite_vec(["wall.velocity.x", "wall.velocity.y"], v)?;
         self.walls[k].velocity = v;
         Ok(())
     }
@@ -428,6 +422,7 @@ impl World {
     /// Moves wall `k` by `offset` (m) instantly; the neighbour list is rebuilt.
     pub fn translate_wall(&mut self, k: usize, offset: DVec2) -> Result<()> {
         self.check_wall(k)?;
+        finite_vec(["wall.offset.x", "wall.offset.y"], offset)?;
         let w = &mut self.walls[k];
         w.p0 += offset;
         w.p1 += offset;
@@ -522,10 +517,10 @@ impl World {
     /// The crack log keeps the indices valid at the time of each break.
     pub fn remove_particles(&mut self, remove: &[bool]) -> Result<Vec<Option<u32>>> {
         if remove.len() != self.particles.len() {
-            return Err(CoreError::IndexOutOfRange {
+            return Err(CoreError::LengthMismatch {
                 what: "removal mask",
-                index: remove.len(),
-                len: self.particles.len(),
+                len: remove.len(),
+                expected: self.particles.len(),
             });
         }
         let mut map = vec![None; remove.len()];

@@ -72,12 +72,30 @@ fn invalid_particles_and_walls_are_refused() {
     let mut w = world();
     assert_eq!(field_of(w.add_particle(DVec2::ZERO, -1e-6).unwrap_err()), "particle.radius");
     assert_eq!(field_of(w.add_particle(DVec2::ZERO, f64::NAN).unwrap_err()), "particle.radius");
-    assert_eq!(field_of(w.add_particle(DVec2::new(f64::NAN, 0.0), 1e-6).unwrap_err()), "particle.position");
+    assert_eq!(field_of(w.add_particle(DVec2::new(f64::NAN, 0.0), 1e-6).unwrap_err()), "particle.position.x");
     assert_eq!(field_of(Wall::segment(DVec2::ZERO, DVec2::ZERO).unwrap_err()), "wall.length");
     assert_eq!(
         field_of(Wall::segment(DVec2::ZERO, DVec2::new(f64::INFINITY, 0.0)).unwrap_err()),
-        "wall.endpoint"
+        "wall.p1.x"
     );
+    // The bad component is named with its own value, not a sum of both.
+    w.add_particle(DVec2::ZERO, 1e-6).unwrap();
+    match w.set_velocity(0, DVec2::new(1.0, f64::NAN)).unwrap_err() {
+        CoreError::InvalidParameter { field, value, .. } => {
+            assert_eq!(field, "particle.velocity.y");
+            assert!(value.is_nan());
+        }
+        other => panic!("unexpected {other:?}"),
+    }
+    // Wall fields are public: a wall changed by hand is checked when it is added.
+    let good = Wall::segment(DVec2::ZERO, DVec2::new(1e-5, 0.0)).unwrap();
+    let fast = good.clone().with_velocity(DVec2::new(f64::NAN, 0.0));
+    assert_eq!(field_of(w.add_wall(fast).unwrap_err()), "wall.velocity.x");
+    let sticky = Wall { friction: Some(-0.1), ..good.clone() };
+    assert_eq!(field_of(w.add_wall(sticky).unwrap_err()), "wall.friction");
+    assert!(w.walls().is_empty(), "a refused wall is not added");
+    let k = w.add_wall(good).unwrap();
+    assert_eq!(field_of(w.translate_wall(k, DVec2::new(0.0, f64::INFINITY)).unwrap_err()), "wall.offset.y");
     assert_eq!(field_of(w.scale_radii(0.0).unwrap_err()), "scale_radii.factor");
 }
 
@@ -94,7 +112,10 @@ fn out_of_range_indices_and_self_bonds() {
         CoreError::IndexOutOfRange { what: "wall", index: 0, len: 0 }
     );
     assert_eq!(w.add_bond(0, 0).unwrap_err(), CoreError::SelfBond(0));
-    assert!(matches!(w.remove_particles(&[true, false]), Err(CoreError::IndexOutOfRange { .. })));
+    assert_eq!(
+        w.remove_particles(&[true, false]).unwrap_err(),
+        CoreError::LengthMismatch { what: "removal mask", len: 2, expected: 1 }
+    );
 }
 
 #[test]
@@ -222,7 +243,7 @@ fn a_wall_driven_into_the_specimen_at_absurd_speed_stops_the_run() {
         w.add_particle(DVec2::new(k as f64 * 1e-5, 5e-6), 5e-6).unwrap();
     }
     w.install_bonds();
-    let floor = w.add_wall(Wall::segment(DVec2::new(-1e-5, 0.0), DVec2::new(5e-5, 0.0)).unwrap());
+    let floor = w.add_wall(Wall::segment(DVec2::new(-1e-5, 0.0), DVec2::new(5e-5, 0.0)).unwrap()).unwrap();
     let mut st = Stepper::new();
     st.run(&mut w, 3).unwrap();
     w.set_wall_velocity(floor, DVec2::new(0.0, 1e6)).unwrap();

@@ -18,8 +18,8 @@ fn specimen() -> World {
     let (x0, x1) = (-s, 61.0 * s);
     let wt = Wall::segment(DVec2::new(x0, top), DVec2::new(x1, top)).unwrap();
     let wb = Wall::segment(DVec2::new(x0, bottom), DVec2::new(x1, bottom)).unwrap();
-    w.add_wall(wt.with_velocity(DVec2::new(0.0, -5.0)));
-    w.add_wall(wb.with_velocity(DVec2::new(0.0, 5.0)));
+    w.add_wall(wt.with_velocity(DVec2::new(0.0, -5.0))).unwrap();
+    w.add_wall(wb.with_velocity(DVec2::new(0.0, 5.0))).unwrap();
     w
 }
 

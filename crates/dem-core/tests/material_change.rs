@@ -14,8 +14,8 @@ fn loaded() -> World {
     let top = 19.0 * s * 3f64.sqrt() / 2.0 + 0.5 * s;
     let wt = Wall::segment(DVec2::new(-s, top), DVec2::new(21.0 * s, top)).unwrap();
     let wb = Wall::segment(DVec2::new(-s, -0.5 * s), DVec2::new(21.0 * s, -0.5 * s)).unwrap();
-    w.add_wall(wt.with_velocity(DVec2::new(0.0, -2.0)));
-    w.add_wall(wb.with_velocity(DVec2::new(0.0, 2.0)));
+    w.add_wall(wt.with_velocity(DVec2::new(0.0, -2.0))).unwrap();
+    w.add_wall(wb.with_velocity(DVec2::new(0.0, 2.0))).unwrap();
     let mut st = Stepper::new();
     st.step(&mut w).unwrap();
     // A fixed step below the critical step of the stiffer material too.
@@ -74,4 +74,31 @@ fn stiffness_ratio_and_radius_multiplier_rescale_each_bond_component() {
     let mut bad = m;
     bad.bond.kratio = -1.0;
     assert!(b.set_material_keeping_strains(bad).is_err());
+}
+
+#[test]
+fn a_new_thickness_rescales_the_masses_and_leaves_the_motion_unchanged() {
+    // Masses, stiffnesses, bond sections and damping forces all scale with t (docs/model.md,
+    // section 1), and doubling is exact in floating point: a slab twice as thick moves
+    // bit-identically, with every force doubled. Without the mass update of `set_config`
+    // the thicker slab would be twice as stiff for the same mass and move differently.
+    let s = 11.25e-6;
+    let mut thin = common::lattice_world(12, 12, s, 5, WorldConfig::default());
+    common::shake(&mut thin, 0.5, 6);
+    let mut thick = thin.clone();
+    let c = WorldConfig { thickness: 2.0, ..*thin.config() };
+    thick.set_config(c).unwrap();
+    for (m1, m2) in thin.particles().mass().iter().zip(thick.particles().mass()) {
+        assert_eq!(2.0 * m1, *m2);
+    }
+    let top = 11.0 * s * 3f64.sqrt() / 2.0 + 0.5 * s;
+    for w in [&mut thin, &mut thick] {
+        let wt = Wall::segment(DVec2::new(-s, top), DVec2::new(13.0 * s, top)).unwrap();
+        w.add_wall(wt.with_velocity(DVec2::new(0.0, -2.0))).unwrap();
+        Stepper::new().run(w, 400).unwrap();
+    }
+    assert!(thin.cracks().len() < thin.bonds().len(), "the specimen holds together");
+    assert_eq!(thin.particles().pos(), thick.particles().pos());
+    assert_eq!(2.0 * thin.walls()[0].force.y, thick.walls()[0].force.y);
+    assert!(thin.walls()[0].force.y > 0.0, "the platen pressed on the slab");
 }

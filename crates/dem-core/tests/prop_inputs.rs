@@ -154,7 +154,7 @@ fn small_world() -> World {
         w.add_particle(DVec2::new(i * 1e-5 + j * 1e-7, j * 1e-5), 5e-6).unwrap();
     }
     w.install_bonds();
-    w.add_wall(Wall::segment(DVec2::new(-1e-5, -5e-6), DVec2::new(5e-5, -5e-6)).unwrap());
+    w.add_wall(Wall::segment(DVec2::new(-1e-5, -5e-6), DVec2::new(5e-5, -5e-6)).unwrap()).unwrap();
     w.set_velocity(5, DVec2::new(0.3, -0.2)).unwrap();
     Stepper::new().run(&mut w, 20).unwrap();
     w
@@ -236,7 +236,7 @@ proptest! {
             Err(e) => {
                 prop_assert!(!ok);
                 let f = named_field(&e);
-                prop_assert!(f == "particle.position" || f == "particle.radius", "{}", f);
+                prop_assert!(f.starts_with("particle.position.") || f == "particle.radius", "{}", f);
             }
         }
         let (p0, p1) = (DVec2::new(x, y), DVec2::new(x1, y1));
@@ -245,7 +245,7 @@ proptest! {
             Ok(wall) => prop_assert!(finite && wall.p0 != wall.p1),
             Err(e) => {
                 let f = named_field(&e);
-                prop_assert!(f == "wall.endpoint" || f == "wall.length", "{}", f);
+                prop_assert!(f.starts_with("wall.p0.") || f.starts_with("wall.p1.") || f == "wall.length", "{}", f);
             }
         }
         if let Ok(k) = w.add_particle(DVec2::ZERO, 1e-6) {

@@ -80,7 +80,7 @@ fn cracked_world() -> (World, Vec<DVec2>) {
     let cfg = WorldConfig { damping: dem_core::DampingParams::NONE, ..WorldConfig::default() };
     let mut w = lattice_world(8, 6, s, 3, cfg);
     let reference = w.particles().pos().to_vec();
-    w.add_wall(Wall::segment(DVec2::new(-s, -0.5 * s), DVec2::new(9.0 * s, -0.5 * s)).unwrap());
+    w.add_wall(Wall::segment(DVec2::new(-s, -0.5 * s), DVec2::new(9.0 * s, -0.5 * s)).unwrap()).unwrap();
     let top = reference.iter().map(|p| p.y).fold(f64::MIN, f64::max);
     for k in 0..reference.len() {
         if reference[k].y > top - 0.1 * s {

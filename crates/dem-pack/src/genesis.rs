@@ -87,11 +87,14 @@ pub fn pack_with_progress(spec: &PackSpec, mut progress: impl FnMut(&StageReport
     }
     let e = 2.0 * r_max;
     let (w, h) = (spec.width, spec.height);
-    let segment = |a: DVec2, b: DVec2| Wall::segment(a, b).map_err(engine("setup"));
-    world.add_wall(segment(DVec2::new(-e, 0.0), DVec2::new(w + e, 0.0))?);
-    world.add_wall(segment(DVec2::new(w + e, h), DVec2::new(-e, h))?);
-    world.add_wall(segment(DVec2::new(0.0, h + e), DVec2::new(0.0, -e))?);
-    world.add_wall(segment(DVec2::new(w, -e), DVec2::new(w, h + e))?);
+    for (a, b) in [
+        (DVec2::new(-e, 0.0), DVec2::new(w + e, 0.0)),
+        (DVec2::new(w + e, h), DVec2::new(-e, h)),
+        (DVec2::new(0.0, h + e), DVec2::new(0.0, -e)),
+        (DVec2::new(w, -e), DVec2::new(w, h + e)),
+    ] {
+        world.add_wall(Wall::segment(a, b).map_err(engine("setup"))?).map_err(engine("setup"))?;
+    }
     world.sort_by_cell();
 
     let mut stepper = Stepper::new();

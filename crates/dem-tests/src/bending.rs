@@ -248,9 +248,11 @@ impl BendRun {
             Ok(Wall::segment(a, b)?.with_friction(config.contact_friction)?)
         };
         let s2 = 0.5 * config.span;
-        let left = world.add_wall(seg(DVec2::new(xc - s2 - half, lo.y), DVec2::new(xc - s2 + half, lo.y))?);
-        let right = world.add_wall(seg(DVec2::new(xc + s2 - half, lo.y), DVec2::new(xc + s2 + half, lo.y))?);
-        let pin = world.add_wall(seg(DVec2::new(xc + half, hi.y), DVec2::new(xc - half, hi.y))?);
+        let left =
+            world.add_wall(seg(DVec2::new(xc - s2 - half, lo.y), DVec2::new(xc - s2 + half, lo.y))?)?;
+        let right =
+            world.add_wall(seg(DVec2::new(xc + s2 - half, lo.y), DVec2::new(xc + s2 + half, lo.y))?)?;
+        let pin = world.add_wall(seg(DVec2::new(xc + half, hi.y), DVec2::new(xc - half, hi.y))?)?;
         Ok(BendRun {
             config: *config,
             reference: world.particles().pos().to_vec(),

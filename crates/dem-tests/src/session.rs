@@ -111,10 +111,13 @@ impl<R: LabRun, M: Serialize + DeserializeOwned> Session<R, M> {
         let kind: Kind =
             serde_json::from_str(payload).map_err(|e| bad(format!("unreadable checkpoint: {e}")))?;
         if kind.kind != R::KIND {
+            // The bending kind covers both bending commands (`3pb`, `senb`).
+            let named =
+                |k: &str| if k == "bend" { "bending (3pb or senb)".to_string() } else { format!("'{k}'") };
             return Err(bad(format!(
-                "is a checkpoint of a '{}' test, not of a '{}' test",
-                kind.kind,
-                R::KIND
+                "is a checkpoint of a {} test, not of a {} test",
+                named(&kind.kind),
+                named(R::KIND)
             )));
         }
         let mut state: Checkpoint<R, M> =

@@ -135,7 +135,7 @@ pub struct UcsSample {
     pub cracks_tensile: u64,
     /// Bonds broken in shear so far.
     pub cracks_shear: u64,
-    /// Kinetic energy (J per thickness).
+    /// Kinetic energy (J).
     pub kinetic_energy: f64,
     /// Unbalanced-force ratio.
     pub unbalanced_ratio: f64,
@@ -327,7 +327,7 @@ impl UcsRun {
             .with_friction(config.platen_friction)?;
         let top = Wall::segment(DVec2::new(hi.x + overhang, hi.y), DVec2::new(lo.x - overhang, hi.y))?
             .with_friction(config.platen_friction)?;
-        let (ib, it) = (world.add_wall(bottom), world.add_wall(top));
+        let (ib, it) = (world.add_wall(bottom)?, world.add_wall(top)?);
         Ok(UcsRun {
             config: *config,
             world,

@@ -184,7 +184,10 @@ pub(crate) fn write_summary(dir: &Path, mut summary: serde_json::Value) -> Resul
 pub fn run(args: StudyArgs) -> CmdResult {
     let out = if args.out.is_absolute() { args.out.clone() } else { crate::project_root().join(&args.out) };
     if args.jobs == 0 {
-        return Err("--jobs must be >= 1".into());
+        return Err("--jobs must be >= 1, got 0".into());
+    }
+    if args.seeds == Some(0) {
+        return Err("--seeds must be >= 1 (seeds 1..=K), got 0".into());
     }
     if !matches!(args.scale.as_str(), "quick" | "paper") {
         return Err(format!("--scale must be quick or paper, got '{}'", args.scale));

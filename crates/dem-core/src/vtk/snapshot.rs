@@ -77,8 +77,8 @@ pub fn particles(world: &World, reference: Option<&[DVec2]>) -> Result<PolyData>
 }
 
 /// Intact bonds: the particle centres as points, one line per intact bond. Cell arrays:
-/// `bond` (index in the world's bond list), `normal_force` (N per thickness, tension
-/// positive), `shear_force` (N per thickness), `moment` (N m per thickness).
+/// `bond` (index in the world's bond list), `normal_force` (N, tension
+/// positive), `shear_force` (N), `moment` (N m).
 pub fn bonds(world: &World) -> PolyData {
     let intact: Vec<(usize, &crate::bond::Bond)> =
         world.bonds().iter().enumerate().filter(|(_, b)| !b.broken).collect();
@@ -129,7 +129,7 @@ pub fn cracks(world: &World) -> PolyData {
     }
 }
 
-/// Walls as segments. Cell arrays: `force` (on the wall, N per thickness), `velocity` (m/s),
+/// Walls as segments. Cell arrays: `force` (on the wall, N), `velocity` (m/s),
 /// `displacement` (m since creation or the last history reset).
 pub fn walls(world: &World) -> PolyData {
     let w = world.walls();
