@@ -71,6 +71,14 @@ pub struct LabArgs {
     /// SENB: 16, with a rewind), see docs/validation.md.
     #[arg(long)]
     elastic_factor: Option<f64>,
+    /// Friction coefficient of the UCS platens (default 0: frictionless, the paper does not
+    /// say; 0.7 is the ball-ball friction of Table 2).
+    #[arg(long)]
+    platen_friction: Option<f64>,
+    /// Notch width of the SENB test (m); default two mean particle diameters (the paper does
+    /// not give it).
+    #[arg(long)]
+    notch_width: Option<f64>,
     /// Support span of the bending tests (m); default 3 mm.
     #[arg(long)]
     span: Option<f64>,
@@ -122,6 +130,12 @@ pub struct LabSettings {
     /// Speed multiplier until the first bond break, if given.
     #[serde(default)]
     pub elastic_factor: Option<f64>,
+    /// Friction coefficient of the UCS platens, if given.
+    #[serde(default)]
+    pub platen_friction: Option<f64>,
+    /// SENB notch width (m), if given.
+    #[serde(default)]
+    pub notch_width: Option<f64>,
     /// Bending span (m).
     pub span: Option<f64>,
 }
@@ -199,7 +213,12 @@ pub(crate) fn material(name: &str) -> Result<(Material, Option<Material>), Strin
 }
 
 fn parse_pores(s: &str) -> Result<(usize, f64, f64), String> {
-    let bad = || format!("--pores must be N,AR,B_M (e.g. 30,0.5,30e-6), got '{s}'");
+    let bad = || {
+        format!(
+            "--pores must be N,AR,B_M: a pore count N >= 1, an aspect ratio b/a AR in (0, 1] and a \
+             semi-minor axis B_M > 0 in metres (e.g. 30,0.5,30e-6), got '{s}'"
+        )
+    };
     let v: Vec<&str> = s.split(',').collect();
     if v.len() != 3 {
         return Err(bad());
@@ -351,13 +370,29 @@ pub(crate) fn throttle() -> impl FnMut() -> bool {
 pub fn run(a: LabArgs) -> CmdResult {
     let out = if a.out.is_absolute() { a.out.clone() } else { crate::project_root().join(&a.out) };
     std::fs::create_dir_all(&out).map_err(|e| format!("{}: {e}", out.display()))?;
-    for (name, v) in [("--speed", a.speed), ("--width", a.width), ("--height", a.height), ("--span", a.span)]
-    {
+    for (name, v) in [
+        ("--speed", a.speed),
+        ("--width", a.width),
+        ("--height", a.height),
+        ("--span", a.span),
+        ("--notch-width", a.notch_width),
+    ] {
         if let Some(v) = v {
             if !(v.is_finite() && v > 0.0) {
                 return Err(format!("{name} must be finite and > 0, got {v}"));
             }
         }
+    }
+    if let Some(mu) = a.platen_friction {
+        if !(mu.is_finite() && mu >= 0.0) {
+            return Err(format!("--platen-friction must be finite and >= 0, got {mu}"));
+        }
+        if a.test != Test::Ucs {
+            return Err("--platen-friction applies to the UCS test only".into());
+        }
+    }
+    if a.notch_width.is_some() && a.test != Test::Senb {
+        return Err("--notch-width applies to the SENB test only".into());
     }
     let (material, genesis) = material(&a.material)?;
     let settings = LabSettings {
@@ -371,6 +406,8 @@ pub fn run(a: LabArgs) -> CmdResult {
         pores: a.pores.clone(),
         speed: a.speed,
         elastic_factor: a.elastic_factor,
+        platen_friction: a.platen_friction,
+        notch_width: a.notch_width,
         span: a.span,
     };
     let opts = SessionOptions {
@@ -396,6 +433,9 @@ pub fn run(a: LabArgs) -> CmdResult {
                 if let Some(v) = a.speed {
                     cfg.platen_speed = v;
                 }
+                if let Some(mu) = a.platen_friction {
+                    cfg.platen_friction = mu;
+                }
                 Ok((UcsRun::new(&specimen, &cfg).map_err(|e| e.to_string())?, meta))
             })?;
             let mut due = throttle();
@@ -408,6 +448,7 @@ pub fn run(a: LabArgs) -> CmdResult {
                 .map_err(|e| e.to_string())?;
             let (r, _) = run.finish(seconds);
             let p = r.properties;
+            let failure = failure_pictures(&r.cracks, &meta, &out);
             let summary = serde_json::json!({
                 "test": test_name, "particles": r.particles, "steps": r.steps, "seconds": r.seconds,
                 "stop": format!("{:?}", r.stop),
@@ -416,7 +457,8 @@ pub fn run(a: LabArgs) -> CmdResult {
                 "sigma_ci_MPa": p.crack_initiation_stress.map(|s| s / 1e6),
                 "first_break_MPa": p.first_break_stress.map(|s| s / 1e6),
                 "cracks": r.cracks.len(),
-                "mode": failure_pictures(&r.cracks, &meta, &out).map(|m| m.label()),
+                "mode": failure.map(|(m, _)| m.label()),
+                "axial_fraction": failure.and_then(|(_, f)| f),
             });
             (summary, serde_json::to_value(&r).map_err(|e| e.to_string())?, meta, seconds)
         }
@@ -431,6 +473,9 @@ pub fn run(a: LabArgs) -> CmdResult {
                 }
                 if let Some(v) = a.span {
                     cfg.span = v;
+                }
+                if let Some(v) = a.notch_width {
+                    cfg.notch_width = v;
                 }
                 eprintln!("  bending at {} m/s ...", cfg.pin_speed);
                 Ok((BendRun::new(&specimen, &cfg).map_err(|e| e.to_string())?, meta))
@@ -480,7 +525,11 @@ pub fn run(a: LabArgs) -> CmdResult {
 /// its crack map and rose diagram written to `<out>/crackmap.{png,svg}` and
 /// `<out>/rose.{png,svg}`; `None` (and a note on stderr) if the checkpoint predates the
 /// stored specimen geometry or the analysis fails.
-fn failure_pictures(cracks: &[dem_core::BreakEvent], meta: &LabMeta, out: &Path) -> Option<FailureMode> {
+fn failure_pictures(
+    cracks: &[dem_core::BreakEvent],
+    meta: &LabMeta,
+    out: &Path,
+) -> Option<(FailureMode, Option<f64>)> {
     let (Some(region), Some(mean_radius)) = (meta.region, meta.mean_radius) else {
         eprintln!("no failure analysis: the checkpoint holds no specimen geometry");
         return None;
@@ -510,7 +559,7 @@ fn failure_pictures(cracks: &[dem_core::BreakEvent], meta: &LabMeta, out: &Path)
     };
     crate::study::failure::report(plot::write_render(&map, &out.join("crackmap")));
     crate::study::failure::report(plot::write_render(&rose, &out.join("rose")));
-    Some(analysis.mode)
+    Some((analysis.mode, analysis.features.axial_fraction))
 }
 
 /// Removes the checkpoint of a finished run (its result is written).

@@ -7,10 +7,13 @@
 //!   and peak RSS against N (one JSON line per size, then a summary)
 //! - `cargo xtask pack [--width W --height H --resolution F --seed S --out FILE --lammps FILE]`:
 //!   one specimen
-//! - `cargo xtask lab <ucs|3pb|senb> [--resolution F --seed S --pores N,AR,B --speed V
-//!   --vtk-every K --checkpoint-every K --resume]`: one test, ParaView snapshots, resumable
-//! - `cargo xtask study <name|list> [--out DIR]`: reproduce a table or figure of the paper
-//! - `cargo xtask calibrate --targets FILE [--scale quick|paper]`: fit micro-parameters
+//! - `cargo xtask lab <ucs|3pb|senb> [--material table2|calibrated|FILE --specimen FILE
+//!   --resolution F --seed S --pores N,AR,B --speed V --platen-friction MU --vtk-every K
+//!   --vtk-events --checkpoint-every K --resume]`: one test, ParaView snapshots, resumable
+//! - `cargo xtask study <name|list> [--scale quick|paper --seeds K --jobs J --sets A,B
+//!   --out DIR]`: reproduce a table or figure of the paper
+//! - `cargo xtask calibrate --targets FILE [--scale NAME --seeds K --budget N]`: fit
+//!   micro-parameters (the scale names come from the targets file)
 
 mod bench;
 mod bench_ucs;
