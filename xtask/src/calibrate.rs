@@ -137,7 +137,7 @@ pub fn measure(
             let fp = fingerprint(&(material, genesis, name, seed, scale.resolution, file.ucs, file.bending));
             let (set, f, ucs, bending, g) = (set.clone(), scale.resolution, file.ucs, file.bending, *genesis);
             jobs.push(Job {
-                id: format!("{name}-s{seed}-{fp}"),
+                id: format!("{name}-s{seed}-{fp}{}", crate::study::table1::setup_tag(name)),
                 cost: crate::study::table1::test_cost(name, f),
                 work: Box::new(move || one(&set, seed, name, f, ucs, bending, Some(g))),
             });
@@ -160,7 +160,7 @@ pub fn measure(
 pub fn run(a: CalibrateArgs) -> CmdResult {
     let file = TargetsFile::load(&a.targets)?;
     if a.jobs == 0 {
-        return Err("--jobs must be >= 1".into());
+        return Err("--jobs must be >= 1, got 0".into());
     }
     let scale = file.scales.get(&a.scale).ok_or_else(|| {
         format!(
@@ -171,7 +171,7 @@ pub fn run(a: CalibrateArgs) -> CmdResult {
         )
     })?;
     let seeds: Vec<u64> = match a.seeds {
-        Some(0) => return Err("--seeds must be >= 1".into()),
+        Some(0) => return Err("--seeds must be >= 1 (seeds 1..=K), got 0".into()),
         Some(k) => (1..=k as u64).collect(),
         None => scale.seeds.clone(),
     };

@@ -98,9 +98,9 @@ pub struct BendSample {
     pub step: u64,
     /// Pin displacement (m, downwards positive).
     pub deflection: f64,
-    /// Pin load `P` (N per unit thickness).
+    /// Pin load `P` (N).
     pub load: f64,
-    /// Sum of the support reactions (N per unit thickness).
+    /// Sum of the support reactions (N).
     pub reaction: f64,
     /// Broken bonds so far (tensile, shear).
     pub cracks: (u64, u64),
@@ -117,7 +117,7 @@ pub struct BendResult {
     pub size: (f64, f64),
     /// Notch actually cut: depth, width (m), and particles removed.
     pub notch: Option<(f64, f64, usize)>,
-    /// Peak load `P` (N per unit thickness).
+    /// Peak load `P` (N).
     pub peak_load: f64,
     /// Bending strength `3 P S / (2 B W^2)` (Pa) with `B` the thickness.
     pub bending_strength: f64,
@@ -167,6 +167,15 @@ pub fn run_bend(assembly: &Assembly, config: &BendConfig) -> Result<BendResult> 
     Ok(run.finish(start.elapsed().as_secs_f64()))
 }
 
+/// Revision of the beam set-up, for result caches (the study run ids of bending tests carry
+/// it): bump it when a change alters what a bending run computes. Revision 2 (session 5)
+/// seats the supports and the pin on the beam's surface; revision 1 put them on the beam's
+/// bounding box, so a support could start a few microns below the disks above it, and under
+/// the fast elastic phase the pin then threw the free beam onto the supports (a load spike
+/// with no support reaction, read as the peak: the SENB of seed 2 at F = 1 stopped after one
+/// crack at 2.4x its static load).
+pub const SETUP_REVISION: u32 = 2;
+
 /// A bending test in progress: the (notched) beam on its supports under the pin and the
 /// loop's state; serialises completely, so it can be checkpointed and resumed bit-identically.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
@@ -187,7 +196,7 @@ pub struct BendRun {
     pub steps: u64,
     /// Samples so far.
     pub samples: Vec<BendSample>,
-    /// Peak load so far (N per thickness).
+    /// Peak load so far (N).
     pub peak: f64,
     /// Whether and how it stopped: `Some(true)` by the post-peak rule, `Some(false)` by a cap.
     pub stopped: Option<bool>,
@@ -247,12 +256,24 @@ impl BendRun {
         let seg = |a: DVec2, b: DVec2| -> Result<Wall> {
             Ok(Wall::segment(a, b)?.with_friction(config.contact_friction)?)
         };
+        // Each support and the pin are seated on the beam's rough surface where they are (they
+        // touch the disk that reaches furthest towards them, with zero overlap), so the pin
+        // loads a supported beam from the first step instead of pushing it, free, into the
+        // supports (see `SETUP_REVISION`).
         let s2 = 0.5 * config.span;
-        let left =
-            world.add_wall(seg(DVec2::new(xc - s2 - half, lo.y), DVec2::new(xc - s2 + half, lo.y))?)?;
-        let right =
-            world.add_wall(seg(DVec2::new(xc + s2 - half, lo.y), DVec2::new(xc + s2 + half, lo.y))?)?;
-        let pin = world.add_wall(seg(DVec2::new(xc + half, hi.y), DVec2::new(xc - half, hi.y))?)?;
+        let p = world.particles();
+        let (xl, xr) = (xc - s2, xc + s2);
+        let yl = seat(p.pos(), p.radius(), xl - half, xl + half, Face::Lower);
+        let yr = seat(p.pos(), p.radius(), xr - half, xr + half, Face::Lower);
+        let yp = seat(p.pos(), p.radius(), xc - half, xc + half, Face::Upper);
+        for (field, y) in [("support height", yl), ("support height", yr), ("pin height", yp)] {
+            if !y.is_finite() {
+                return Err(LabError::Specimen(format!("no disk under the {field} segment at the beam")));
+            }
+        }
+        let left = world.add_wall(seg(DVec2::new(xl - half, yl), DVec2::new(xl + half, yl))?)?;
+        let right = world.add_wall(seg(DVec2::new(xr - half, yr), DVec2::new(xr + half, yr))?)?;
+        let pin = world.add_wall(seg(DVec2::new(xc + half, yp), DVec2::new(xc - half, yp))?)?;
         Ok(BendRun {
             config: *config,
             reference: world.particles().pos().to_vec(),
@@ -373,6 +394,44 @@ impl LabRun for BendRun {
 }
 
 /// Bounding box of the disks (surfaces included).
+/// Which face of the beam a horizontal segment is seated on.
+#[derive(Debug, Clone, Copy, PartialEq)]
+enum Face {
+    /// Below the beam (a support): the segment touches from underneath.
+    Lower,
+    /// Above the beam (the pin).
+    Upper,
+}
+
+/// Height of a horizontal segment spanning `[x0, x1]` that touches the disks from below
+/// (`Face::Lower`) or above without overlapping any: a disk with its centre over the segment
+/// touches at `y -+ r`, one whose centre lies `dx < r` beyond an end touches that end at
+/// `y -+ sqrt(r^2 - dx^2)`. Disks further away cannot touch it.
+fn seat(pos: &[DVec2], radius: &[f64], x0: f64, x1: f64, face: Face) -> f64 {
+    let mut best = match face {
+        Face::Lower => f64::INFINITY,
+        Face::Upper => f64::NEG_INFINITY,
+    };
+    for (c, &r) in pos.iter().zip(radius) {
+        let dx = if c.x < x0 {
+            x0 - c.x
+        } else if c.x > x1 {
+            c.x - x1
+        } else {
+            0.0
+        };
+        if dx >= r {
+            continue;
+        }
+        let reach = (r * r - dx * dx).sqrt();
+        best = match face {
+            Face::Lower => best.min(c.y - reach),
+            Face::Upper => best.max(c.y + reach),
+        };
+    }
+    best
+}
+
 fn extent(world: &World) -> (DVec2, DVec2) {
     let p = world.particles();
     let (mut lo, mut hi) = (DVec2::splat(f64::INFINITY), DVec2::splat(f64::NEG_INFINITY));

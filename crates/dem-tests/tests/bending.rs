@@ -39,6 +39,28 @@ fn the_notch_is_cut_to_the_requested_depth_at_mid_span() {
 }
 
 #[test]
+fn supports_and_pin_start_on_the_beam_surface_without_overlap() {
+    // Each support and the pin must touch the disk nearest to it (gap 0 to rounding) and
+    // overlap none: a gap lets the pin throw the free beam onto the supports under the fast
+    // elastic phase. Checked against the segments' distances to every disk.
+    for cfg in [BendConfig::default(), BendConfig::senb()] {
+        let run = BendRun::new(beam(), &cfg).unwrap();
+        let p = run.world.particles();
+        let (l, r, pin) = run.walls;
+        for k in [l, r, pin] {
+            let wall = &run.world.walls()[k];
+            let gap = p
+                .pos()
+                .iter()
+                .zip(p.radius())
+                .map(|(x, rad)| (*x - wall.closest_point(*x)).length() - rad)
+                .fold(f64::INFINITY, f64::min);
+            assert!(gap.abs() < 1e-9 * p.min_radius(), "wall {k}: gap {gap:e} m");
+        }
+    }
+}
+
+#[test]
 fn three_point_bending_reaches_its_post_peak_stop_in_equilibrium() {
     // A pin at 0.1 m/s (2x the default, within 1.5 % of its strength) keeps the test short.
     let cfg = BendConfig { pin_speed: 0.1, ramp_steps: 500, sample_every: 50, ..BendConfig::default() };

@@ -246,6 +246,16 @@ pub(crate) fn one(
     })
 }
 
+/// Run-id suffix of a test's set-up revision: bending runs carry
+/// [`dem_tests::bending::SETUP_REVISION`] (`-b2`), so a changed beam set-up recomputes the
+/// bending runs of a cache and keeps its UCS runs.
+pub(crate) fn setup_tag(test: &str) -> String {
+    match test {
+        "3pb" | "senb" => format!("-b{}", dem_tests::bending::SETUP_REVISION),
+        _ => String::new(),
+    }
+}
+
 /// Expected relative cost of one lab test at resolution `f`: the UCS specimen or the beam,
 /// loaded to about the same strain.
 pub(crate) fn test_cost(test: &str, f: f64) -> f64 {
@@ -273,7 +283,7 @@ pub fn run(study: &Table1Study, opts: &StudyOptions, dir: &Path) -> Result<(), S
             for test in ["ucs", "3pb", "senb"] {
                 let (set, s, f) = (set.clone(), study.clone(), scale.resolution);
                 jobs.push(Job {
-                    id: format!("{}-{}-s{seed}-{test}", set.name, &set_fp[..8]),
+                    id: format!("{}-{}-s{seed}-{test}{}", set.name, &set_fp[..8], setup_tag(test)),
                     cost: test_cost(test, f),
                     work: Box::new(move || one(&set, seed, test, f, s.ucs, s.bending, set.genesis)),
                 });
