@@ -35,17 +35,24 @@ pub struct UcsTest {
     /// that of `AdaptiveLoading::RECOMMENDED`.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub elastic_factor: Option<f64>,
+    /// Friction coefficient of the platens; absent: frictionless (`UcsConfig::default`).
+    /// The paper does not give it; `docs/validation.md` shows what it does to the failure
+    /// mode.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub platen_friction: Option<f64>,
 }
 
 impl UcsTest {
     /// The UCS settings of these test settings (defaults for the rest).
     pub fn config(&self) -> UcsConfig {
+        let defaults = UcsConfig::default();
         UcsConfig {
             platen_speed: self.platen_speed,
             ramp_steps: self.ramp_steps,
             sample_every: self.sample_every,
             adaptive: AdaptiveLoading::recommended_with(self.elastic_factor),
-            ..UcsConfig::default()
+            platen_friction: self.platen_friction.unwrap_or(defaults.platen_friction),
+            ..defaults
         }
     }
 }
@@ -110,6 +117,9 @@ impl StrengthStudy {
         p.check(t.sample_every >= 1, "test.sample_every", t.sample_every, ">= 1");
         if let Some(f) = t.elastic_factor {
             p.check((1.0..=100.0).contains(&f), "test.elastic_factor", f, "in [1, 100]");
+        }
+        if let Some(mu) = t.platen_friction {
+            p.check(mu.is_finite() && mu >= 0.0, "test.platen_friction", mu, ">= 0");
         }
         p.into_result(file)
     }
@@ -441,4 +451,32 @@ fn summarise(
     }
     print!("{csv}");
     Ok(())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn fig8() -> (StrengthStudy, std::path::PathBuf) {
+        let path = crate::project_root().join("studies/fig8.json");
+        (super::super::spec::load(&path).expect("studies/fig8.json loads"), path)
+    }
+
+    #[test]
+    fn platen_friction_is_optional_checked_and_reaches_the_ucs_config() {
+        let (mut study, path) = fig8();
+        assert_eq!(study.test.platen_friction, None);
+        assert_eq!(study.test.config().platen_friction, UcsConfig::default().platen_friction);
+        // Absent, it is not serialised: the fingerprints of existing caches stay as they were.
+        let json = serde_json::to_string(&study.test).unwrap();
+        assert!(!json.contains("platen_friction"), "{json}");
+        study.test.platen_friction = Some(0.7);
+        assert!(study.validate(&path).is_ok());
+        assert_eq!(study.test.config().platen_friction, 0.7);
+        for bad in [-0.1, f64::NAN] {
+            study.test.platen_friction = Some(bad);
+            let e = study.validate(&path).unwrap_err();
+            assert!(e.contains("test.platen_friction"), "{e}");
+        }
+    }
 }
