@@ -174,7 +174,12 @@ pub fn run_bend(assembly: &Assembly, config: &BendConfig) -> Result<BendResult> 
 /// the fast elastic phase the pin then threw the free beam onto the supports (a load spike
 /// with no support reaction, read as the peak: the SENB of seed 2 at F = 1 stopped after one
 /// crack at 2.4x its static load).
-pub const SETUP_REVISION: u32 = 2;
+/// Revision 3 (session 5) also ramps the pin speed over at least one flexural period of the
+/// beam ([`flexural_period`]) and counts only balanced samples for the peak
+/// ([`BALANCED_FRACTION`]): with seated supports the SENB of seed 2 at F = 1 still stopped
+/// early, because the 1000-step ramp to x16 lasted 0.12 us against a flexural period of about
+/// 2 us, so the pin struck the beam (22.6 kN/m at a support reaction of 0).
+pub const SETUP_REVISION: u32 = 3;
 
 /// A bending test in progress: the (notched) beam on its supports under the pin and the
 /// loop's state; serialises completely, so it can be checkpointed and resumed bit-identically.
@@ -196,13 +201,43 @@ pub struct BendRun {
     pub steps: u64,
     /// Samples so far.
     pub samples: Vec<BendSample>,
-    /// Peak load so far (N).
+    /// Peak load so far (N), over balanced samples ([`BALANCED_FRACTION`]).
     pub peak: f64,
     /// Whether and how it stopped: `Some(true)` by the post-peak rule, `Some(false)` by a cap.
     pub stopped: Option<bool>,
     /// The adaptive loading phase (first break, saved states, discarded steps).
     #[serde(default)]
     pub phase: AdaptivePhase,
+    /// Estimated period of the beam's first flexural mode (s), see [`flexural_period`]: the
+    /// speed ramp lasts at least this long. 0 (checkpoints of set-up revision 1) ramps over
+    /// `ramp_steps` alone.
+    #[serde(default)]
+    pub flexural_period: f64,
+}
+
+/// A sample counts for the peak load only if the supports carry at least this fraction of
+/// the pin load: the strength formulas assume a beam in static balance, and a pin load
+/// without support reaction is the inertia of the beam (an impact), not its strength.
+pub const BALANCED_FRACTION: f64 = 0.5;
+
+/// Load of a sample as a peak candidate: the pin load if the beam is balanced (see
+/// [`BALANCED_FRACTION`]), else 0.
+fn balanced_load(s: &BendSample) -> f64 {
+    if s.reaction >= BALANCED_FRACTION * s.load {
+        s.load
+    } else {
+        0.0
+    }
+}
+
+/// Period (s) of the first flexural mode of a simply supported Euler-Bernoulli beam of span
+/// `span`, depth `depth`, Young's modulus `emod` and density `density`:
+/// `omega_1 = (pi / S)^2 sqrt(E I / (rho A))` with `I / A = W^2 / 12` for a rectangular
+/// section (e.g. Timoshenko, Young & Weaver, *Vibration Problems in Engineering*, 4th ed.,
+/// 1974, section 5.3). A velocity ramp that lasts a whole period leaves this mode at rest.
+pub fn flexural_period(span: f64, depth: f64, emod: f64, density: f64) -> f64 {
+    let omega = (std::f64::consts::PI / span).powi(2) * (emod * depth * depth / (12.0 * density)).sqrt();
+    2.0 * std::f64::consts::PI / omega
 }
 
 impl BendRun {
@@ -274,6 +309,12 @@ impl BendRun {
         let left = world.add_wall(seg(DVec2::new(xl - half, yl), DVec2::new(xl + half, yl))?)?;
         let right = world.add_wall(seg(DVec2::new(xr - half, yr), DVec2::new(xr + half, yr))?)?;
         let pin = world.add_wall(seg(DVec2::new(xc + half, yp), DVec2::new(xc - half, yp))?)?;
+        // The ramp period from the bond modulus (a lower bound of the beam's modulus: ours
+        // is 1.5-2 times it, so the estimate errs long) and the beam's mean density.
+        let t = world.config().thickness;
+        let mass: f64 = world.particles().mass().iter().sum();
+        let density = mass / (length * depth * t);
+        let period = flexural_period(config.span, depth, world.material().bond.emod, density);
         Ok(BendRun {
             config: *config,
             reference: world.particles().pos().to_vec(),
@@ -286,7 +327,19 @@ impl BendRun {
             peak: 0.0,
             stopped: None,
             phase: AdaptivePhase::default(),
+            flexural_period: period,
         })
+    }
+
+    /// Steps of the speed ramp: `config.ramp_steps`, or more if the beam's flexural period
+    /// takes more steps at the current time step (known from the first step on).
+    pub fn ramp_steps(&self) -> u64 {
+        let dt = self.world.clock().dt;
+        if dt > 0.0 && self.flexural_period > 0.0 {
+            self.config.ramp_steps.max((self.flexural_period / dt).ceil() as u64)
+        } else {
+            self.config.ramp_steps
+        }
     }
 
     /// True once the run has stopped.
@@ -306,14 +359,16 @@ impl BendRun {
         }
         let (left, right, pin) = self.walls;
         let step = self.steps;
-        let speed = config.pin_speed * self.phase.speed_factor(&config.adaptive, step, config.ramp_steps);
+        let ramp_steps = self.ramp_steps();
+        let config = &self.config;
+        let speed = config.pin_speed * self.phase.speed_factor(&config.adaptive, step, ramp_steps);
         self.world.set_wall_velocity(pin, DVec2::new(0.0, -speed))?;
         stepper.step(&mut self.world)?;
         self.steps += 1;
         if self.phase.first_break_step.is_none() && self.world.broken_counts() != (0, 0) {
             let load = self.world.walls()[pin].force.y;
             if let Some(back) = self.phase.first_break(&config.adaptive, self.steps, load) {
-                self.peak = back.restore(&mut self.world, &mut self.steps, &mut self.samples, |s| s.load);
+                self.peak = back.restore(&mut self.world, &mut self.steps, &mut self.samples, balanced_load);
                 return Ok(Tick::default());
             }
         }
@@ -330,8 +385,9 @@ impl BendRun {
             self.samples.push(s);
             self.phase.after_sample(&config.adaptive, &self.world, self.steps, self.samples.len(), s.load);
             tick.sampled = true;
-            tick.new_peak = s.load > self.peak;
-            self.peak = self.peak.max(s.load);
+            let candidate = balanced_load(&s);
+            tick.new_peak = candidate > self.peak;
+            self.peak = self.peak.max(candidate);
             if self.peak > 0.0
                 && s.load < config.post_peak_fraction * self.peak
                 && s.cracks.0 + s.cracks.1 > 0

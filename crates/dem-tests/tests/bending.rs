@@ -144,3 +144,46 @@ fn a_rewinding_adaptive_run_gives_the_constant_speed_strength_in_fewer_steps() {
     assert!(fast.cracks.iter().all(|c| c.step > back_to), "a crack from the discarded branch");
     assert!(fast.samples.iter().filter(|s| s.step <= back_to).all(|s| s.cracks == (0, 0)));
 }
+
+/// The pin strikes the beam if its speed ramps up much faster than the beam's first flexural
+/// period: the pin load then rises with no support reaction (the beam's inertia), which broke
+/// bonds and ended paper-scale SENB runs early. The ramp now lasts at least that period.
+/// With the fast elastic phase (x16) and a one-step ramp: the old set-up strikes (a pin
+/// load above half the intact maximum with no reaction), the new one stays balanced.
+#[test]
+fn a_fast_pin_does_not_strike_the_beam() {
+    use dem_tests::bending::BALANCED_FRACTION;
+    use dem_tests::loading::AdaptiveLoading;
+    let cfg =
+        BendConfig { ramp_steps: 1, adaptive: AdaptiveLoading::RECOMMENDED_BENDING, ..BendConfig::senb() };
+    // Largest relative imbalance (load - reaction) / load among the samples before the first
+    // break that carry more than half the largest load of that stretch.
+    let imbalance = |run: &BendRun| {
+        let intact: Vec<_> = run.samples.iter().take_while(|s| s.cracks == (0, 0)).collect();
+        let top = intact.iter().map(|s| s.load).fold(0.0, f64::max);
+        intact
+            .iter()
+            .filter(|s| s.load > 0.5 * top)
+            .map(|s| (s.load - s.reaction) / s.load)
+            .fold(0.0, f64::max)
+    };
+    let finish = |mut run: BendRun| {
+        let mut stepper = dem_core::Stepper::new();
+        while !run.is_done() {
+            run.step(&mut stepper).unwrap();
+        }
+        run
+    };
+    let mut old = BendRun::new(beam(), &cfg).unwrap();
+    old.flexural_period = 0.0; // set-up revision 2: the ramp is `ramp_steps` alone
+    let old = finish(old);
+    let new = finish(BendRun::new(beam(), &cfg).unwrap());
+    assert!(imbalance(&old) > 0.9, "the one-step ramp should strike: {}", imbalance(&old));
+    assert!(imbalance(&new) < 1.0 - BALANCED_FRACTION, "the period ramp struck: {}", imbalance(&new));
+    assert!(new.ramp_steps() > 1000, "ramp {} steps", new.ramp_steps());
+    // The peak is a balanced sample, and the strike cost the old run a rewind to near the
+    // start (its first break came from the strike).
+    let at_peak = new.samples.iter().find(|s| s.load == new.peak).unwrap();
+    assert!(at_peak.reaction >= BALANCED_FRACTION * at_peak.load);
+    assert!(new.steps < old.steps, "{} vs {}", new.steps, old.steps);
+}
