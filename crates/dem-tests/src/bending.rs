@@ -168,17 +168,14 @@ pub fn run_bend(assembly: &Assembly, config: &BendConfig) -> Result<BendResult> 
 }
 
 /// Revision of the beam set-up, for result caches (the study run ids of bending tests carry
-/// it): bump it when a change alters what a bending run computes. Revision 2 (session 5)
-/// seats the supports and the pin on the beam's surface; revision 1 put them on the beam's
-/// bounding box, so a support could start a few microns below the disks above it, and under
-/// the fast elastic phase the pin then threw the free beam onto the supports (a load spike
-/// with no support reaction, read as the peak: the SENB of seed 2 at F = 1 stopped after one
-/// crack at 2.4x its static load).
-/// Revision 3 (session 5) also ramps the pin speed over at least one flexural period of the
-/// beam ([`flexural_period`]) and counts only balanced samples for the peak
-/// ([`BALANCED_FRACTION`]): with seated supports the SENB of seed 2 at F = 1 still stopped
-/// early, because the 1000-step ramp to x16 lasted 0.12 us against a flexural period of about
-/// 2 us, so the pin struck the beam (22.6 kN/m at a support reaction of 0).
+/// it): bump it when a change alters what a bending run computes.
+/// - 1: supports and pin on the beam's bounding box, speed ramp over `ramp_steps`.
+/// - 2 (session 5): supports and pin seated on the disks they face ([`BendRun::new`]).
+/// - 3 (session 5): the ramp lasts at least one flexural period of the beam
+///   ([`flexural_period`]) and only balanced samples count for the peak
+///   ([`BALANCED_FRACTION`]). The 1000-step ramp to x16 lasted 0.12 us at F = 1 against a
+///   period of about 2 us, so the pin struck the beam (22.6 kN/m with no support reaction),
+///   the spike was read as the peak, and the SENB of seed 2 stopped after one crack.
 pub const SETUP_REVISION: u32 = 3;
 
 /// A bending test in progress: the (notched) beam on its supports under the pin and the
@@ -301,9 +298,9 @@ impl BendRun {
         let yl = seat(p.pos(), p.radius(), xl - half, xl + half, Face::Lower);
         let yr = seat(p.pos(), p.radius(), xr - half, xr + half, Face::Lower);
         let yp = seat(p.pos(), p.radius(), xc - half, xc + half, Face::Upper);
-        for (field, y) in [("support height", yl), ("support height", yr), ("pin height", yp)] {
+        for (wall, y) in [("left support", yl), ("right support", yr), ("pin", yp)] {
             if !y.is_finite() {
-                return Err(LabError::Specimen(format!("no disk under the {field} segment at the beam")));
+                return Err(LabError::Specimen(format!("no disk within reach of the {wall}")));
             }
         }
         let left = world.add_wall(seg(DVec2::new(xl - half, yl), DVec2::new(xl + half, yl))?)?;
@@ -349,6 +346,7 @@ impl BendRun {
 
     /// Advances one step (a no-op once done), sampling and applying the stop rules.
     pub fn step(&mut self, stepper: &mut Stepper) -> Result<Tick> {
+        let ramp_steps = self.ramp_steps();
         let config = &self.config;
         if self.stopped.is_some() {
             return Ok(Tick { done: true, ..Tick::default() });
@@ -359,8 +357,6 @@ impl BendRun {
         }
         let (left, right, pin) = self.walls;
         let step = self.steps;
-        let ramp_steps = self.ramp_steps();
-        let config = &self.config;
         let speed = config.pin_speed * self.phase.speed_factor(&config.adaptive, step, ramp_steps);
         self.world.set_wall_velocity(pin, DVec2::new(0.0, -speed))?;
         stepper.step(&mut self.world)?;
@@ -449,7 +445,6 @@ impl LabRun for BendRun {
     }
 }
 
-/// Bounding box of the disks (surfaces included).
 /// Which face of the beam a horizontal segment is seated on.
 #[derive(Debug, Clone, Copy, PartialEq)]
 enum Face {
@@ -488,6 +483,7 @@ fn seat(pos: &[DVec2], radius: &[f64], x0: f64, x1: f64, face: Face) -> f64 {
     best
 }
 
+/// Bounding box of the disks (surfaces included).
 fn extent(world: &World) -> (DVec2, DVec2) {
     let p = world.particles();
     let (mut lo, mut hi) = (DVec2::splat(f64::INFINITY), DVec2::splat(f64::NEG_INFINITY));
