@@ -13,7 +13,7 @@ use dem_core::vtk::Encoding;
 use dem_core::Material;
 use dem_defects::{carve, place, CarveReport, Placement, PoreSpec};
 use dem_pack::{pack, Assembly, GenesisReport, PackSpec};
-use dem_tests::bending::{BendConfig, BendRun};
+use dem_tests::bending::{BendConfig, BendRun, NotchShape};
 use dem_tests::loading::AdaptiveLoading;
 use dem_tests::modes::{analyse_microcracks, FailureMode, Microcrack, ModeConfig};
 use dem_tests::session::{Session, SessionOptions};
@@ -33,6 +33,24 @@ pub enum Test {
     ThreePoint,
     /// Single-edge-notched beam, notch 0.375 mm.
     Senb,
+}
+
+/// The SENB notch shape on the command line (dem-tests stays free of clap).
+#[derive(Debug, Clone, Copy, PartialEq, ValueEnum)]
+pub enum NotchShapeArg {
+    /// Particles deleted in a slot `--notch-width` wide.
+    Slot,
+    /// Bonds cut along the mid-span line: a sharp pre-crack.
+    Crack,
+}
+
+impl From<NotchShapeArg> for NotchShape {
+    fn from(a: NotchShapeArg) -> NotchShape {
+        match a {
+            NotchShapeArg::Slot => NotchShape::Slot,
+            NotchShapeArg::Crack => NotchShape::Crack,
+        }
+    }
 }
 
 /// Arguments of `cargo xtask lab`.
@@ -79,6 +97,10 @@ pub struct LabArgs {
     /// not give it).
     #[arg(long)]
     notch_width: Option<f64>,
+    /// Shape of the SENB notch: `slot` (particles deleted, the default) or `crack` (bonds cut
+    /// along the mid-span line: a sharp pre-crack of zero width).
+    #[arg(long, value_enum)]
+    notch_shape: Option<NotchShapeArg>,
     /// Support span of the bending tests (m); default 3 mm.
     #[arg(long)]
     span: Option<f64>,
@@ -136,6 +158,9 @@ pub struct LabSettings {
     /// SENB notch width (m), if given.
     #[serde(default)]
     pub notch_width: Option<f64>,
+    /// SENB notch shape, if given.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub notch_shape: Option<NotchShape>,
     /// Bending span (m).
     pub span: Option<f64>,
 }
@@ -394,6 +419,13 @@ pub fn run(a: LabArgs) -> CmdResult {
     if a.notch_width.is_some() && a.test != Test::Senb {
         return Err("--notch-width applies to the SENB test only".into());
     }
+    let notch_shape = a.notch_shape.map(NotchShape::from);
+    if notch_shape.is_some() && a.test != Test::Senb {
+        return Err("--notch-shape applies to the SENB test only".into());
+    }
+    if notch_shape == Some(NotchShape::Crack) && a.notch_width.is_some() {
+        return Err("--notch-width does not apply to --notch-shape crack (a crack has no width)".into());
+    }
     let (material, genesis) = material(&a.material)?;
     let settings = LabSettings {
         test: a.test,
@@ -408,6 +440,7 @@ pub fn run(a: LabArgs) -> CmdResult {
         elastic_factor: a.elastic_factor,
         platen_friction: a.platen_friction,
         notch_width: a.notch_width,
+        notch_shape,
         span: a.span,
     };
     let opts = SessionOptions {
@@ -476,6 +509,9 @@ pub fn run(a: LabArgs) -> CmdResult {
                 }
                 if let Some(v) = a.notch_width {
                     cfg.notch_width = v;
+                }
+                if let Some(shape) = settings.notch_shape {
+                    cfg.notch_shape = shape;
                 }
                 eprintln!("  bending at {} m/s ...", cfg.pin_speed);
                 Ok((BendRun::new(&specimen, &cfg).map_err(|e| e.to_string())?, meta))

@@ -512,6 +512,58 @@ impl World {
         }
     }
 
+    /// Removes every bond (intact or broken) whose centre line crosses the segment `a`-`b`:
+    /// a pre-crack of zero width, e.g. a sharp notch or a joint. The particles and their
+    /// contacts stay, so the crack faces still push on each other in compression. The cut is
+    /// not a break: nothing enters the crack log. Returns how many bonds were removed; errors
+    /// if an endpoint is not finite or the segment has zero length.
+    ///
+    /// A bond's centre line crosses the cut if its two centres lie strictly on opposite
+    /// sides of the cut's line and the crossing point lies on the cut (endpoints included).
+    ///
+    /// ```
+    /// use dem_core::{DVec2, Material, World, WorldConfig};
+    /// let mut world = World::new(Material::table2(), WorldConfig::default())?;
+    /// for k in 0..4 {
+    ///     world.add_particle(DVec2::new(2e-6 * k as f64, 0.0), 1e-6)?;
+    /// }
+    /// assert_eq!(world.install_bonds(), 3);
+    /// // A vertical cut between the second and the third disk.
+    /// let cut = world.cut_bonds(DVec2::new(3e-6, -1e-6), DVec2::new(3e-6, 1e-6))?;
+    /// assert_eq!((cut, world.bonds().len()), (1, 2));
+    /// # Ok::<(), dem_core::CoreError>(())
+    /// ```
+    pub fn cut_bonds(&mut self, a: DVec2, b: DVec2) -> Result<usize> {
+        let a = finite_vec(["cut.a.x", "cut.a.y"], a)?;
+        let b = finite_vec(["cut.b.x", "cut.b.y"], b)?;
+        let along = b - a;
+        if along.length_squared() == 0.0 {
+            return Err(CoreError::InvalidParameter {
+                field: "cut length",
+                value: 0.0,
+                allowed: "> 0 m (distinct endpoints)",
+            });
+        }
+        let pos = &self.particles.pos;
+        let crosses = |bond: &Bond| {
+            let (pi, pj) = (pos[bond.i as usize], pos[bond.j as usize]);
+            let side_i = along.perp_dot(pi - a);
+            let side_j = along.perp_dot(pj - a);
+            let centre_line = pj - pi;
+            let side_a = centre_line.perp_dot(a - pi);
+            let side_b = centre_line.perp_dot(b - pi);
+            side_i * side_j < 0.0 && side_a * side_b <= 0.0
+        };
+        let before = self.bonds.len();
+        self.bonds.retain(|bond| !crosses(bond));
+        let removed = before - self.bonds.len();
+        if removed > 0 {
+            self.mark_stale();
+            self.verlet.topology += 1;
+        }
+        Ok(removed)
+    }
+
     /// Removes every particle with `remove[k] == true`, with its bonds, contacts and wall
     /// contacts; survivors keep their order. Returns the new index of each old particle.
     /// The crack log keeps the indices valid at the time of each break.

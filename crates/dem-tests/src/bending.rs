@@ -13,6 +13,28 @@ use dem_pack::Assembly;
 use serde::{Deserialize, Serialize};
 use std::time::Instant;
 
+/// How the SENB notch is made.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum NotchShape {
+    /// A slot: the particles whose centres lie in the notch rectangle (`notch_width` by
+    /// `notch_depth`, at mid-span on the lower face) are deleted. The paper's "incision".
+    #[default]
+    Slot,
+    /// A sharp pre-crack of zero width: the bonds that cross the mid-span line from the lower
+    /// face up to `notch_depth` are cut (`World::cut_bonds`); no particle is removed and the
+    /// crack faces keep their contacts. `notch_width` is ignored. The limit of a fatigue
+    /// pre-crack that ASTM E399 asks for.
+    Crack,
+}
+
+impl NotchShape {
+    /// True for the default, so that settings without a shape serialise as before.
+    fn is_slot(&self) -> bool {
+        *self == NotchShape::Slot
+    }
+}
+
 /// Settings of a bending test (SI units).
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields, default)]
@@ -39,6 +61,9 @@ pub struct BendConfig {
     pub notch_depth: f64,
     /// Notch width (m); 0 means two mean particle diameters.
     pub notch_width: f64,
+    /// How the notch is made (default: a slot of deleted particles).
+    #[serde(skip_serializing_if = "NotchShape::is_slot")]
+    pub notch_shape: NotchShape,
     /// Hard cap on steps.
     pub max_steps: u64,
 }
@@ -57,6 +82,7 @@ impl Default for BendConfig {
             deflection_cap: 0.05,
             notch_depth: 0.0,
             notch_width: 0.0,
+            notch_shape: NotchShape::Slot,
             max_steps: 20_000_000,
         }
     }
@@ -115,8 +141,12 @@ pub struct BendResult {
     pub particles: usize,
     /// Beam length and depth `W` (m).
     pub size: (f64, f64),
-    /// Notch actually cut: depth, width (m), and particles removed.
+    /// Notch actually cut: depth, width (m), and particles removed (a slot; a crack has
+    /// width and removed particles 0).
     pub notch: Option<(f64, f64, usize)>,
+    /// Bonds cut by a [`NotchShape::Crack`] notch (0 for a slot).
+    #[serde(default)]
+    pub notch_bonds_cut: usize,
     /// Peak load `P` (N).
     pub peak_load: f64,
     /// Bending strength `3 P S / (2 B W^2)` (Pa) with `B` the thickness.
@@ -192,6 +222,9 @@ pub struct BendRun {
     pub size: (f64, f64),
     /// Notch cut: depth, width (m), particles removed.
     pub notch: Option<(f64, f64, usize)>,
+    /// Bonds cut by a crack notch.
+    #[serde(default)]
+    pub notch_bonds_cut: usize,
     /// Wall indices of the left support, right support and pin.
     pub walls: (usize, usize, usize),
     /// Steps taken.
@@ -270,8 +303,14 @@ impl BendRun {
         let p = world.particles();
         let rmax = p.max_radius();
         let r_mean = p.mean_radius();
-        // Notch on the lower (tension) face at mid-span: delete particles whose centres lie in it.
-        let notch = if config.notch_depth > 0.0 {
+        // Notch on the lower (tension) face at mid-span: delete particles whose centres lie in
+        // it (a slot), or cut the bonds across the mid-span line (a crack).
+        let mut bonds_cut = 0;
+        let notch = if config.notch_depth > 0.0 && config.notch_shape == NotchShape::Crack {
+            let top = DVec2::new(xc, lo.y + config.notch_depth);
+            bonds_cut = world.cut_bonds(DVec2::new(xc, lo.y - rmax), top)?;
+            Some((config.notch_depth, 0.0, 0))
+        } else if config.notch_depth > 0.0 {
             let width = if config.notch_width > 0.0 { config.notch_width } else { 4.0 * r_mean };
             let mask: Vec<bool> = p
                 .pos()
@@ -318,6 +357,7 @@ impl BendRun {
             world,
             size: (length, depth),
             notch,
+            notch_bonds_cut: bonds_cut,
             walls: (left, right, pin),
             steps: 0,
             samples: Vec::new(),
@@ -413,6 +453,7 @@ impl BendRun {
             particles: self.world.particles().len(),
             size: (length, depth),
             notch: self.notch,
+            notch_bonds_cut: self.notch_bonds_cut,
             peak_load: peak,
             bending_strength: bending_strength(peak, config.span, t, depth),
             fracture_toughness,

@@ -3,7 +3,7 @@
 //! pin load balanced by the support reactions, and bad settings are refused.
 
 use dem_pack::{pack, Assembly, PackSpec};
-use dem_tests::bending::{run_bend, BendConfig, BendRun};
+use dem_tests::bending::{run_bend, BendConfig, BendRun, NotchShape};
 use dem_tests::LabError;
 use std::sync::OnceLock;
 
@@ -36,6 +36,44 @@ fn the_notch_is_cut_to_the_requested_depth_at_mid_span() {
     // A crack-like notch: ~2 particle diameters wide, half the depth of the beam.
     assert!(width > 3.0 * p.min_radius() && width < 6.0 * p.max_radius());
     assert!((depth / r.size.1 - 0.5).abs() < 0.02, "a/W = {}", depth / r.size.1);
+}
+
+#[test]
+fn a_crack_notch_cuts_the_bonds_across_mid_span_up_to_its_depth_and_no_more() {
+    let cfg = BendConfig { notch_shape: NotchShape::Crack, ..BendConfig::senb() };
+    let run = BendRun::new(beam(), &cfg).unwrap();
+    let original = &beam().world;
+    assert_eq!(run.world.particles().len(), original.particles().len(), "no particle removed");
+    assert_eq!(run.notch, Some((0.375e-3, 0.0, 0)));
+    // Independent count on the original beam: bonds whose centre line meets x = xc below the
+    // notch tip (by interpolation along the bond).
+    let p = original.particles();
+    let lo_y = p.pos().iter().zip(p.radius()).map(|(x, r)| x.y - r).fold(f64::INFINITY, f64::min);
+    let (a, b) = p
+        .pos()
+        .iter()
+        .zip(p.radius())
+        .fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), (x, r)| (a.min(x.x - r), b.max(x.x + r)));
+    let xc = 0.5 * (a + b);
+    let crossing_below = |world: &dem_core::World, tip: f64| {
+        let pos = world.particles().pos();
+        world
+            .bonds()
+            .iter()
+            .filter(|bd| {
+                let (u, v) = (pos[bd.i as usize], pos[bd.j as usize]);
+                (u.x - xc) * (v.x - xc) < 0.0 && u.y + (v.y - u.y) * (xc - u.x) / (v.x - u.x) <= tip
+            })
+            .count()
+    };
+    let tip = lo_y + 0.375e-3;
+    let expected = crossing_below(original, tip);
+    assert!(expected > 10, "the notch line meets {expected} bonds");
+    assert_eq!(run.notch_bonds_cut, expected);
+    assert_eq!(crossing_below(&run.world, tip), 0);
+    // The ligament above the tip is intact.
+    assert_eq!(crossing_below(&run.world, f64::INFINITY), crossing_below(original, f64::INFINITY) - expected);
+    assert_eq!(run.world.bonds().len(), original.bonds().len() - expected);
 }
 
 #[test]
