@@ -219,10 +219,10 @@ fn a_changed_material_set_recomputes_only_its_own_table1_runs() {
     // One set alone first (`--sets`), then both: the second invocation computes only the
     // other set's runs.
     let only = computed(&ok(study(&file, &out).args(["--sets", "table2"]).output().unwrap()));
-    assert_eq!(only.len(), 3, "one set x UCS, 3PB, SENB: {only:?}");
+    assert_eq!(only.len(), 4, "one set x UCS, 3PB, SENB, sharp SENB: {only:?}");
     assert!(only.iter().all(|id| id.starts_with("table2-") && !id.starts_with("table2-c5e8")), "{only:?}");
     let first = computed(&ok(study(&file, &out).output().unwrap()));
-    assert_eq!(first.len(), 3, "only the other set computed: {first:?}");
+    assert_eq!(first.len(), 4, "only the other set computed: {first:?}");
     assert!(first.iter().all(|id| id.starts_with("table2-c5e8-")), "{first:?}");
     let o = study(&file, &out).args(["--sets", "table3"]).output().unwrap();
     let e = String::from_utf8_lossy(&o.stderr);
@@ -232,14 +232,14 @@ fn a_changed_material_set_recomputes_only_its_own_table1_runs() {
     );
     // The same file again: nothing recomputed.
     assert!(computed(&ok(study(&file, &out).output().unwrap())).is_empty());
-    // The second set becomes Table 2 with stronger bonds: only its three runs again, and its
+    // The second set becomes Table 2 with stronger bonds: only its four runs again, and its
     // UCS is above Table 2's.
     v["materials"][1]["material"] = v["materials"][0]["material"].clone();
     v["materials"][1]["material"]["bond"]["tensile_strength"] = 1.2e9.into();
     v["materials"][1]["note"] = "edited".into();
     write(&v);
     let again = computed(&ok(study(&file, &out).output().unwrap()));
-    assert_eq!(again.len(), 3, "{again:?}");
+    assert_eq!(again.len(), 4, "{again:?}");
     assert!(again.iter().all(|id| id.starts_with("table2-c5e8-")), "{again:?}");
     let s = summary(&out.join("tiny-table1"));
     let ucs = |set: &str| s["material_sets"][set]["UCS_MPa"]["mean"].as_f64().unwrap();
@@ -249,6 +249,12 @@ fn a_changed_material_set_recomputes_only_its_own_table1_runs() {
         let modes = s["material_sets"][set]["ucs_failure_modes"].as_object().expect("mode counts");
         assert_eq!(modes.values().map(|n| n.as_u64().unwrap()).sum::<u64>(), 1, "{set}: {modes:?}");
     }
+    // Both notches give a toughness.
+    for key in ["KIC_MPa_sqrt_m", "KIC_sharp_MPa_sqrt_m"] {
+        let k = s["material_sets"]["table2"][key]["mean"].as_f64().unwrap_or(f64::NAN);
+        assert!(k > 0.0, "{key}: {k}");
+    }
     let table = std::fs::read_to_string(out.join("tiny-table1/table1.md")).unwrap();
     assert!(table.contains("| ucs_failure_mode | brittle fracture |"), "{table}");
+    assert!(table.contains("| KIC_sharp_MPa_sqrt_m | 3.7 |"), "{table}");
 }

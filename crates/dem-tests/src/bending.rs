@@ -202,11 +202,16 @@ pub fn run_bend(assembly: &Assembly, config: &BendConfig) -> Result<BendResult> 
 /// - 1: supports and pin on the beam's bounding box, speed ramp over `ramp_steps`.
 /// - 2 (session 5): supports and pin seated on the disks they face ([`BendRun::new`]).
 /// - 3 (session 5): the ramp lasts at least one flexural period of the beam
-///   ([`flexural_period`]) and only balanced samples count for the peak
-///   ([`BALANCED_FRACTION`]). The 1000-step ramp to x16 lasted 0.12 us at F = 1 against a
+///   ([`flexural_period`]) and only balanced samples count for the peak (the supports
+///   carrying at least half the pin load). The 1000-step ramp to x16 lasted 0.12 us at F = 1 against a
 ///   period of about 2 us, so the pin struck the beam (22.6 kN/m with no support reaction),
 ///   the spike was read as the peak, and the SENB of seed 2 stopped after one crack.
-pub const SETUP_REVISION: u32 = 3;
+/// - 4 (session 6): a sample counts for the peak only if the beam is in static equilibrium
+///   ([`EQUILIBRIUM_TOLERANCE`]). The rewind of the fast phase leaves the beam oscillating;
+///   at F = 1 (SENB, sharp notch, seed 2) a sample of that transient read 12,556 N/m with
+///   9,645 N/m on the supports, against an equilibrium peak of 11,913 N/m, and the post-peak
+///   stop fired early from the inflated peak.
+pub const SETUP_REVISION: u32 = 4;
 
 /// A bending test in progress: the (notched) beam on its supports under the pin and the
 /// loop's state; serialises completely, so it can be checkpointed and resumed bit-identically.
@@ -231,7 +236,7 @@ pub struct BendRun {
     pub steps: u64,
     /// Samples so far.
     pub samples: Vec<BendSample>,
-    /// Peak load so far (N), over balanced samples ([`BALANCED_FRACTION`]).
+    /// Peak load so far (N), over samples in equilibrium ([`EQUILIBRIUM_TOLERANCE`]).
     pub peak: f64,
     /// Whether and how it stopped: `Some(true)` by the post-peak rule, `Some(false)` by a cap.
     pub stopped: Option<bool>,
@@ -245,15 +250,19 @@ pub struct BendRun {
     pub flexural_period: f64,
 }
 
-/// A sample counts for the peak load only if the supports carry at least this fraction of
-/// the pin load: the strength formulas assume a beam in static balance, and a pin load
-/// without support reaction is the inertia of the beam (an impact), not its strength.
-pub const BALANCED_FRACTION: f64 = 0.5;
+/// A sample counts for the peak load only if the support reactions equal the pin load to
+/// within this fraction of it. The strength formulas assume a beam in static equilibrium;
+/// a pin load the supports do not carry (an impact) or that differs from theirs (the beam
+/// oscillating in its flexural mode, e.g. after a rewind) is partly the beam's inertia. 10 %
+/// lies above the imbalance at the true peak of every bending run we examined (33 runs at
+/// F = 2 and one at F = 1: the rule leaves all their peaks unchanged), where the first
+/// breaks already shake the beam, and below the post-rewind transients (23 % at F = 1).
+pub const EQUILIBRIUM_TOLERANCE: f64 = 0.1;
 
-/// Load of a sample as a peak candidate: the pin load if the beam is balanced (see
-/// [`BALANCED_FRACTION`]), else 0.
-fn balanced_load(s: &BendSample) -> f64 {
-    if s.reaction >= BALANCED_FRACTION * s.load {
+/// Load of a sample as a peak candidate: the pin load if the beam is in equilibrium (see
+/// [`EQUILIBRIUM_TOLERANCE`]), else 0.
+fn equilibrium_load(s: &BendSample) -> f64 {
+    if s.load > 0.0 && (s.reaction - s.load).abs() <= EQUILIBRIUM_TOLERANCE * s.load {
         s.load
     } else {
         0.0
@@ -404,7 +413,8 @@ impl BendRun {
         if self.phase.first_break_step.is_none() && self.world.broken_counts() != (0, 0) {
             let load = self.world.walls()[pin].force.y;
             if let Some(back) = self.phase.first_break(&config.adaptive, self.steps, load) {
-                self.peak = back.restore(&mut self.world, &mut self.steps, &mut self.samples, balanced_load);
+                self.peak =
+                    back.restore(&mut self.world, &mut self.steps, &mut self.samples, equilibrium_load);
                 return Ok(Tick::default());
             }
         }
@@ -421,7 +431,7 @@ impl BendRun {
             self.samples.push(s);
             self.phase.after_sample(&config.adaptive, &self.world, self.steps, self.samples.len(), s.load);
             tick.sampled = true;
-            let candidate = balanced_load(&s);
+            let candidate = equilibrium_load(&s);
             tick.new_peak = candidate > self.peak;
             self.peak = self.peak.max(candidate);
             if self.peak > 0.0
@@ -431,6 +441,20 @@ impl BendRun {
                 self.stopped = Some(true);
                 tick.post_peak = true;
             } else if s.deflection > config.deflection_cap * self.size.1 {
+                if self.peak == 0.0 {
+                    // Loaded to the cap without a single sample in equilibrium: no strength
+                    // can be read, and 0 would be a silently wrong one.
+                    return Err(LabError::NotQuasiStatic(format!(
+                        "the pin reached the deflection cap after {} steps and no sample had the \
+                         support reactions within {:.0} % of the pin load, so there is no static \
+                         peak to read a strength from; lower the pin speed ({} m/s) or the elastic \
+                         factor ({})",
+                        self.steps,
+                        100.0 * EQUILIBRIUM_TOLERANCE,
+                        config.pin_speed,
+                        config.adaptive.elastic_factor
+                    )));
+                }
                 self.stopped = Some(false);
             }
         }
@@ -554,5 +578,24 @@ mod tests {
         // K = 100 * 3e-3 / (0.75e-3)^1.5 * f(0.5) = 0.3 / 2.0540e-5 * 2.6625 = 3.8887e4.
         let k = senb_toughness(100.0, 3e-3, 1.0, 0.75e-3, 0.375e-3);
         assert!((k / 3.8887e4 - 1.0).abs() < 1e-3, "{k}");
+    }
+
+    #[test]
+    fn only_samples_in_equilibrium_are_peak_candidates() {
+        let sample = |load: f64, reaction: f64| BendSample {
+            step: 1,
+            deflection: 0.0,
+            load,
+            reaction,
+            cracks: (0, 0),
+        };
+        // The F = 1 transient that was read as the peak: 9,645 N/m on the supports under 12,556.
+        assert_eq!(equilibrium_load(&sample(12_556.0, 9_645.0)), 0.0);
+        assert_eq!(equilibrium_load(&sample(11_913.0, 11_020.0)), 11_913.0);
+        // An impact (no reaction) and a rebound (supports above the pin) are refused alike.
+        assert_eq!(equilibrium_load(&sample(5_000.0, 0.0)), 0.0);
+        assert_eq!(equilibrium_load(&sample(5_000.0, 5_600.0)), 0.0);
+        assert_eq!(equilibrium_load(&sample(5_000.0, 5_400.0)), 5_000.0);
+        assert_eq!(equilibrium_load(&sample(0.0, 0.0)), 0.0);
     }
 }

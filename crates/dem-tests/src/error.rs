@@ -30,6 +30,9 @@ pub enum LabError {
         /// What is wrong.
         reason: String,
     },
+    /// A test that assumes static equilibrium never reached it (loading too fast).
+    #[error("not quasi-static: {0}")]
+    NotQuasiStatic(String),
     /// The engine stopped with an error.
     #[error("engine: {0}")]
     Engine(#[from] dem_core::CoreError),

@@ -76,6 +76,32 @@ fn a_crack_notch_cuts_the_bonds_across_mid_span_up_to_its_depth_and_no_more() {
     assert_eq!(run.world.bonds().len(), original.bonds().len() - expected);
 }
 
+/// A pin driven so fast that it reaches the deflection cap before the supports feel it has
+/// no sample in equilibrium: that is an error naming the cause, not a strength of 0.
+#[test]
+fn a_run_without_a_sample_in_equilibrium_is_an_error() {
+    use dem_tests::loading::AdaptiveLoading;
+    let cfg = BendConfig {
+        pin_speed: 20.0,
+        ramp_steps: 1,
+        adaptive: AdaptiveLoading::OFF,
+        sample_every: 5,
+        deflection_cap: 2e-4,
+        ..BendConfig::default()
+    };
+    let mut run = BendRun::new(beam(), &cfg).unwrap();
+    run.flexural_period = 0.0; // the one-step ramp
+    let mut stepper = dem_core::Stepper::new();
+    let err = loop {
+        match run.step(&mut stepper) {
+            Ok(_) => assert!(!run.is_done() && run.steps < 10_000, "stopped without an error"),
+            Err(e) => break e,
+        }
+    };
+    assert!(matches!(err, LabError::NotQuasiStatic(_)), "{err}");
+    assert!(err.to_string().contains("deflection cap") && err.to_string().contains("20 m/s"), "{err}");
+}
+
 #[test]
 fn supports_and_pin_start_on_the_beam_surface_without_overlap() {
     // Each support and the pin must touch the disk nearest to it (gap 0 to rounding) and
@@ -190,7 +216,7 @@ fn a_rewinding_adaptive_run_gives_the_constant_speed_strength_in_fewer_steps() {
 /// load above half the intact maximum with no reaction), the new one stays balanced.
 #[test]
 fn a_fast_pin_does_not_strike_the_beam() {
-    use dem_tests::bending::BALANCED_FRACTION;
+    use dem_tests::bending::EQUILIBRIUM_TOLERANCE;
     use dem_tests::loading::AdaptiveLoading;
     let cfg =
         BendConfig { ramp_steps: 1, adaptive: AdaptiveLoading::RECOMMENDED_BENDING, ..BendConfig::senb() };
@@ -217,11 +243,11 @@ fn a_fast_pin_does_not_strike_the_beam() {
     let old = finish(old);
     let new = finish(BendRun::new(beam(), &cfg).unwrap());
     assert!(imbalance(&old) > 0.9, "the one-step ramp should strike: {}", imbalance(&old));
-    assert!(imbalance(&new) < 1.0 - BALANCED_FRACTION, "the period ramp struck: {}", imbalance(&new));
+    assert!(imbalance(&new) < 0.5, "the period ramp struck: {}", imbalance(&new));
     assert!(new.ramp_steps() > 1000, "ramp {} steps", new.ramp_steps());
-    // The peak is a balanced sample, and the strike cost the old run a rewind to near the
-    // start (its first break came from the strike).
+    // The peak is a sample in equilibrium, and the strike cost the old run a rewind to near
+    // the start (its first break came from the strike).
     let at_peak = new.samples.iter().find(|s| s.load == new.peak).unwrap();
-    assert!(at_peak.reaction >= BALANCED_FRACTION * at_peak.load);
+    assert!((at_peak.reaction - at_peak.load).abs() <= EQUILIBRIUM_TOLERANCE * at_peak.load);
     assert!(new.steps < old.steps, "{} vs {}", new.steps, old.steps);
 }

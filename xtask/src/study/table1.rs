@@ -9,7 +9,7 @@ use super::StudyOptions;
 use crate::plot::{self, Figure, Kind, Series};
 use dem_core::Material;
 use dem_pack::{pack, PackSpec};
-use dem_tests::bending::{run_bend, BendConfig};
+use dem_tests::bending::{run_bend, BendConfig, NotchShape};
 use dem_tests::loading::AdaptiveLoading;
 use dem_tests::modes::{analyse, FailureMode, ModeConfig};
 use dem_tests::ucs::{run_ucs, UcsConfig};
@@ -222,11 +222,17 @@ pub(crate) fn one(
             (r.particles, r.steps, r.seconds, curve)
         }
         _ => {
-            let base = if test == "senb" { BendConfig::senb() } else { BendConfig::default() };
+            let base = match test {
+                "senb" => BendConfig::senb(),
+                SHARP_SENB => BendConfig { notch_shape: NotchShape::Crack, ..BendConfig::senb() },
+                _ => BendConfig::default(),
+            };
             let cfg = bending.config(base);
             let r = run_bend(&specimen, &cfg).map_err(|e| e.to_string())?;
             if test == "senb" {
                 values.insert("KIC_MPa_sqrt_m".into(), r.fracture_toughness.unwrap_or(f64::NAN) / 1e6);
+            } else if test == SHARP_SENB {
+                values.insert("KIC_sharp_MPa_sqrt_m".into(), r.fracture_toughness.unwrap_or(f64::NAN) / 1e6);
             } else {
                 values.insert("bending_MPa".into(), r.bending_strength / 1e6);
             }
@@ -246,12 +252,19 @@ pub(crate) fn one(
     })
 }
 
+/// The SENB test with a sharp notch (`NotchShape::Crack`: bonds cut along mid-span, zero
+/// width) beside the paper's slot; its toughness is `KIC_sharp_MPa_sqrt_m`.
+pub(crate) const SHARP_SENB: &str = "senb-crack";
+
+/// The tests of each material set and seed.
+const TESTS: [&str; 4] = ["ucs", "3pb", "senb", SHARP_SENB];
+
 /// Run-id suffix of a test's set-up revision: bending runs carry
 /// [`dem_tests::bending::SETUP_REVISION`] (`-b2`), so a changed beam set-up recomputes the
 /// bending runs of a cache and keeps its UCS runs.
 pub(crate) fn setup_tag(test: &str) -> String {
     match test {
-        "3pb" | "senb" => format!("-b{}", dem_tests::bending::SETUP_REVISION),
+        "3pb" | "senb" | SHARP_SENB => format!("-b{}", dem_tests::bending::SETUP_REVISION),
         _ => String::new(),
     }
 }
@@ -280,7 +293,7 @@ pub fn run(study: &Table1Study, opts: &StudyOptions, dir: &Path) -> Result<(), S
     for set in &study.materials {
         let set_fp = fingerprint(&(set.material, set.genesis));
         for &seed in &seeds {
-            for test in ["ucs", "3pb", "senb"] {
+            for test in TESTS {
                 let (set, s, f) = (set.clone(), study.clone(), scale.resolution);
                 jobs.push(Job {
                     id: format!("{}-{}-s{seed}-{test}{}", set.name, &set_fp[..8], setup_tag(test)),
@@ -291,11 +304,12 @@ pub fn run(study: &Table1Study, opts: &StudyOptions, dir: &Path) -> Result<(), S
         }
     }
     eprintln!(
-        "study table1 at scale '{}' (resolution {}): {} material set(s) x {} seed(s) x 3 tests",
+        "study table1 at scale '{}' (resolution {}): {} material set(s) x {} seed(s) x {} tests",
         opts.scale,
         scale.resolution,
         study.materials.len(),
-        seeds.len()
+        seeds.len(),
+        TESTS.len()
     );
     let fp = fingerprint(&(scale, &study.ucs, &study.bending));
     let results = run_jobs(&dir.join(format!("cache-{}-{fp}", opts.scale)), jobs, opts)?;
@@ -304,7 +318,7 @@ pub fn run(study: &Table1Study, opts: &StudyOptions, dir: &Path) -> Result<(), S
     if !opts.summarises() {
         return super::modulus::shard_outcome(&failed, failed.len() + runs.len());
     }
-    let keys = ["E_GPa", "nu", "UCS_MPa", "bending_MPa", "KIC_MPa_sqrt_m"];
+    let keys = ["E_GPa", "nu", "UCS_MPa", "bending_MPa", "KIC_MPa_sqrt_m", "KIC_sharp_MPa_sqrt_m"];
     let mut sets = serde_json::Map::new();
     let mut table = String::from("| property | paper DEM |");
     for m in &study.materials {
@@ -346,7 +360,8 @@ pub fn run(study: &Table1Study, opts: &StudyOptions, dir: &Path) -> Result<(), S
     for key in keys {
         table.push_str(&format!(
             "| {key} | {} |",
-            study.paper.get(key).map(|v| v.to_string()).unwrap_or_default()
+            // The paper's single K_IC stands beside both of our notches.
+            study.paper.get(key.replace("_sharp", "").as_str()).map(|v| v.to_string()).unwrap_or_default()
         ));
         for m in &study.materials {
             table.push_str(&format!(" {} |", cells.get(&(key, m.name.clone())).cloned().unwrap_or_default()));
