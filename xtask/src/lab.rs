@@ -158,9 +158,13 @@ pub struct LabSettings {
     /// SENB notch width (m), if given.
     #[serde(default)]
     pub notch_width: Option<f64>,
-    /// SENB notch shape, if given.
+    /// SENB notch shape, if not the default slot.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub notch_shape: Option<NotchShape>,
+    /// `dem_tests::bending::SETUP_REVISION` of a bending run, so that a checkpoint of an older
+    /// set-up is not resumed under the new rules.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub bending_revision: Option<u32>,
     /// Bending span (m).
     pub span: Option<f64>,
 }
@@ -419,7 +423,8 @@ pub fn run(a: LabArgs) -> CmdResult {
     if a.notch_width.is_some() && a.test != Test::Senb {
         return Err("--notch-width applies to the SENB test only".into());
     }
-    let notch_shape = a.notch_shape.map(NotchShape::from);
+    // The default shape is stored as absent, so `--notch-shape slot` and no flag are the same run.
+    let notch_shape = a.notch_shape.map(NotchShape::from).filter(|s| *s != NotchShape::Slot);
     if notch_shape.is_some() && a.test != Test::Senb {
         return Err("--notch-shape applies to the SENB test only".into());
     }
@@ -441,6 +446,7 @@ pub fn run(a: LabArgs) -> CmdResult {
         platen_friction: a.platen_friction,
         notch_width: a.notch_width,
         notch_shape,
+        bending_revision: (a.test != Test::Ucs).then_some(dem_tests::bending::SETUP_REVISION),
         span: a.span,
     };
     let opts = SessionOptions {

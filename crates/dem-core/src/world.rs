@@ -554,13 +554,36 @@ impl World {
             let side_b = centre_line.perp_dot(b - pi);
             side_i * side_j < 0.0 && side_a * side_b <= 0.0
         };
-        let before = self.bonds.len();
-        self.bonds.retain(|bond| !crosses(bond));
-        let removed = before - self.bonds.len();
-        if removed > 0 {
-            self.mark_stale();
-            self.verlet.topology += 1;
+        // New index of each old bond (`NO_BOND` if cut), so that the pairs' links to their
+        // bonds stay valid until the next neighbour-list rebuild.
+        let mut new_index = Vec::with_capacity(self.bonds.len());
+        let mut kept = 0u32;
+        for bond in &self.bonds {
+            if crosses(bond) {
+                new_index.push(pairs::NO_BOND);
+            } else {
+                new_index.push(kept);
+                kept += 1;
+            }
         }
+        let removed = self.bonds.len() - kept as usize;
+        if removed == 0 {
+            return Ok(0);
+        }
+        let mut k = 0;
+        self.bonds.retain(|_| {
+            k += 1;
+            new_index[k - 1] != pairs::NO_BOND
+        });
+        // (A link made stale by an earlier edit without a rebuild in between may be out of
+        // range; it is dropped, and the next rebuild relinks every pair.)
+        for pair in &mut self.pairs {
+            if pair.bond != pairs::NO_BOND {
+                pair.bond = new_index.get(pair.bond as usize).copied().unwrap_or(pairs::NO_BOND);
+            }
+        }
+        self.mark_stale();
+        self.verlet.topology += 1;
         Ok(removed)
     }
 

@@ -43,6 +43,32 @@ fn a_cut_removes_exactly_the_bonds_that_cross_it() {
 }
 
 #[test]
+fn a_cut_inside_the_block_stops_at_its_endpoints_and_keeps_the_pair_links_valid() {
+    let mut world = common::lattice_world(20, 20, S, 5, WorldConfig::default());
+    // One step builds the neighbour list, so that the pairs link to their bonds.
+    Stepper::new().step(&mut world).unwrap();
+    let (x0, y0, y1) = (9.7 * S, 4.1 * S, 11.6 * S);
+    let expected = crossing_vertical(&world, x0, y0, y1);
+    assert!(expected >= 8, "{expected}");
+    let cut = world.cut_bonds(DVec2::new(x0, y0), DVec2::new(x0, y1)).unwrap();
+    assert_eq!(cut, expected);
+    // Bonds crossing the same line below and above the cut are still there.
+    assert!(crossing_vertical(&world, x0, -S, y0 - 0.5 * S) > 0);
+    assert!(crossing_vertical(&world, x0, y1 + 0.5 * S, 30.0 * S) > 0);
+    // Every pair that links a bond links the bond of its own two particles.
+    let bonds = world.bonds();
+    let mut linked = 0;
+    for pair in world.pairs() {
+        if pair.bond != dem_core::pairs::NO_BOND {
+            let b = &bonds[pair.bond as usize];
+            assert_eq!((b.i, b.j), (pair.i, pair.j));
+            linked += 1;
+        }
+    }
+    assert_eq!(linked, bonds.len(), "each remaining bond is linked once");
+}
+
+#[test]
 fn a_cut_through_the_whole_block_frees_one_half_from_the_other() {
     // Equal radii, no jitter: every neighbour gap is 0.1 S, so no contact and no initial bond
     // force; a force on the left half can only come through the cut.

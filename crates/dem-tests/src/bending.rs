@@ -111,6 +111,15 @@ impl BendConfig {
         self.adaptive.validate()?;
         check("notch_depth", self.notch_depth, self.notch_depth >= 0.0, ">= 0 m")?;
         check("notch_width", self.notch_width, self.notch_width >= 0.0, ">= 0 m")?;
+        if self.notch_shape == NotchShape::Crack {
+            check("notch_depth", self.notch_depth, self.notch_depth > 0.0, "> 0 m for a crack notch")?;
+            check(
+                "notch_width",
+                self.notch_width,
+                self.notch_width == 0.0,
+                "0 for a crack notch (it has no width)",
+            )?;
+        }
         check("max_steps", self.max_steps as f64, self.max_steps >= 1, ">= 1")?;
         self.damping.validate()?;
         Ok(())
@@ -225,7 +234,7 @@ pub struct BendRun {
     pub reference: Vec<DVec2>,
     /// Beam length and depth (m).
     pub size: (f64, f64),
-    /// Notch cut: depth, width (m), particles removed.
+    /// Notch cut: depth, width (m), particles removed (a crack notch: width and particles 0).
     pub notch: Option<(f64, f64, usize)>,
     /// Bonds cut by a crack notch.
     #[serde(default)]
@@ -444,15 +453,25 @@ impl BendRun {
                 if self.peak == 0.0 {
                     // Loaded to the cap without a single sample in equilibrium: no strength
                     // can be read, and 0 would be a silently wrong one.
+                    let worst = self
+                        .samples
+                        .iter()
+                        .filter(|s| s.load > 0.0)
+                        .map(|s| (s.reaction - s.load).abs() / s.load)
+                        .fold(f64::NAN, f64::min);
+                    let mut advice = format!("lower pin_speed ({} m/s)", config.pin_speed);
+                    if config.adaptive.elastic_factor > 1.0 {
+                        advice +=
+                            &format!(" or adaptive.elastic_factor ({})", config.adaptive.elastic_factor);
+                    }
+                    advice += &format!(", or lengthen ramp_steps ({})", config.ramp_steps);
                     return Err(LabError::NotQuasiStatic(format!(
                         "the pin reached the deflection cap after {} steps and no sample had the \
-                         support reactions within {:.0} % of the pin load, so there is no static \
-                         peak to read a strength from; lower the pin speed ({} m/s) or the elastic \
-                         factor ({})",
+                         support reactions within {:.0} % of the pin load (closest: {:.0} %), so \
+                         there is no static peak to read a strength from; {advice}",
                         self.steps,
                         100.0 * EQUILIBRIUM_TOLERANCE,
-                        config.pin_speed,
-                        config.adaptive.elastic_factor
+                        100.0 * worst
                     )));
                 }
                 self.stopped = Some(false);

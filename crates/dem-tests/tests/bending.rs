@@ -156,6 +156,10 @@ fn bad_bending_settings_are_refused() {
     assert_eq!(field(BendConfig { span: 4e-3, ..Default::default() }), "span");
     assert_eq!(field(BendConfig { notch_depth: 0.8e-3, ..Default::default() }), "notch_depth");
     assert_eq!(field(BendConfig { post_peak_fraction: 1.0, ..Default::default() }), "post_peak_fraction");
+    // A crack notch needs a depth and has no width.
+    let crack = BendConfig { notch_shape: NotchShape::Crack, ..BendConfig::senb() };
+    assert_eq!(field(BendConfig { notch_depth: 0.0, ..crack }), "notch_depth");
+    assert_eq!(field(BendConfig { notch_width: 20e-6, ..crack }), "notch_width");
 }
 
 /// Adaptive loading with a rewind: fast until the first break, back to a saved state at

@@ -150,7 +150,7 @@ pub struct Table1Run {
     pub material: String,
     /// Seed.
     pub seed: u64,
-    /// `ucs`, `3pb` or `senb`.
+    /// `ucs`, `3pb`, `senb` or `senb-crack` ([`SHARP_SENB`]).
     pub test: String,
     /// Properties by key (`E_GPa`, `nu`, `UCS_MPa`, `bending_MPa`, `KIC_MPa_sqrt_m`, ...).
     pub values: BTreeMap<String, f64>,
@@ -168,7 +168,7 @@ pub struct Table1Run {
     pub mode: Option<FailureMode>,
 }
 
-/// One lab test (`ucs`, `3pb` or `senb`) of material set `set` on a specimen of seed `seed`
+/// One lab test (`ucs`, `3pb`, `senb` or `senb-crack`) of material set `set` on a specimen of seed `seed`
 /// at resolution `f`, with the study's loading speeds. The specimen is packed and bonded with
 /// `genesis` if given (then given `set`'s material keeping its strains, see
 /// `World::set_material_keeping_strains`), else with `set`'s material.
@@ -223,9 +223,10 @@ pub(crate) fn one(
         }
         _ => {
             let base = match test {
+                "3pb" => BendConfig::default(),
                 "senb" => BendConfig::senb(),
                 SHARP_SENB => BendConfig { notch_shape: NotchShape::Crack, ..BendConfig::senb() },
-                _ => BendConfig::default(),
+                other => return Err(format!("unknown Table 1 test '{other}' (allowed: {TESTS:?})")),
             };
             let cfg = bending.config(base);
             let r = run_bend(&specimen, &cfg).map_err(|e| e.to_string())?;
@@ -260,7 +261,7 @@ pub(crate) const SHARP_SENB: &str = "senb-crack";
 const TESTS: [&str; 4] = ["ucs", "3pb", "senb", SHARP_SENB];
 
 /// Run-id suffix of a test's set-up revision: bending runs carry
-/// [`dem_tests::bending::SETUP_REVISION`] (`-b2`), so a changed beam set-up recomputes the
+/// [`dem_tests::bending::SETUP_REVISION`] (`-b4`), so a changed beam set-up recomputes the
 /// bending runs of a cache and keeps its UCS runs.
 pub(crate) fn setup_tag(test: &str) -> String {
     match test {
