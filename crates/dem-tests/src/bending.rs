@@ -263,9 +263,10 @@ pub struct BendRun {
 /// within this fraction of it. The strength formulas assume a beam in static equilibrium;
 /// a pin load the supports do not carry (an impact) or that differs from theirs (the beam
 /// oscillating in its flexural mode, e.g. after a rewind) is partly the beam's inertia. 10 %
-/// lies above the imbalance at the true peak of every bending run we examined (33 runs at
-/// F = 2 and one at F = 1: the rule leaves all their peaks unchanged), where the first
-/// breaks already shake the beam, and below the post-rewind transients (23 % at F = 1).
+/// lies above the imbalance at the true peak of every bending run we examined (at most 9 %
+/// in 34 runs at F = 2, where the first breaks already shake the beam: the rule leaves all
+/// their peaks unchanged) and below the post-rewind transient it was made for (23 % at
+/// F = 1, `docs/validation.md`).
 pub const EQUILIBRIUM_TOLERANCE: f64 = 0.1;
 
 /// Load of a sample as a peak candidate: the pin load if the beam is in equilibrium (see
