@@ -12,6 +12,19 @@ fn beam() -> &'static Assembly {
     A.get_or_init(|| pack(&PackSpec { resolution: 4.0, seed: 3, ..PackSpec::beam() }).unwrap())
 }
 
+/// Lower face `y0` and mid-span `xc` of the unnotched test beam, from its disks' extent
+/// (computed here, independently of the bending module).
+fn lower_face_and_mid_span() -> (f64, f64) {
+    let p = beam().world.particles();
+    let y0 = p.pos().iter().zip(p.radius()).map(|(x, r)| x.y - r).fold(f64::INFINITY, f64::min);
+    let (a, b) = p
+        .pos()
+        .iter()
+        .zip(p.radius())
+        .fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), (x, r)| (a.min(x.x - r), b.max(x.x + r)));
+    (y0, 0.5 * (a + b))
+}
+
 #[test]
 fn the_notch_is_cut_to_the_requested_depth_at_mid_span() {
     let cfg = BendConfig { max_steps: 1, ..BendConfig::senb() };
@@ -22,15 +35,7 @@ fn the_notch_is_cut_to_the_requested_depth_at_mid_span() {
     // Independent check on the original beam: every particle whose centre is inside the notch
     // rectangle is gone, and the count matches.
     let p = beam().world.particles();
-    let (y0, xc) = {
-        let ys = p.pos().iter().zip(p.radius()).map(|(x, r)| x.y - r).fold(f64::INFINITY, f64::min);
-        let (a, b) = p
-            .pos()
-            .iter()
-            .zip(p.radius())
-            .fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), (x, r)| (a.min(x.x - r), b.max(x.x + r)));
-        (ys, 0.5 * (a + b))
-    };
+    let (y0, xc) = lower_face_and_mid_span();
     let inside = p.pos().iter().filter(|x| (x.x - xc).abs() < 0.5 * width && x.y < y0 + depth).count();
     assert_eq!(inside, removed);
     // A crack-like notch: ~2 particle diameters wide, half the depth of the beam.
@@ -47,14 +52,7 @@ fn a_crack_notch_cuts_the_bonds_across_mid_span_up_to_its_depth_and_no_more() {
     assert_eq!(run.notch, Some((0.375e-3, 0.0, 0)));
     // Independent count on the original beam: bonds whose centre line meets x = xc below the
     // notch tip (by interpolation along the bond).
-    let p = original.particles();
-    let lo_y = p.pos().iter().zip(p.radius()).map(|(x, r)| x.y - r).fold(f64::INFINITY, f64::min);
-    let (a, b) = p
-        .pos()
-        .iter()
-        .zip(p.radius())
-        .fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), (x, r)| (a.min(x.x - r), b.max(x.x + r)));
-    let xc = 0.5 * (a + b);
+    let (lo_y, xc) = lower_face_and_mid_span();
     let crossing_below = |world: &dem_core::World, tip: f64| {
         let pos = world.particles().pos();
         world
