@@ -328,6 +328,26 @@ impl World {
         self.verlet.stale = true;
     }
 
+    /// Points every pair's bond link at its intact bond in the current bond list, or at
+    /// [`pairs::NO_BOND`] (one linear merge; both lists are sorted by `(i, j)`). Called after
+    /// each edit of the bonds or particles, so that [`World::pairs`] and the measures that
+    /// read its links stay right between the edit and the next rebuild. A new bond whose pair
+    /// is not yet in the list gets its pair at that rebuild.
+    fn relink_pairs(&mut self) {
+        let bonds = &self.bonds;
+        let mut b = 0;
+        for pair in &mut self.pairs {
+            let key = (pair.i, pair.j);
+            while b < bonds.len() && (bonds[b].i, bonds[b].j) < key {
+                b += 1;
+            }
+            pair.bond = match bonds.get(b) {
+                Some(bond) if (bond.i, bond.j) == key && !bond.broken => b as u32,
+                _ => pairs::NO_BOND,
+            };
+        }
+    }
+
     fn set_mass_from_radius(&mut self, k: usize, r: f64) {
         let m = self.material.density * std::f64::consts::PI * r * r * self.config.thickness;
         self.particles.radius[k] = r;
@@ -489,6 +509,7 @@ impl World {
             }
         }
         self.bonds = merged;
+        self.relink_pairs();
         self.mark_stale();
         added
     }
@@ -506,6 +527,7 @@ impl World {
             Ok(_) => Ok(false),
             Err(pos) => {
                 self.bonds.insert(pos, b);
+                self.relink_pairs();
                 self.mark_stale();
                 Ok(true)
             }
@@ -554,34 +576,13 @@ impl World {
             let side_b = centre_line.perp_dot(b - pi);
             side_i * side_j < 0.0 && side_a * side_b <= 0.0
         };
-        // New index of each old bond (`NO_BOND` if cut), so that the pairs' links to their
-        // bonds stay valid until the next neighbour-list rebuild.
-        let mut new_index = Vec::with_capacity(self.bonds.len());
-        let mut kept = 0u32;
-        for bond in &self.bonds {
-            if crosses(bond) {
-                new_index.push(pairs::NO_BOND);
-            } else {
-                new_index.push(kept);
-                kept += 1;
-            }
-        }
-        let removed = self.bonds.len() - kept as usize;
+        let before = self.bonds.len();
+        self.bonds.retain(|bond| !crosses(bond));
+        let removed = before - self.bonds.len();
         if removed == 0 {
             return Ok(0);
         }
-        let mut k = 0;
-        self.bonds.retain(|_| {
-            k += 1;
-            new_index[k - 1] != pairs::NO_BOND
-        });
-        // (A link made stale by an earlier edit without a rebuild in between may be out of
-        // range; it is dropped, and the next rebuild relinks every pair.)
-        for pair in &mut self.pairs {
-            if pair.bond != pairs::NO_BOND {
-                pair.bond = new_index.get(pair.bond as usize).copied().unwrap_or(pairs::NO_BOND);
-            }
-        }
+        self.relink_pairs();
         self.mark_stale();
         self.verlet.topology += 1;
         Ok(removed)
@@ -613,6 +614,7 @@ impl World {
             self.bonds.iter().filter_map(|b| remap(b.i, b.j).map(|(i, j)| Bond { i, j, ..*b })).collect();
         self.pairs =
             self.pairs.iter().filter_map(|c| remap(c.i, c.j).map(|(i, j)| Pair { i, j, ..*c })).collect();
+        self.relink_pairs();
         for list in &mut self.wall_contacts {
             *list = list
                 .iter()
@@ -658,6 +660,7 @@ impl World {
             *c = Pair { i, j, ..*c };
         }
         self.pairs.sort_by_key(|c| (c.i, c.j));
+        self.relink_pairs();
         for list in &mut self.wall_contacts {
             for c in list.iter_mut() {
                 c.particle = inverse[c.particle as usize];
