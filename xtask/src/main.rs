@@ -11,7 +11,7 @@
 //!   --resolution F --seed S --pores N,AR,B --speed V --platen-friction MU --vtk-every K
 //!   --vtk-events --checkpoint-every K --resume]`: one test, ParaView snapshots, resumable
 //! - `cargo xtask study <name|list> [--scale quick|paper --seeds K --jobs J --sets A,B
-//!   --out DIR]`: reproduce a table or figure of the paper
+//!   --tests T,U --out DIR]`: reproduce a table or figure of the paper
 //! - `cargo xtask calibrate --targets FILE [--scale NAME --seeds K --budget N]`: fit
 //!   micro-parameters (the scale names come from the targets file)
 

@@ -45,6 +45,10 @@ pub struct StudyArgs {
     /// are shared with a later run of all sets.
     #[arg(long)]
     sets: Option<String>,
+    /// Table 1 studies: run only these tests (comma-separated: ucs, 3pb, senb, senb-crack);
+    /// their runs are shared with a later run of all tests.
+    #[arg(long)]
+    tests: Option<String>,
     /// Output directory; each study writes into `<out>/<name>/`.
     #[arg(long, default_value = "results")]
     out: PathBuf,
@@ -98,6 +102,8 @@ pub struct StudyOptions {
     pub vtk: VtkRequest,
     /// Table 1 studies: only these material sets.
     pub sets: Option<Vec<String>>,
+    /// Table 1 studies: only these tests.
+    pub tests: Option<Vec<String>>,
 }
 
 impl StudyOptions {
@@ -112,6 +118,7 @@ impl StudyOptions {
             plan: None,
             vtk: VtkRequest::default(),
             sets: None,
+            tests: None,
         }
     }
 
@@ -196,6 +203,7 @@ pub fn run(args: StudyArgs) -> CmdResult {
         shard: parse_shard(&args.shard)?,
         vtk: VtkRequest { every: args.vtk_every, events: args.vtk_events || args.vtk_every > 0 },
         sets: args.sets.as_ref().map(|s| s.split(',').map(|n| n.trim().to_string()).collect()),
+        tests: args.tests.as_ref().map(|s| s.split(',').map(|n| n.trim().to_string()).collect()),
         ..StudyOptions::local(&args.scale, args.seeds, args.jobs)
     };
     let name = match (args.name.as_str(), &args.target) {
@@ -285,6 +293,9 @@ fn run_file(file: &Path, opts: &StudyOptions, out: &Path) -> CmdResult {
     let study = load_file(file)?;
     if opts.sets.is_some() && !matches!(study, StudyFile::Table1(_)) {
         return Err(format!("--sets: {} is not a Table 1 study (it has no material sets)", file.display()));
+    }
+    if opts.tests.is_some() && !matches!(study, StudyFile::Table1(_)) {
+        return Err(format!("--tests: {} is not a Table 1 study (it has no lab tests)", file.display()));
     }
     match study {
         StudyFile::Table1(mut study) => {

@@ -260,6 +260,18 @@ pub(crate) const SHARP_SENB: &str = "senb-crack";
 /// The tests of each material set and seed.
 const TESTS: [&str; 4] = ["ucs", "3pb", "senb", SHARP_SENB];
 
+/// The tests to run: all of [`TESTS`], or those named in `only` (each must be one of them).
+pub(crate) fn selected_tests(only: Option<&[String]>) -> Result<Vec<&'static str>, String> {
+    let Some(names) = only else { return Ok(TESTS.to_vec()) };
+    if let Some(bad) = names.iter().find(|n| !TESTS.contains(&n.as_str())) {
+        return Err(format!("--tests: unknown test '{bad}' (allowed: {})", TESTS.join(", ")));
+    }
+    if names.is_empty() {
+        return Err(format!("--tests: name at least one test (allowed: {})", TESTS.join(", ")));
+    }
+    Ok(TESTS.iter().copied().filter(|t| names.iter().any(|n| n == t)).collect())
+}
+
 /// Run-id suffix of a test's set-up revision: bending runs carry
 /// [`dem_tests::bending::SETUP_REVISION`] (`-b4`), so a changed beam set-up recomputes the
 /// bending runs of a cache and keeps its UCS runs.
@@ -288,13 +300,14 @@ pub fn run(study: &Table1Study, opts: &StudyOptions, dir: &Path) -> Result<(), S
     for m in &study.materials {
         m.material.validate().map_err(|e| format!("material set '{}': {e}", m.name))?;
     }
+    let tests = selected_tests(opts.tests.as_deref())?;
     // Each run's id carries a fingerprint of its material set, and the cache directory one of
     // the settings shared by all sets: a changed or added set recomputes only its own runs.
     let mut jobs = Vec::new();
     for set in &study.materials {
         let set_fp = fingerprint(&(set.material, set.genesis));
         for &seed in &seeds {
-            for test in TESTS {
+            for &test in &tests {
                 let (set, s, f) = (set.clone(), study.clone(), scale.resolution);
                 jobs.push(Job {
                     id: format!("{}-{}-s{seed}-{test}{}", set.name, &set_fp[..8], setup_tag(test)),
@@ -310,7 +323,7 @@ pub fn run(study: &Table1Study, opts: &StudyOptions, dir: &Path) -> Result<(), S
         scale.resolution,
         study.materials.len(),
         seeds.len(),
-        TESTS.len()
+        tests.len()
     );
     let fp = fingerprint(&(scale, &study.ucs, &study.bending));
     let results = run_jobs(&dir.join(format!("cache-{}-{fp}", opts.scale)), jobs, opts)?;
@@ -418,5 +431,21 @@ pub fn run(study: &Table1Study, opts: &StudyOptions, dir: &Path) -> Result<(), S
         Ok(())
     } else {
         Err(format!("{} runs failed: {failed:?} (see runs/*.failed.txt)", failed.len()))
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn a_test_subset_keeps_the_study_order_and_refuses_unknown_names() {
+        assert_eq!(selected_tests(None).unwrap(), TESTS.to_vec());
+        let only = vec!["senb-crack".to_string(), "3pb".to_string()];
+        assert_eq!(selected_tests(Some(&only)).unwrap(), vec!["3pb", "senb-crack"]);
+        let bad = vec!["3pb".to_string(), "sent".to_string()];
+        let e = selected_tests(Some(&bad)).unwrap_err();
+        assert!(e.contains("'sent'") && e.contains("ucs, 3pb, senb, senb-crack"), "{e}");
+        assert!(selected_tests(Some(&[])).unwrap_err().contains("at least one"));
     }
 }

@@ -211,6 +211,8 @@ pub fn run(name: &str, args: &SlurmArgs, opts: &StudyOptions, out: &Path) -> Cmd
         label: label.clone(),
         scale: opts.scale.clone(),
         seeds: opts.seeds,
+        sets: opts.sets.clone(),
+        tests: opts.tests.clone(),
         out: out.to_path_buf(),
         binary: release_binary()?,
         root: crate::project_root(),

@@ -15,6 +15,10 @@ pub struct ScriptSpec {
     pub scale: String,
     /// Seed-count override.
     pub seeds: Option<usize>,
+    /// Table 1 studies: only these material sets (`--sets`).
+    pub sets: Option<Vec<String>>,
+    /// Table 1 studies: only these tests (`--tests`).
+    pub tests: Option<Vec<String>>,
     /// Absolute output directory (`--out`).
     pub out: PathBuf,
     /// Absolute path of the release binary the jobs run.
@@ -77,6 +81,13 @@ impl ScriptSpec {
         if let Some(k) = self.seeds {
             s.push_str(&format!(" --seeds {k}"));
         }
+        // The shards must see the job list the submission planned, so the subset options
+        // travel with them.
+        for (flag, names) in [("--sets", &self.sets), ("--tests", &self.tests)] {
+            if let Some(names) = names {
+                s.push_str(&format!(" {flag} {}", shell_quote(&names.join(","))));
+            }
+        }
         s.push_str(&format!(" --out {}", quote_path(&self.out)));
         s
     }
@@ -131,6 +142,8 @@ mod tests {
             label: "e".into(),
             scale: "quick".into(),
             seeds: Some(3),
+            sets: None,
+            tests: None,
             out: "/scratch/out".into(),
             binary: "/home/u/ceramdem/target/release/xtask".into(),
             root: "/home/u/ceramdem".into(),
@@ -161,6 +174,16 @@ mod tests {
         // The binary check comes before the run.
         assert!(s.find("[ ! -x \"$BIN\" ]").unwrap() < s.find("exec ").unwrap());
         assert!(s.contains("cargo build --release -p xtask' in /home/u/ceramdem"));
+    }
+
+    #[test]
+    fn the_shards_and_the_merge_get_the_subset_of_sets_and_tests() {
+        let mut sp = spec();
+        sp.sets = Some(vec!["table2".into(), "my set".into()]);
+        sp.tests = Some(vec!["3pb".into(), "senb".into()]);
+        let opts = "--scale quick --seeds 3 --sets 'table2,my set' --tests 3pb,senb --out /scratch/out";
+        assert!(sp.array_script().contains(&format!("e.json' {opts} --jobs 2")), "{}", sp.array_script());
+        assert!(sp.merge_script().contains(&format!("e.json' {opts}\n")), "{}", sp.merge_script());
     }
 
     #[test]
