@@ -545,6 +545,18 @@ pub fn run(a: LabArgs) -> CmdResult {
                 "KIC_MPa_sqrt_m": r.fracture_toughness.map(|k| k / 1e6),
                 "cracks": r.cracks.len(),
             });
+            let mut summary = summary;
+            if let Some((depth, width, removed)) = r.notch {
+                // The notch as cut, so that two SENB summaries say which notch each had.
+                let notch = serde_json::json!({
+                    "notch_shape": r.config.notch_shape, "notch_depth_mm": depth * 1e3,
+                    "notch_width_mm": width * 1e3, "notch_particles_removed": removed,
+                    "notch_bonds_cut": r.notch_bonds_cut,
+                });
+                if let (Some(s), Some(n)) = (summary.as_object_mut(), notch.as_object()) {
+                    s.extend(n.clone());
+                }
+            }
             (summary, serde_json::to_value(&r).map_err(|e| e.to_string())?, meta, seconds)
         }
     };
