@@ -8,7 +8,7 @@
 use crate::error::{check, LabError, Result};
 use crate::lab_run::{LabRun, Tick};
 use crate::loading::{AdaptiveLoading, AdaptivePhase};
-use dem_core::{BreakEvent, DVec2, DampingParams, Stepper, Wall, World};
+use dem_core::{BreakEvent, DVec2, DampingParams, Fire, Stepper, Wall, World};
 use dem_pack::Assembly;
 use serde::{Deserialize, Serialize};
 use std::time::Instant;
@@ -168,6 +168,9 @@ pub struct BendResult {
     /// these).
     #[serde(default)]
     pub discarded_steps: u64,
+    /// Steps with the pin held after a rewind while the beam settled (part of `steps`).
+    #[serde(default)]
+    pub settle_steps: u64,
     /// Wall-clock seconds.
     pub seconds: f64,
     /// True if the post-peak rule ended the run (false: deflection or step cap).
@@ -188,6 +191,23 @@ pub fn bending_strength(load: f64, span: f64, thickness: f64, depth: f64) -> f64
 pub fn senb_geometry_factor(x: f64) -> f64 {
     3.0 * x.sqrt() * (1.99 - x * (1.0 - x) * (2.15 - 3.93 * x + 2.7 * x * x))
         / (2.0 * (1.0 + 2.0 * x) * (1.0 - x).powf(1.5))
+}
+
+/// Mid-span compliance of a notched beam in three-point bending over that of the same beam
+/// without the notch, `C / C0 = 1 + 8 (W / S) int_0^(a/W) f(x)^2 dx` with `f` the
+/// [`senb_geometry_factor`]. From `G = (P^2 / 2B) dC/da = K^2 / E` (Irwin) with
+/// `K = P S / (B W^1.5) f(a/W)`, integrated over the crack length, against the Euler-Bernoulli
+/// compliance `C0 = S^3 / (4 E B W^3)`; e.g. Tada, Paris & Irwin, *The Stress Analysis of
+/// Cracks Handbook*, 3rd ed., 2000, on compliance from the stress-intensity factor. Exact for
+/// S/W = 4 (where `f` holds), 3.32 at a/W = 0.5; 1 without a notch.
+pub fn notch_compliance_ratio(span: f64, depth: f64, notch: f64) -> f64 {
+    let alpha = (notch / depth).clamp(0.0, 0.95);
+    // Midpoint rule; f^2 grows smoothly (like x near 0), 400 points are exact to 1e-5.
+    const POINTS: usize = 400;
+    let h = alpha / POINTS as f64;
+    let integral: f64 =
+        (0..POINTS).map(|k| senb_geometry_factor((k as f64 + 0.5) * h).powi(2)).sum::<f64>() * h;
+    1.0 + 8.0 * depth / span * integral
 }
 
 /// `K_IC = P S / (B W^1.5) f(a/W)` (ASTM E399, S/W = 4).
@@ -220,7 +240,17 @@ pub fn run_bend(assembly: &Assembly, config: &BendConfig) -> Result<BendResult> 
 ///   at F = 1 (SENB, sharp notch, seed 2) a sample of that transient read 12,556 N/m with
 ///   9,645 N/m on the supports, against an equilibrium peak of 11,913 N/m, and the post-peak
 ///   stop fired early from the inflated peak.
-pub const SETUP_REVISION: u32 = 4;
+/// - 5 (session 7): the post-peak stop reads only samples in equilibrium, and the ramp of a
+///   notched beam lasts its own flexural period (the unnotched one times the square root of
+///   [`notch_compliance_ratio`], 1.82 for the SENB). With the unnotched period, the sharp
+///   SENB of Table 2 at F = 1 (seed 1) swung off its supports during the x16 phase (no
+///   support reaction for 10,000 steps under a pin load of up to 4.6 kN/m) and stopped on a
+///   swing's low after one break, with K_IC 2.54 against the slot's 3.36. And after a rewind
+///   the pin holds still while the beam relaxes ([`Settling`]): the saved state carried the
+///   fast phase's swing (the held beam settled from 343 to 4,546 N/m). Against a run at
+///   constant speed (K_IC 3.141, 284,400 steps) the same specimen now gives 3.138 in 189,900
+///   steps (3.159 with the stop and the ramp fixed but no hold).
+pub const SETUP_REVISION: u32 = 5;
 
 /// A bending test in progress: the (notched) beam on its supports under the pin and the
 /// loop's state; serialises completely, so it can be checkpointed and resumed bit-identically.
@@ -257,7 +287,34 @@ pub struct BendRun {
     /// `ramp_steps` alone.
     #[serde(default)]
     pub flexural_period: f64,
+    /// The hold after a rewind, if one happened (see [`SETTLE_TOLERANCE`]).
+    #[serde(default)]
+    pub settling: Option<Settling>,
 }
+
+/// The pin's hold after a rewind: the saved state of the fast phase carries the beam's
+/// oscillation in its flexural mode (at x16 the load there can be several times the static
+/// one), so the pin stops until the beam is at rest, then loads at the nominal speed with a
+/// ramp over the flexural period. The hold relaxes with FIRE ([`dem_core::Fire`]): only
+/// the static state at the held deflection matters, and FIRE reaches it in fewer steps than
+/// the local damping does.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+pub struct Settling {
+    /// Step count at which the pin stopped (that of the saved state).
+    pub from: u64,
+    /// Step count at which it started again, once the beam was at rest.
+    pub resumed: Option<u64>,
+    /// The relaxation's state during the hold.
+    pub fire: Fire,
+}
+
+/// The beam counts as at rest when every sample over one flexural period (the ramp's
+/// length) has the support reactions equal to the pin load within this fraction of it.
+pub const SETTLE_TOLERANCE: f64 = 0.02;
+
+/// The hold ends after this many flexural periods even if the beam is not yet at rest (the
+/// run goes on; the peak still reads only samples in equilibrium).
+pub const SETTLE_CAP_PERIODS: u64 = 8;
 
 /// A sample counts for the peak load only if the support reactions equal the pin load to
 /// within this fraction of it. The strength formulas assume a beam in static equilibrium;
@@ -365,11 +422,13 @@ impl BendRun {
         let right = world.add_wall(seg(DVec2::new(xr - half, yr), DVec2::new(xr + half, yr))?)?;
         let pin = world.add_wall(seg(DVec2::new(xc + half, yp), DVec2::new(xc - half, yp))?)?;
         // The ramp period from the bond modulus (a lower bound of the beam's modulus: ours
-        // is 1.5-2 times it, so the estimate errs long) and the beam's mean density.
+        // is 1.5-2 times it, so the estimate errs long) and the beam's mean density; a notch
+        // softens the beam, and the period grows with the square root of the compliance.
         let t = world.config().thickness;
         let mass: f64 = world.particles().mass().iter().sum();
         let density = mass / (length * depth * t);
-        let period = flexural_period(config.span, depth, world.material().bond.emod, density);
+        let period = flexural_period(config.span, depth, world.material().bond.emod, density)
+            * notch_compliance_ratio(config.span, depth, config.notch_depth).sqrt();
         Ok(BendRun {
             config: *config,
             reference: world.particles().pos().to_vec(),
@@ -384,6 +443,7 @@ impl BendRun {
             stopped: None,
             phase: AdaptivePhase::default(),
             flexural_period: period,
+            settling: None,
         })
     }
 
@@ -416,15 +476,25 @@ impl BendRun {
         }
         let (left, right, pin) = self.walls;
         let step = self.steps;
-        let speed = config.pin_speed * self.phase.speed_factor(&config.adaptive, step, ramp_steps);
+        let speed = match self.settling {
+            Some(Settling { resumed: None, .. }) => 0.0,
+            Some(Settling { resumed: Some(r), .. }) => {
+                config.pin_speed * ((step.saturating_sub(r) + 1) as f64 / ramp_steps.max(1) as f64).min(1.0)
+            }
+            None => config.pin_speed * self.phase.speed_factor(&config.adaptive, step, ramp_steps),
+        };
         self.world.set_wall_velocity(pin, DVec2::new(0.0, -speed))?;
-        stepper.step(&mut self.world)?;
+        match self.settling.as_mut() {
+            Some(Settling { resumed: None, fire, .. }) => stepper.step_fire(&mut self.world, fire)?,
+            _ => stepper.step(&mut self.world)?,
+        }
         self.steps += 1;
         if self.phase.first_break_step.is_none() && self.world.broken_counts() != (0, 0) {
             let load = self.world.walls()[pin].force.y;
             if let Some(back) = self.phase.first_break(&config.adaptive, self.steps, load) {
                 self.peak =
                     back.restore(&mut self.world, &mut self.steps, &mut self.samples, equilibrium_load);
+                self.settling = Some(Settling { from: self.steps, resumed: None, fire: Fire::default() });
                 return Ok(Tick::default());
             }
         }
@@ -441,10 +511,23 @@ impl BendRun {
             self.samples.push(s);
             self.phase.after_sample(&config.adaptive, &self.world, self.steps, self.samples.len(), s.load);
             tick.sampled = true;
+            if let Some(hold) = self.settling.as_mut().filter(|h| h.resumed.is_none()) {
+                let window = (ramp_steps / config.sample_every).max(2) as usize;
+                let held: Vec<&BendSample> =
+                    self.samples.iter().rev().take_while(|x| x.step > hold.from).take(window).collect();
+                let at_rest = held.len() == window
+                    && held.iter().all(|x| (x.reaction - x.load).abs() <= SETTLE_TOLERANCE * x.load.abs());
+                if at_rest || self.steps - hold.from >= SETTLE_CAP_PERIODS * ramp_steps {
+                    hold.resumed = Some(self.steps);
+                }
+            }
             let candidate = equilibrium_load(&s);
             tick.new_peak = candidate > self.peak;
             self.peak = self.peak.max(candidate);
+            // The post-peak stop, like the peak, reads only samples in equilibrium: a beam
+            // swinging off its supports shows pin loads far below the static one.
             if self.peak > 0.0
+                && candidate > 0.0
                 && s.load < config.post_peak_fraction * self.peak
                 && s.cracks.0 + s.cracks.1 > 0
             {
@@ -503,6 +586,7 @@ impl BendRun {
             fracture_toughness,
             steps: self.steps,
             discarded_steps: self.phase.discarded_steps,
+            settle_steps: self.settling.map_or(0, |s| s.resumed.unwrap_or(self.steps) - s.from),
             seconds,
             post_peak_stop: self.stopped == Some(true),
             samples: self.samples,
@@ -588,6 +672,33 @@ mod tests {
         // Hand value: x = 0.5: 1.99 - 0.25 (2.15 - 1.965 + 0.675) = 1.775;
         // 3 sqrt(0.5) 1.775 / (2 * 2 * 0.5^1.5) = 3.7654 / 1.4142 = 2.6625.
         assert!((senb_geometry_factor(0.5) - 2.6625).abs() < 1e-4);
+    }
+
+    #[test]
+    fn notch_compliance_ratio_matches_its_limits_and_a_fine_simpson_sum() {
+        let (span, depth) = (3e-3, 0.75e-3);
+        assert_eq!(notch_compliance_ratio(span, depth, 0.0), 1.0);
+        // Shallow notch, by hand from the series of f: f(x)^2 = 8.91 x (1 - 3.161 x + ...)
+        // ((3 * 1.99 / 2)^2 = 8.91; -3.161 = 2 (-2.15 / 1.99 - 2 + 1.5)), so at S/W = 4
+        // C / C0 - 1 = 2 * 8.91 (alpha^2 / 2 - 3.161 alpha^3 / 3) + O(alpha^4).
+        let alpha: f64 = 0.01;
+        let shallow = notch_compliance_ratio(span, depth, alpha * depth) - 1.0;
+        let series = 2.0 * (1.5 * 1.99f64).powi(2) * (alpha.powi(2) / 2.0 - 3.161 * alpha.powi(3) / 3.0);
+        assert!((shallow / series - 1.0).abs() < 2e-3, "{shallow} against {series}");
+        // Half depth against Simpson's rule on 20,000 intervals (not the midpoint rule of the
+        // function): 3.3174.
+        let n = 20_000;
+        let h = 0.5 / n as f64;
+        let g = |x: f64| senb_geometry_factor(x).powi(2);
+        let simpson: f64 = (0..n)
+            .map(|k| {
+                let x = k as f64 * h;
+                h / 6.0 * (g(x) + 4.0 * g(x + 0.5 * h) + g(x + h))
+            })
+            .sum();
+        let ratio = notch_compliance_ratio(span, depth, 0.5 * depth);
+        assert!((ratio - (1.0 + 2.0 * simpson)).abs() < 1e-4, "{ratio} against {}", 1.0 + 2.0 * simpson);
+        assert!((ratio - 3.3174).abs() < 1e-3, "{ratio}");
     }
 
     #[test]

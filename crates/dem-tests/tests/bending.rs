@@ -252,4 +252,19 @@ fn a_fast_pin_does_not_strike_the_beam() {
     let at_peak = new.samples.iter().find(|s| s.load == new.peak).unwrap();
     assert!((at_peak.reaction - at_peak.load).abs() <= EQUILIBRIUM_TOLERANCE * at_peak.load);
     assert!(new.steps < old.steps, "{} vs {}", new.steps, old.steps);
+    // After the rewind the pin held still until the beam was at rest: the deflection did not
+    // change, and the samples of the last flexural period of the hold were balanced.
+    use dem_tests::bending::{Settling, SETTLE_TOLERANCE};
+    let Some(Settling { from, resumed: Some(resumed), .. }) = new.settling else {
+        panic!("the fast phase should rewind and hold: {:?}", new.settling)
+    };
+    let held: Vec<_> = new.samples.iter().filter(|s| s.step > from && s.step <= resumed).collect();
+    let window = (new.ramp_steps() / new.config.sample_every) as usize;
+    assert!(held.len() >= window, "{} samples held, window {window}", held.len());
+    assert!(held.windows(2).all(|w| w[0].deflection == w[1].deflection), "the pin moved during the hold");
+    assert!(held[held.len() - window..]
+        .iter()
+        .all(|s| (s.reaction - s.load).abs() <= SETTLE_TOLERANCE * s.load));
+    let after = new.samples.iter().find(|s| s.step > resumed + new.ramp_steps()).unwrap();
+    assert!(after.deflection > held[0].deflection, "loading went on after the hold");
 }
