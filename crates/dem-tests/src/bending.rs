@@ -202,7 +202,8 @@ pub fn senb_geometry_factor(x: f64) -> f64 {
 /// S/W = 4 (where `f` holds), 3.32 at a/W = 0.5; 1 without a notch.
 pub fn notch_compliance_ratio(span: f64, depth: f64, notch: f64) -> f64 {
     let alpha = (notch / depth).clamp(0.0, 0.95);
-    // Midpoint rule; f^2 grows smoothly (like x near 0), 400 points are exact to 1e-5.
+    // Midpoint rule on 400 points: within 5e-6 of a 200,000-point sum at a/W = 0.5, 1e-4
+    // relative at 0.9 (f^2 grows like x near 0 and like (1 - x)^-3 near 1).
     const POINTS: usize = 400;
     let h = alpha / POINTS as f64;
     let integral: f64 =
@@ -247,7 +248,7 @@ pub fn run_bend(assembly: &Assembly, config: &BendConfig) -> Result<BendResult> 
 ///   support reaction for 10,000 steps under a pin load of up to 4.6 kN/m) and stopped on a
 ///   swing's low after one break, with K_IC 2.54 against the slot's 3.36. And after a rewind
 ///   the pin holds still while the beam relaxes ([`Settling`]): the saved state carried the
-///   fast phase's swing (the held beam settled from 343 to 4,546 N/m). Against a run at
+///   fast phase's swing (the held beam settled from 343 to 4,552 N/m). Against a run at
 ///   constant speed (K_IC 3.141, 284,400 steps) the same specimen now gives 3.138 in 189,900
 ///   steps (3.159 with the stop and the ramp fixed but no hold).
 pub const SETUP_REVISION: u32 = 5;
