@@ -29,6 +29,10 @@ pub struct UcsBenchArgs {
     /// `AdaptiveLoading::RECOMMENDED`.
     #[arg(long)]
     elastic_factor: Option<f64>,
+    /// Fraction of the initial bonds that may break at the elastic speed before the
+    /// slowdown starts (default 0: at the first break).
+    #[arg(long)]
+    damage_allowance: Option<f64>,
 }
 
 /// Packs, runs and reports.
@@ -37,6 +41,9 @@ pub fn ucs(a: UcsBenchArgs) -> CmdResult {
         UcsConfig { adaptive: AdaptiveLoading::recommended_with(a.elastic_factor), ..UcsConfig::default() };
     if let Some(v) = a.speed {
         cfg.platen_speed = v;
+    }
+    if let Some(d) = a.damage_allowance {
+        cfg.adaptive.damage_allowance = d;
     }
     cfg.validate().map_err(|e| e.to_string())?;
     let spec = PackSpec { resolution: a.resolution, seed: a.seed, ..PackSpec::default() };
@@ -76,6 +83,7 @@ pub fn ucs(a: UcsBenchArgs) -> CmdResult {
             "pack_seconds": pack_seconds,
             "platen_speed_m_s": cfg.platen_speed,
             "elastic_factor": cfg.adaptive.elastic_factor,
+            "damage_allowance": cfg.adaptive.damage_allowance,
             "stop": format!("{:?}", r.stop),
             "UCS_MPa": p.peak_stress / 1e6,
             "E_GPa": p.youngs_modulus.map(|e| e / 1e9),

@@ -89,6 +89,11 @@ pub struct LabArgs {
     /// SENB: 16, with a rewind), see docs/validation.md.
     #[arg(long)]
     elastic_factor: Option<f64>,
+    /// UCS only: fraction of the initial bonds that may break at the elastic speed before
+    /// the slowdown starts (default 0: slow down at the first break; an experiment, see
+    /// docs/validation.md).
+    #[arg(long)]
+    damage_allowance: Option<f64>,
     /// Friction coefficient of the UCS platens (default 0: frictionless, the paper does not
     /// say; 0.7 is the ball-ball friction of Table 2).
     #[arg(long)]
@@ -152,6 +157,9 @@ pub struct LabSettings {
     /// Speed multiplier until the first bond break, if given.
     #[serde(default)]
     pub elastic_factor: Option<f64>,
+    /// Damage allowance of the UCS adaptive loading, if given.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub damage_allowance: Option<f64>,
     /// Friction coefficient of the UCS platens, if given.
     #[serde(default)]
     pub platen_friction: Option<f64>,
@@ -420,6 +428,9 @@ pub fn run(a: LabArgs) -> CmdResult {
             return Err("--platen-friction applies to the UCS test only".into());
         }
     }
+    if a.damage_allowance.is_some() && a.test != Test::Ucs {
+        return Err("--damage-allowance applies to the UCS test only".into());
+    }
     if a.notch_width.is_some() && a.test != Test::Senb {
         return Err("--notch-width applies to the SENB test only".into());
     }
@@ -443,6 +454,7 @@ pub fn run(a: LabArgs) -> CmdResult {
         pores: a.pores.clone(),
         speed: a.speed,
         elastic_factor: a.elastic_factor,
+        damage_allowance: a.damage_allowance,
         platen_friction: a.platen_friction,
         notch_width: a.notch_width,
         notch_shape,
@@ -469,6 +481,9 @@ pub fn run(a: LabArgs) -> CmdResult {
                     adaptive: AdaptiveLoading::recommended_with(a.elastic_factor),
                     ..UcsConfig::default()
                 };
+                if let Some(d) = a.damage_allowance {
+                    cfg.adaptive.damage_allowance = d;
+                }
                 if let Some(v) = a.speed {
                     cfg.platen_speed = v;
                 }

@@ -109,6 +109,8 @@ impl BendConfig {
         check("deflection_cap", self.deflection_cap, self.deflection_cap > 0.0, "> 0")?;
         check("sample_every", self.sample_every as f64, self.sample_every >= 1, ">= 1")?;
         self.adaptive.validate()?;
+        let d = self.adaptive.damage_allowance;
+        check("adaptive.damage_allowance", d, d == 0.0, "0 in the bending tests (a UCS option)")?;
         check("notch_depth", self.notch_depth, self.notch_depth >= 0.0, ">= 0 m")?;
         check("notch_width", self.notch_width, self.notch_width >= 0.0, ">= 0 m")?;
         if self.notch_shape == NotchShape::Crack {

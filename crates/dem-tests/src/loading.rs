@@ -12,7 +12,9 @@ use serde::{Deserialize, Serialize};
 /// Faster loading through the undamaged, elastic range.
 ///
 /// Until the first bond breaks the loading speed is `elastic_factor` times the nominal one;
-/// after the first break it falls linearly to the nominal speed over `slowdown_steps`. The
+/// after the first break it falls linearly to the nominal speed over `slowdown_steps`. With a
+/// `damage_allowance`, the fast speed is kept until that fraction of the initial bonds has
+/// broken, instead of until the first break (an experiment, off by default). The
 /// modulus window and every measurement from the first crack on see the nominal speed (or
 /// the transition), so the quasi-static check of the nominal speed still holds; the
 /// comparison with constant-speed runs is in `docs/validation.md`.
@@ -30,6 +32,17 @@ pub struct AdaptiveLoading {
     /// `None` slows down from the break itself.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub rewind_to: Option<f64>,
+    /// Fraction of the initial bonds (-) that may break at the elastic speed before the
+    /// slowdown starts, in `[0, 0.05]`; 0 (the default, and every recommended setting) slows
+    /// down at the first break. Sparse early microcracks do not interact, so loading them
+    /// faster may leave the result unchanged; whether it does is measured, not assumed
+    /// (`docs/validation.md`). Not combined with `rewind_to`.
+    #[serde(default, skip_serializing_if = "is_zero")]
+    pub damage_allowance: f64,
+}
+
+fn is_zero(x: &f64) -> bool {
+    *x == 0.0
 }
 
 impl Default for AdaptiveLoading {
@@ -42,7 +55,7 @@ impl Default for AdaptiveLoading {
 impl AdaptiveLoading {
     /// Constant nominal speed (after the ramp).
     pub const OFF: AdaptiveLoading =
-        AdaptiveLoading { elastic_factor: 1.0, slowdown_steps: 0, rewind_to: None };
+        AdaptiveLoading { elastic_factor: 1.0, slowdown_steps: 0, rewind_to: None, damage_allowance: 0.0 };
 
     /// The setting validated for UCS runs to failure at the default platen speed (x8 until
     /// the first break, i.e. 2 m/s at 0.25 m/s, slowing down over 500 steps): E and nu within
@@ -51,7 +64,7 @@ impl AdaptiveLoading {
     /// it; [`crate::ucs::UcsConfig::default`] does not, so that a speed set by hand is the
     /// speed the test runs at.
     pub const RECOMMENDED: AdaptiveLoading =
-        AdaptiveLoading { elastic_factor: 8.0, slowdown_steps: 500, rewind_to: None };
+        AdaptiveLoading { elastic_factor: 8.0, slowdown_steps: 500, rewind_to: None, damage_allowance: 0.0 };
 
     /// The setting validated for bending (3PB, SENB) at the default pin speed (x16 until the
     /// first break, i.e. 0.8 m/s at 0.05 m/s, then a rewind to 80 % of the load at the first
@@ -59,8 +72,12 @@ impl AdaptiveLoading {
     /// load, too late to slow down from, so the run goes back to a saved state and loads the
     /// last part at the nominal speed. Bending strengths within 0.6 % of constant-speed runs
     /// in a quarter of the steps (`docs/validation.md`).
-    pub const RECOMMENDED_BENDING: AdaptiveLoading =
-        AdaptiveLoading { elastic_factor: 16.0, slowdown_steps: 500, rewind_to: Some(0.8) };
+    pub const RECOMMENDED_BENDING: AdaptiveLoading = AdaptiveLoading {
+        elastic_factor: 16.0,
+        slowdown_steps: 500,
+        rewind_to: Some(0.8),
+        damage_allowance: 0.0,
+    };
 
     /// [`AdaptiveLoading::RECOMMENDED`] with another elastic factor, if one is given.
     pub fn recommended_with(elastic_factor: Option<f64>) -> AdaptiveLoading {
@@ -81,7 +98,18 @@ impl AdaptiveLoading {
         if let Some(r) = self.rewind_to {
             check("adaptive.rewind_to", r, r > 0.0 && r < 1.0, "in (0, 1)")?;
         }
+        let d = self.damage_allowance;
+        check("adaptive.damage_allowance", d, (0.0..=0.05).contains(&d), "in [0, 0.05]")?;
+        if self.rewind_to.is_some() {
+            check("adaptive.damage_allowance", d, d == 0.0, "0 when adaptive.rewind_to is set")?;
+        }
         Ok(())
+    }
+
+    /// Broken bonds (at least 1) after which the slowdown starts, in a specimen that had
+    /// `initial_bonds` intact bonds: `max(1, ceil(damage_allowance * initial_bonds))`.
+    pub fn slowdown_threshold(&self, initial_bonds: usize) -> u64 {
+        ((self.damage_allowance * initial_bonds as f64).ceil() as u64).max(1)
     }
 
     /// Multiplier of the nominal speed at `step` (0-based, the step about to be taken), with
@@ -150,6 +178,13 @@ pub struct AdaptivePhase {
 }
 
 impl AdaptivePhase {
+    /// Whether the slowdown is due now, with `broken` bonds broken in a specimen that started
+    /// with `initial_bonds` intact ones: not yet started and at least
+    /// [`AdaptiveLoading::slowdown_threshold`] broken.
+    pub fn slowdown_due(&self, loading: &AdaptiveLoading, broken: u64, initial_bonds: usize) -> bool {
+        self.first_break_step.is_none() && broken >= loading.slowdown_threshold(initial_bonds)
+    }
+
     /// The speed multiplier of the next step (see [`AdaptiveLoading::speed_factor`]).
     pub fn speed_factor(&self, loading: &AdaptiveLoading, step: u64, ramp_steps: u64) -> f64 {
         loading.speed_factor(step, ramp_steps, self.first_break_step)
@@ -211,7 +246,7 @@ mod tests {
 
     #[test]
     fn ramp_then_fast_then_linear_slowdown_to_nominal() {
-        let a = AdaptiveLoading { elastic_factor: 4.0, slowdown_steps: 100, rewind_to: None };
+        let a = AdaptiveLoading { elastic_factor: 4.0, slowdown_steps: 100, ..AdaptiveLoading::OFF };
         assert_eq!(a.speed_factor(0, 10, None), 0.4);
         assert_eq!(a.speed_factor(9, 10, None), 4.0);
         assert_eq!(a.speed_factor(500, 10, None), 4.0);
@@ -219,7 +254,7 @@ mod tests {
         assert_eq!(a.speed_factor(1050, 10, Some(1000)), 2.5);
         assert_eq!(a.speed_factor(1100, 10, Some(1000)), 1.0);
         assert_eq!(a.speed_factor(5000, 10, Some(1000)), 1.0);
-        let sudden = AdaptiveLoading { elastic_factor: 4.0, slowdown_steps: 0, rewind_to: None };
+        let sudden = AdaptiveLoading { elastic_factor: 4.0, ..AdaptiveLoading::OFF };
         assert_eq!(sudden.speed_factor(1000, 10, Some(1000)), 1.0);
     }
 
@@ -243,13 +278,39 @@ mod tests {
         assert!(e.to_string().contains("adaptive.rewind_to"), "{e}");
     }
 
+    #[test]
+    fn damage_allowance_sets_the_threshold_and_is_checked() {
+        let a = AdaptiveLoading { damage_allowance: 0.005, ..AdaptiveLoading::RECOMMENDED };
+        assert_eq!(a.slowdown_threshold(9005), 46); // ceil(45.025)
+        assert_eq!(a.slowdown_threshold(10), 1);
+        assert_eq!(AdaptiveLoading::RECOMMENDED.slowdown_threshold(9005), 1);
+        let phase = AdaptivePhase::default();
+        assert!(!phase.slowdown_due(&a, 45, 9005));
+        assert!(phase.slowdown_due(&a, 46, 9005));
+        let started = AdaptivePhase { first_break_step: Some(3), ..AdaptivePhase::default() };
+        assert!(!started.slowdown_due(&a, 100, 9005), "the slowdown starts once");
+        for bad in [-0.01, 0.06, f64::NAN] {
+            let e = AdaptiveLoading { damage_allowance: bad, ..a }.validate().unwrap_err();
+            assert!(e.to_string().contains("adaptive.damage_allowance"), "{e}");
+        }
+        let both = AdaptiveLoading { damage_allowance: 0.01, ..AdaptiveLoading::RECOMMENDED_BENDING };
+        assert!(both.validate().unwrap_err().to_string().contains("rewind_to"));
+        // The default field is not written, so earlier settings serialise as they did.
+        let json = serde_json::to_string(&AdaptiveLoading::RECOMMENDED).unwrap();
+        assert!(!json.contains("damage_allowance"), "{json}");
+    }
+
     fn world() -> World {
         World::new(dem_core::Material::table2(), dem_core::WorldConfig::default()).unwrap()
     }
 
     #[test]
     fn rewind_returns_to_the_newest_state_below_the_fraction_and_counts_the_discarded_steps() {
-        let loading = AdaptiveLoading { elastic_factor: 8.0, slowdown_steps: 10, rewind_to: Some(0.8) };
+        let loading = AdaptiveLoading {
+            elastic_factor: 8.0,
+            slowdown_steps: 10,
+            ..AdaptiveLoading::RECOMMENDED_BENDING
+        };
         let mut phase = AdaptivePhase::default();
         let w = world();
         // Loads 1.0 .. 2.0 every 100 steps, a state saved whenever the load grew by 10 %.

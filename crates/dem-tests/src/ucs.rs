@@ -369,7 +369,8 @@ impl UcsRun {
         world.set_wall_velocity(it, DVec2::new(0.0, -v))?;
         stepper.step(world)?;
         self.steps += 1;
-        if self.phase.first_break_step.is_none() && world.broken_counts() != (0, 0) {
+        let (ct, cs) = world.broken_counts();
+        if self.phase.slowdown_due(&config.adaptive, ct + cs, self.initial.1) {
             let (w0, _) = self.size;
             let t = world.config().thickness;
             let walls = world.walls();

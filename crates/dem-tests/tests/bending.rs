@@ -170,7 +170,7 @@ fn a_rewinding_adaptive_run_gives_the_constant_speed_strength_in_fewer_steps() {
     use dem_tests::loading::AdaptiveLoading;
     let constant = BendConfig { pin_speed: 0.1, ramp_steps: 500, sample_every: 50, ..BendConfig::default() };
     let adaptive = BendConfig {
-        adaptive: AdaptiveLoading { elastic_factor: 8.0, slowdown_steps: 500, rewind_to: Some(0.8) },
+        adaptive: AdaptiveLoading { elastic_factor: 8.0, ..AdaptiveLoading::RECOMMENDED_BENDING },
         ..constant
     };
     let slow = run_bend(beam(), &constant).unwrap();

@@ -164,7 +164,7 @@ fn adaptive_loading_is_fast_until_the_first_break_then_nominal() {
     let base =
         UcsConfig { platen_speed: nominal, ramp_steps: 1000, sample_every: 20, ..UcsConfig::default() };
     let adaptive = UcsConfig {
-        adaptive: AdaptiveLoading { elastic_factor: 2.0, slowdown_steps: 100, rewind_to: None },
+        adaptive: AdaptiveLoading { elastic_factor: 2.0, slowdown_steps: 100, ..AdaptiveLoading::OFF },
         ..base
     };
     let mut run = UcsRun::new(&a, &adaptive).unwrap();
@@ -191,4 +191,54 @@ fn adaptive_loading_is_fast_until_the_first_break_then_nominal() {
     assert!(fast.steps < slow.steps, "{} vs {} steps", fast.steps, slow.steps);
     let (ef, es) = (fast.properties.youngs_modulus.unwrap(), slow.properties.youngs_modulus.unwrap());
     assert!((ef / es - 1.0).abs() < 0.01, "E {ef:e} (adaptive) vs {es:e} (constant)");
+}
+
+/// With a damage allowance the platens keep the elastic speed after the first break, until
+/// that fraction of the initial bonds has broken, and only then slow down to the nominal speed.
+#[test]
+fn damage_allowance_keeps_the_fast_speed_until_that_share_of_bonds_broke() {
+    use dem_tests::loading::AdaptiveLoading;
+    use dem_tests::ucs::UcsRun;
+    let a = weak_specimen();
+    let nominal = 0.05;
+    let loading = AdaptiveLoading {
+        elastic_factor: 2.0,
+        slowdown_steps: 100,
+        damage_allowance: 0.01,
+        ..AdaptiveLoading::OFF
+    };
+    let config = UcsConfig {
+        platen_speed: nominal,
+        ramp_steps: 1000,
+        sample_every: 20,
+        adaptive: loading,
+        ..UcsConfig::default()
+    };
+    let mut run = UcsRun::new(&a, &config).unwrap();
+    let threshold = loading.slowdown_threshold(run.initial.1);
+    assert!(threshold > 1, "the specimen is too small for the test: threshold {threshold}");
+    let mut stepper = dem_core::Stepper::new();
+    let (bottom, _) = run.platens;
+    let mut history = Vec::new();
+    while !run.is_done() {
+        run.step(&mut stepper).unwrap();
+        let (t, s) = run.world.broken_counts();
+        history.push((run.steps, t + s, run.phase.first_break_step, run.world.walls()[bottom].velocity.y));
+    }
+    let s0 = run.phase.first_break_step.expect("the weak bonds break past the allowance");
+    // The slowdown started at the step that reached the threshold, not at the first break.
+    let at = history.iter().find(|h| h.0 == s0).unwrap();
+    assert!(at.1 >= threshold, "slowed down with {} of {threshold} bonds broken", at.1);
+    let before = history.iter().rev().find(|h| h.0 < s0).unwrap();
+    assert!(before.1 < threshold, "{} bonds broken the step before", before.1);
+    let fast_cracks = history.iter().filter(|h| h.0 > 1000 && h.2.is_none() && h.1 > 0);
+    assert!(fast_cracks.clone().count() > 0, "no step at the elastic speed with a broken bond");
+    for &(step, _, _, v) in fast_cracks {
+        assert_eq!(v, 2.0 * nominal, "step {step}");
+    }
+    for &(step, _, fb, v) in &history {
+        if fb.is_some_and(|s| step > s + 101) {
+            assert_eq!(v, nominal, "step {step}");
+        }
+    }
 }
