@@ -169,7 +169,8 @@ impl Snapshot {
 #[derive(Debug, Clone, Default, PartialEq, Serialize, Deserialize)]
 pub struct AdaptivePhase {
     /// Step count from which the speed falls to the nominal one: that of the first bond
-    /// break, or of the state a rewind returned to.
+    /// break (of the break that used up the damage allowance, if there is one), or of the
+    /// state a rewind returned to.
     pub first_break_step: Option<u64>,
     /// Saved states while rewinding is possible, oldest first.
     pub snapshots: Vec<Snapshot>,
@@ -218,7 +219,8 @@ impl AdaptivePhase {
         }
     }
 
-    /// Call once, after the step (`steps` counted) in which the first bond broke, at `load`.
+    /// Call once, after the step (`steps` counted) at which [`AdaptivePhase::slowdown_due`]
+    /// first holds (the first break, without a damage allowance), at `load`.
     /// Returns the state to go back to when rewinding applies (the newest saved state with a
     /// load of at most `rewind_to` times `load`); otherwise records the break and returns
     /// `None`.

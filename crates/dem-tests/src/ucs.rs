@@ -397,7 +397,6 @@ impl UcsRun {
             let (left, right, x0_left, x0_right) = &self.lateral_gauges;
             let (lower, upper, gauge0) = &self.axial_gauges;
             let lateral = (mean_dx(right, x0_right) - mean_dx(left, x0_left)) / w0;
-            let (ct, cs) = world.broken_counts();
             let s = UcsSample {
                 step,
                 time: world.clock().time,
