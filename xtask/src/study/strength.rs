@@ -40,6 +40,11 @@ pub struct UcsTest {
     /// mode.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub platen_friction: Option<f64>,
+    /// Share of the initial bonds that may break at the elastic speed before the slowdown
+    /// (`AdaptiveLoading::damage_allowance`); absent: 0, slow down at the first break. It
+    /// saves steps but moves the crack-initiation stress of single runs (`docs/validation.md`).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub damage_allowance: Option<f64>,
 }
 
 impl UcsTest {
@@ -50,7 +55,10 @@ impl UcsTest {
             platen_speed: self.platen_speed,
             ramp_steps: self.ramp_steps,
             sample_every: self.sample_every,
-            adaptive: AdaptiveLoading::recommended_with(self.elastic_factor),
+            adaptive: AdaptiveLoading {
+                damage_allowance: self.damage_allowance.unwrap_or(0.0),
+                ..AdaptiveLoading::recommended_with(self.elastic_factor)
+            },
             platen_friction: self.platen_friction.unwrap_or(defaults.platen_friction),
             ..defaults
         }
@@ -120,6 +128,9 @@ impl StrengthStudy {
         }
         if let Some(mu) = t.platen_friction {
             p.check(mu.is_finite() && mu >= 0.0, "test.platen_friction", mu, ">= 0");
+        }
+        if let Some(d) = t.damage_allowance {
+            p.check((0.0..=0.05).contains(&d), "test.damage_allowance", d, "in [0, 0.05]");
         }
         p.into_result(file)
     }
@@ -477,6 +488,23 @@ mod tests {
             study.test.platen_friction = Some(bad);
             let e = study.validate(&path).unwrap_err();
             assert!(e.contains("test.platen_friction"), "{e}");
+        }
+    }
+
+    #[test]
+    fn damage_allowance_is_optional_checked_and_reaches_the_ucs_config() {
+        let (mut study, path) = fig8();
+        assert_eq!(study.test.config().adaptive, AdaptiveLoading::RECOMMENDED);
+        let json = serde_json::to_string(&study.test).unwrap();
+        assert!(!json.contains("damage_allowance"), "{json}");
+        study.test.damage_allowance = Some(0.0025);
+        assert!(study.validate(&path).is_ok());
+        assert_eq!(study.test.config().adaptive.damage_allowance, 0.0025);
+        assert_eq!(study.test.config().adaptive.elastic_factor, AdaptiveLoading::RECOMMENDED.elastic_factor);
+        for bad in [-0.1, 0.2, f64::NAN] {
+            study.test.damage_allowance = Some(bad);
+            let e = study.validate(&path).unwrap_err();
+            assert!(e.contains("test.damage_allowance"), "{e}");
         }
     }
 }
