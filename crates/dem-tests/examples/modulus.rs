@@ -1,6 +1,8 @@
 //! Elastic modulus of a freshly packed specimen: `cargo run --release -p dem-tests --example
-//! modulus -- [resolution] [width_m] [height_m] [seed] [platen_speed]`; prints E (platen and
-//! gauge strain), nu and the genesis figures, to study resolution and size effects.
+//! modulus -- [resolution] [width_m] [height_m] [seed] [platen_speed] [window_lo] [window_hi]`;
+//! compresses at constant platen speed (m/s each) to the strain `window_hi` and fits E over
+//! the axial strains `window_lo..window_hi` (default 1.5e-4..3e-4); prints E (platen and gauge
+//! strain), nu and the genesis figures, to study resolution, size and loading-rate effects.
 
 use dem_pack::{pack, PackSpec};
 use dem_tests::ucs::{run_ucs, ModulusWindow, StopRule, UcsConfig};
@@ -15,12 +17,13 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         ..PackSpec::default()
     };
     let s = pack(&spec)?;
+    let (lo, hi) = (a.get(5).copied().unwrap_or(1.5e-4), a.get(6).copied().unwrap_or(3e-4));
     let cfg = UcsConfig {
         platen_speed: a.get(4).copied().unwrap_or(0.15),
         ramp_steps: 1500,
         sample_every: 50,
-        stop: StopRule::Strain(3e-4),
-        modulus_window: ModulusWindow::Strain(1.5e-4, 3e-4),
+        stop: StopRule::Strain(hi),
+        modulus_window: ModulusWindow::Strain(lo, hi),
         ..UcsConfig::default()
     };
     let r = run_ucs(&s, &cfg)?;
