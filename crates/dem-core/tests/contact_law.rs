@@ -33,13 +33,13 @@ proptest! {
             let out = linear_contact(&f, shear, &inp);
             let fnormal = out.force.force_j.dot(f.normal);
             let fshear = out.force.force_j.dot(f.tangent);
-            // The projection on the normal picks up the shear force times `tangent . normal`,
-            // which is zero only to a few ulp: a dashpot-clamped zero normal force with a
-            // shear force reads as about -1e-16 |F|. Anything beyond rounding is tensile.
+            // Each projection picks up the other component times `tangent . normal`, which is
+            // zero only to a few ulp: a dashpot-clamped zero normal force with a shear force
+            // reads as about -1e-16 |F|. Anything beyond rounding is a violation.
             let rounding = 4.0 * f64::EPSILON * out.force.force_j.length();
             prop_assert!(fnormal >= -rounding, "tensile normal force {fnormal:e}");
             prop_assert!(out.shear.abs() <= mu * out.normal * (1.0 + 1e-12) + 1e-300);
-            prop_assert!(fshear.abs() <= mu * out.normal * (1.0 + 1e-12) + 1e-300);
+            prop_assert!(fshear.abs() <= mu * out.normal * (1.0 + 1e-12) + rounding);
             if overlap <= 0.0 {
                 prop_assert_eq!(out.force.force_j, DVec2::ZERO);
                 prop_assert_eq!(out.shear, 0.0);
