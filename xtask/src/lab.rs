@@ -173,6 +173,10 @@ pub struct LabSettings {
     /// set-up is not resumed under the new rules.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub bending_revision: Option<u32>,
+    /// `dem_tests::ucs::SETUP_REVISION` of a UCS run (from revision 2 on), for the same
+    /// reason.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub ucs_revision: Option<u32>,
     /// Bending span (m).
     pub span: Option<f64>,
 }
@@ -459,6 +463,7 @@ pub fn run(a: LabArgs) -> CmdResult {
         notch_width: a.notch_width,
         notch_shape,
         bending_revision: (a.test != Test::Ucs).then_some(dem_tests::bending::SETUP_REVISION),
+        ucs_revision: (a.test == Test::Ucs).then_some(dem_tests::ucs::SETUP_REVISION),
         span: a.span,
     };
     let opts = SessionOptions {

@@ -1,8 +1,9 @@
 //! Elastic modulus of a freshly packed specimen: `cargo run --release -p dem-tests --example
-//! modulus -- [resolution] [width_m] [height_m] [seed] [platen_speed] [window_lo] [window_hi]`;
-//! compresses at constant platen speed (m/s each) to the strain `window_hi` and fits E over
-//! the axial strains `window_lo..window_hi` (default 1.5e-4..3e-4); prints E (platen and gauge
-//! strain), nu and the genesis figures, to study resolution, size and loading-rate effects.
+//! modulus -- [resolution] [width_m] [height_m] [seed] [platen_speed] [window_lo] [window_hi]
+//! [ramp_steps]`; compresses at constant platen speed (m/s each), after a linear ramp-up over
+//! `ramp_steps` (default 1500), to the strain `window_hi` and fits E over the axial strains
+//! `window_lo..window_hi` (default 1.5e-4..3e-4); prints E (platen and gauge strain), nu and
+//! the genesis figures, to study resolution, size and loading-rate effects.
 
 use dem_pack::{pack, PackSpec};
 use dem_tests::ucs::{run_ucs, ModulusWindow, StopRule, UcsConfig};
@@ -20,7 +21,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     let (lo, hi) = (a.get(5).copied().unwrap_or(1.5e-4), a.get(6).copied().unwrap_or(3e-4));
     let cfg = UcsConfig {
         platen_speed: a.get(4).copied().unwrap_or(0.15),
-        ramp_steps: 1500,
+        ramp_steps: a.get(7).copied().unwrap_or(1500.0) as u64,
         sample_every: 50,
         stop: StopRule::Strain(hi),
         modulus_window: ModulusWindow::Strain(lo, hi),

@@ -25,7 +25,8 @@ pub struct AdaptiveLoading {
     /// phase off.
     pub elastic_factor: f64,
     /// Steps over which the speed falls from the elastic to the nominal speed after the
-    /// first bond break (0 = at once).
+    /// first bond break (0 = at once); a UCS run stretches it to one axial period of the
+    /// specimen if that is longer ([`crate::ucs::UcsRun::adaptive`]).
     pub slowdown_steps: u64,
     /// Rewind: at the first bond break, go back to the last saved state whose load was at
     /// most this fraction of the load at the break, and slow down from there (in `(0, 1)`);
@@ -58,11 +59,12 @@ impl AdaptiveLoading {
         AdaptiveLoading { elastic_factor: 1.0, slowdown_steps: 0, rewind_to: None, damage_allowance: 0.0 };
 
     /// The setting validated for UCS runs to failure at the default platen speed (x8 until
-    /// the first break, i.e. 2 m/s at 0.25 m/s, slowing down over 500 steps): E and nu within
-    /// 0.2 % and the strength within the seed-to-seed noise of constant-speed runs
-    /// (`docs/validation.md`). The studies, `cargo xtask lab` and `cargo xtask bench ucs` use
-    /// it; [`crate::ucs::UcsConfig::default`] does not, so that a speed set by hand is the
-    /// speed the test runs at.
+    /// the first break, i.e. 2 m/s at 0.25 m/s, slowing down over 500 steps or one axial
+    /// period, see [`crate::ucs::UcsRun::adaptive`]): at F = 4, E and nu within 0.2 % and
+    /// the strength within the seed-to-seed noise of constant-speed runs; at F = 2 and
+    /// F = 1, E about 1 % low (`docs/validation.md`). The studies, `cargo xtask lab` and
+    /// `cargo xtask bench ucs` use it; [`crate::ucs::UcsConfig::default`] does not, so that a
+    /// speed set by hand is the speed the test runs at.
     pub const RECOMMENDED: AdaptiveLoading =
         AdaptiveLoading { elastic_factor: 8.0, slowdown_steps: 500, rewind_to: None, damage_allowance: 0.0 };
 

@@ -41,9 +41,12 @@ pub enum ModulusWindow {
 pub struct UcsConfig {
     /// Speed of each platen (m/s); they close at twice this rate.
     pub platen_speed: f64,
-    /// Steps over which the platen speed ramps up linearly from zero (0 = no ramp).
+    /// Steps over which the platen speed ramps up linearly from zero; a UCS run stretches
+    /// the ramp to one period of the specimen's first axial mode if that is longer
+    /// ([`UcsRun::ramp_steps`]).
     pub ramp_steps: u64,
-    /// Faster loading until the first bond break ([`AdaptiveLoading::OFF`] = constant speed).
+    /// Faster loading until the first bond break ([`AdaptiveLoading::OFF`] = constant speed);
+    /// its slowdown lasts at least one axial period ([`UcsRun::adaptive`]).
     pub adaptive: AdaptiveLoading,
     /// Friction coefficient of the platen contacts (-).
     pub platen_friction: f64,
@@ -214,6 +217,13 @@ pub struct UcsResult {
     pub cracks: Vec<BreakEvent>,
     /// Derived properties.
     pub properties: UcsProperties,
+    /// Estimated period of the specimen's first axial mode (s), see [`axial_period`] (0 in
+    /// results of set-up revision 1).
+    #[serde(default)]
+    pub axial_period: f64,
+    /// That period in steps: the speed ramp and the slowdown lasted at least this long.
+    #[serde(default)]
+    pub period_steps: u64,
 }
 
 /// Runs a UCS test on a copy of `assembly`'s world.
@@ -269,6 +279,35 @@ pub struct UcsRun {
     /// The adaptive loading phase (first break, saved states, discarded steps).
     #[serde(default)]
     pub phase: AdaptivePhase,
+    /// Estimated period of the specimen's first axial mode (s), see [`axial_period`]: the
+    /// speed ramp and the slowdown after the first break last at least this long. 0
+    /// (checkpoints of set-up revision 1) keeps `ramp_steps` and `slowdown_steps` as set.
+    #[serde(default)]
+    pub axial_period: f64,
+    /// Steps of one axial period, fixed at the first step with a known time step (0 until
+    /// then, and in checkpoints of revision 1).
+    #[serde(default)]
+    pub period_steps: u64,
+}
+
+/// Revision of the UCS set-up, for result caches (the study run ids of UCS runs carry it
+/// from revision 2 on): bump it when a change alters what a UCS run computes.
+/// - 1: speed ramp over `ramp_steps`, slowdown after the first break over
+///   `adaptive.slowdown_steps`.
+/// - 2 (session 9): the ramp and the slowdown last at least one period of the specimen's
+///   first axial mode ([`axial_period`]; 0.81 us, 5,000 steps at F = 1). The 1000-step ramp
+///   lasted a fifth of it at F = 1, so the platens struck the specimen and the stress still
+///   rang through the modulus window; the 500-step slowdown struck it again at the first
+///   break. At F = 2 the fitted E of the recommended x8 schedule was 2.9 % below that of
+///   constant-speed runs, 0.8 % below with the stretched ramp (`docs/validation.md`).
+pub const SETUP_REVISION: u32 = 2;
+
+/// Period (s) of the first longitudinal mode of a bar of length `height` whose two ends are
+/// held (the platens), Young's modulus `emod` and density `density`: `T = 2 L / c` with
+/// `c = sqrt(E / rho)` (e.g. Graff, *Wave Motion in Elastic Solids*, 1975, section 2.1). A
+/// velocity change spread linearly over a whole period leaves this mode at rest.
+pub fn axial_period(height: f64, emod: f64, density: f64) -> f64 {
+    2.0 * height / (emod / density).sqrt()
 }
 
 fn mean_y(set: &[usize], pos: &[DVec2]) -> f64 {
@@ -328,6 +367,11 @@ impl UcsRun {
         let top = Wall::segment(DVec2::new(hi.x + overhang, hi.y), DVec2::new(lo.x - overhang, hi.y))?
             .with_friction(config.platen_friction)?;
         let (ib, it) = (world.add_wall(bottom)?, world.add_wall(top)?);
+        // The period from the bond modulus (a lower bound of the specimen's modulus: ours is
+        // 1.4-2 times it, so the estimate errs long) and the specimen's mean density.
+        let t = world.config().thickness;
+        let mass: f64 = world.particles().mass().iter().sum();
+        let period = axial_period(h0, world.material().bond.emod, mass / (w0 * h0 * t));
         Ok(UcsRun {
             config: *config,
             world,
@@ -342,7 +386,21 @@ impl UcsRun {
             peak: 0.0,
             stop: None,
             phase: AdaptivePhase::default(),
+            axial_period: period,
+            period_steps: 0,
         })
+    }
+
+    /// Steps of the speed ramp: `config.ramp_steps`, or one axial period if that is longer.
+    pub fn ramp_steps(&self) -> u64 {
+        self.config.ramp_steps.max(self.period_steps)
+    }
+
+    /// The loading schedule as run: `config.adaptive` with the slowdown lasting at least
+    /// one axial period.
+    pub fn adaptive(&self) -> AdaptiveLoading {
+        let a = self.config.adaptive;
+        AdaptiveLoading { slowdown_steps: a.slowdown_steps.max(self.period_steps), ..a }
     }
 
     /// True once the run has stopped (by its stop rule or the step cap).
@@ -362,9 +420,14 @@ impl UcsRun {
             return Ok(Tick { done: true, ..Tick::default() });
         }
         let (ib, it) = self.platens;
+        let dt = self.world.clock().dt;
+        if self.period_steps == 0 && self.axial_period > 0.0 && dt > 0.0 {
+            self.period_steps = (self.axial_period / dt).ceil() as u64;
+        }
+        let (ramp_steps, adaptive) = (self.ramp_steps(), self.adaptive());
         let world = &mut self.world;
         let step = self.steps;
-        let v = config.platen_speed * self.phase.speed_factor(&config.adaptive, step, config.ramp_steps);
+        let v = config.platen_speed * self.phase.speed_factor(&adaptive, step, ramp_steps);
         world.set_wall_velocity(ib, DVec2::new(0.0, v))?;
         world.set_wall_velocity(it, DVec2::new(0.0, -v))?;
         stepper.step(world)?;
@@ -455,6 +518,8 @@ impl UcsRun {
             samples: self.samples,
             cracks: self.world.cracks().to_vec(),
             properties,
+            axial_period: self.axial_period,
+            period_steps: self.period_steps,
         };
         (result, self.world)
     }

@@ -176,13 +176,16 @@ fn adaptive_loading_is_fast_until_the_first_break_then_nominal() {
         speeds.push((run.steps, run.phase.first_break_step, run.world.walls()[bottom].velocity.y));
     }
     let first = run.phase.first_break_step.expect("weak bonds break");
-    assert!(first > 1000, "the first break came during the ramp (step {first})");
-    // Past the ramp and before the first break: 2x; 100 steps after it: nominal.
+    let (ramp, slowdown) = (run.ramp_steps(), run.adaptive().slowdown_steps);
+    assert!(first > ramp, "the first break came during the ramp (step {first} of {ramp})");
+    // The slowdown lasts the configured 100 steps or one axial period, whichever is longer.
+    assert_eq!(slowdown, run.period_steps.max(100));
+    // Past the ramp and before the first break: 2x; once slowed down: nominal.
     for &(step, fb, v) in &speeds {
-        if step > 1000 && fb.is_none() {
+        if step > ramp && fb.is_none() {
             assert_eq!(v, 2.0 * nominal, "step {step}");
         }
-        if fb.is_some_and(|s0| step > s0 + 101) {
+        if fb.is_some_and(|s0| step > s0 + slowdown + 1) {
             assert_eq!(v, nominal, "step {step}");
         }
     }
@@ -231,14 +234,75 @@ fn damage_allowance_keeps_the_fast_speed_until_that_share_of_bonds_broke() {
     assert!(at.1 >= threshold, "slowed down with {} of {threshold} bonds broken", at.1);
     let before = history.iter().rev().find(|h| h.0 < s0).unwrap();
     assert!(before.1 < threshold, "{} bonds broken the step before", before.1);
-    let fast_cracks = history.iter().filter(|h| h.0 > 1000 && h.2.is_none() && h.1 > 0);
+    let (ramp, slowdown) = (run.ramp_steps(), run.adaptive().slowdown_steps);
+    let fast_cracks = history.iter().filter(|h| h.0 > ramp && h.2.is_none() && h.1 > 0);
     assert!(fast_cracks.clone().count() > 0, "no step at the elastic speed with a broken bond");
     for &(step, _, _, v) in fast_cracks {
         assert_eq!(v, 2.0 * nominal, "step {step}");
     }
     for &(step, _, fb, v) in &history {
-        if fb.is_some_and(|s| step > s + 101) {
+        if fb.is_some_and(|s| step > s + slowdown + 1) {
             assert_eq!(v, nominal, "step {step}");
         }
     }
+}
+
+/// Root-mean-square deviation of the axial stress from its least-squares line against the
+/// axial strain, over the samples with strain in `[lo, hi]` (Pa), and the mean stress there.
+fn stress_scatter(r: &dem_tests::ucs::UcsResult, lo: f64, hi: f64) -> (f64, f64) {
+    let w: Vec<_> = r.samples.iter().filter(|s| s.axial_strain >= lo && s.axial_strain <= hi).collect();
+    let n = w.len() as f64;
+    let (mx, my) = (
+        w.iter().map(|s| s.axial_strain).sum::<f64>() / n,
+        w.iter().map(|s| s.axial_stress).sum::<f64>() / n,
+    );
+    let k = w.iter().map(|s| (s.axial_strain - mx) * (s.axial_stress - my)).sum::<f64>()
+        / w.iter().map(|s| (s.axial_strain - mx).powi(2)).sum::<f64>();
+    let ss = w.iter().map(|s| (s.axial_stress - my - k * (s.axial_strain - mx)).powi(2)).sum::<f64>();
+    ((ss / n).sqrt(), my)
+}
+
+/// Set-up revision 2: the speed ramp lasts at least one period of the specimen's first
+/// axial mode, `T = 2 h / sqrt(Ebar / rho)` (a linear velocity change over a whole period
+/// leaves that mode at rest), whatever `ramp_steps` says. At sixteen times the slow speed
+/// of [`elastic`], a 20-step ramp stretched to that period gives the slow run's modulus and
+/// a smooth curve: E 0.2 % below the slow run's, the stress within 0.1 % (rms) of its line.
+/// Without the stretch (`axial_period = 0`, revision 1) the platens strike the specimen: E
+/// came out 1.7 % low and the stress scattered by 1.8 % about its line (checked by hand).
+#[test]
+fn the_speed_ramp_lasts_one_axial_period_and_leaves_the_curve_smooth() {
+    use dem_tests::ucs::{axial_period, UcsRun};
+    let a = specimen();
+    let strain = 1.2e-3;
+    let slow = run_ucs(a, &elastic(strain)).unwrap();
+    let fast_config = UcsConfig { platen_speed: 0.8, ramp_steps: 20, sample_every: 5, ..elastic(strain) };
+    let mut run = UcsRun::new(a, &fast_config).unwrap();
+    // The period by hand: bond modulus and mean density of the specimen.
+    let (w0, h0) = run.size;
+    let p = run.world.particles();
+    let mass: f64 = p.mass().iter().sum();
+    let rho = mass / (w0 * h0 * run.world.config().thickness);
+    let by_hand = 2.0 * h0 / (run.world.material().bond.emod / rho).sqrt();
+    approx::assert_relative_eq!(run.axial_period, by_hand, max_relative = 1e-12);
+    approx::assert_relative_eq!(axial_period(h0, run.world.material().bond.emod, rho), by_hand);
+    let mut stepper = dem_core::Stepper::new();
+    let (bottom, _) = run.platens;
+    let mut speeds = Vec::new();
+    while !run.is_done() {
+        run.step(&mut stepper).unwrap();
+        speeds.push(run.world.walls()[bottom].velocity.y);
+    }
+    let ramp = run.ramp_steps();
+    let dt = run.world.clock().dt;
+    assert!(ramp > 20 && ramp as f64 >= run.axial_period / dt, "ramp {ramp} steps, dt {dt:e}");
+    // Linear ramp to the full speed over `ramp` steps.
+    for (k, &v) in speeds.iter().enumerate().take(ramp as usize + 10) {
+        let expected = 0.8 * ((k + 1) as f64 / ramp as f64).min(1.0);
+        approx::assert_relative_eq!(v, expected, max_relative = 1e-12);
+    }
+    let fast = run.finish(0.0).0;
+    let (ef, es) = (fast.properties.youngs_modulus.unwrap(), slow.properties.youngs_modulus.unwrap());
+    assert!((ef / es - 1.0).abs() < 0.01, "E {ef:e} (fast) vs {es:e} (slow)");
+    let (rms, mean) = stress_scatter(&fast, 0.5 * strain, strain);
+    assert!(rms < 0.005 * mean, "stress scatter {rms:e} Pa about its line, mean {mean:e} Pa");
 }

@@ -88,7 +88,14 @@ pub fn run(study: &ModulusStudy, opts: &StudyOptions, source: &Path, dir: &Path)
         Some(k) => (1..=k as u64).collect(),
         None => scale.seeds.clone(),
     };
-    let fp = fingerprint(&(scale, &study.aspect_ratios, &study.pores, &study.test));
+    // Every run is a UCS run: the UCS set-up revision is part of the cache's fingerprint.
+    let fp = fingerprint(&(
+        scale,
+        &study.aspect_ratios,
+        &study.pores,
+        &study.test,
+        dem_tests::ucs::SETUP_REVISION,
+    ));
     let cache = dir.join(format!("cache-{}-{fp}", opts.scale));
     std::fs::create_dir_all(cache.join("specimens")).map_err(|e| e.to_string())?;
     eprintln!(

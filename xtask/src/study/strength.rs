@@ -235,7 +235,14 @@ pub fn run(
         Some(k) => (1..=k as u64).collect(),
         None => scale.seeds.clone(),
     };
-    let fp = fingerprint(&(scale.specimen, scale.count_scale, &study.pores, &study.test));
+    // Every run is a UCS run: the UCS set-up revision is part of the cache's fingerprint.
+    let fp = fingerprint(&(
+        scale.specimen,
+        scale.count_scale,
+        &study.pores,
+        &study.test,
+        dem_tests::ucs::SETUP_REVISION,
+    ));
     let runs_dir = out.join(format!("{}-{}-{fp}", study.runs, opts.scale));
     std::fs::create_dir_all(runs_dir.join("specimens")).map_err(|e| e.to_string())?;
     std::fs::create_dir_all(dir).map_err(|e| e.to_string())?;

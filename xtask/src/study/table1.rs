@@ -273,11 +273,13 @@ pub(crate) fn selected_tests(only: Option<&[String]>) -> Result<Vec<&'static str
 }
 
 /// Run-id suffix of a test's set-up revision: bending runs carry
-/// [`dem_tests::bending::SETUP_REVISION`] (`-b4`), so a changed beam set-up recomputes the
-/// bending runs of a cache and keeps its UCS runs.
+/// [`dem_tests::bending::SETUP_REVISION`] (`-b5`) and UCS runs, from revision 2 on,
+/// [`dem_tests::ucs::SETUP_REVISION`] (`-u2`), so a changed beam set-up recomputes the
+/// bending runs of a cache and keeps its UCS runs, and the other way round.
 pub(crate) fn setup_tag(test: &str) -> String {
     match test {
         "3pb" | "senb" | SHARP_SENB => format!("-b{}", dem_tests::bending::SETUP_REVISION),
+        "ucs" if dem_tests::ucs::SETUP_REVISION > 1 => format!("-u{}", dem_tests::ucs::SETUP_REVISION),
         _ => String::new(),
     }
 }
