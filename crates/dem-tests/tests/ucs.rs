@@ -251,14 +251,12 @@ fn damage_allowance_keeps_the_fast_speed_until_that_share_of_bonds_broke() {
 /// axial strain, over the samples with strain in `[lo, hi]` (Pa), and the mean stress there.
 fn stress_scatter(r: &dem_tests::ucs::UcsResult, lo: f64, hi: f64) -> (f64, f64) {
     let w: Vec<_> = r.samples.iter().filter(|s| s.axial_strain >= lo && s.axial_strain <= hi).collect();
-    let n = w.len() as f64;
-    let (mx, my) = (
-        w.iter().map(|s| s.axial_strain).sum::<f64>() / n,
-        w.iter().map(|s| s.axial_stress).sum::<f64>() / n,
-    );
-    let k = w.iter().map(|s| (s.axial_strain - mx) * (s.axial_stress - my)).sum::<f64>()
-        / w.iter().map(|s| (s.axial_strain - mx).powi(2)).sum::<f64>();
-    let ss = w.iter().map(|s| (s.axial_stress - my - k * (s.axial_strain - mx)).powi(2)).sum::<f64>();
+    let x: Vec<f64> = w.iter().map(|s| s.axial_strain).collect();
+    let y: Vec<f64> = w.iter().map(|s| s.axial_stress).collect();
+    let k = dem_tests::fit::slope(&x, &y).expect("at least 3 samples with spread in the window");
+    let n = x.len() as f64;
+    let (mx, my) = (x.iter().sum::<f64>() / n, y.iter().sum::<f64>() / n);
+    let ss = x.iter().zip(&y).map(|(a, b)| (b - my - k * (a - mx)).powi(2)).sum::<f64>();
     ((ss / n).sqrt(), my)
 }
 
