@@ -85,8 +85,9 @@ pub struct LabArgs {
     #[arg(long)]
     speed: Option<f64>,
     /// Speed multiplier until the first bond break (1 = constant speed); default: the
-    /// validated `AdaptiveLoading::RECOMMENDED` (UCS: 8) and `RECOMMENDED_BENDING` (3PB,
-    /// SENB: 16, with a rewind), see docs/validation.md.
+    /// validated `AdaptiveLoading::RECOMMENDED` (UCS: 8; with `--pores`
+    /// `RECOMMENDED_POROUS`: 4) and `RECOMMENDED_BENDING` (3PB, SENB: 16, with a rewind),
+    /// see docs/validation.md.
     #[arg(long)]
     elastic_factor: Option<f64>,
     /// UCS only: fraction of the initial bonds that may break at the elastic speed before
@@ -482,8 +483,16 @@ pub fn run(a: LabArgs) -> CmdResult {
         Test::Ucs => {
             let s = session(&a, &opts, &settings, || {
                 let (specimen, meta) = prepare(&a, &settings)?;
+                let schedule = if a.pores.is_some() {
+                    AdaptiveLoading::RECOMMENDED_POROUS
+                } else {
+                    AdaptiveLoading::RECOMMENDED
+                };
                 let mut cfg = UcsConfig {
-                    adaptive: AdaptiveLoading::recommended_with(a.elastic_factor),
+                    adaptive: AdaptiveLoading {
+                        elastic_factor: a.elastic_factor.unwrap_or(schedule.elastic_factor),
+                        ..schedule
+                    },
                     ..UcsConfig::default()
                 };
                 if let Some(d) = a.damage_allowance {

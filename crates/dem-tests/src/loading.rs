@@ -68,6 +68,16 @@ impl AdaptiveLoading {
     pub const RECOMMENDED: AdaptiveLoading =
         AdaptiveLoading { elastic_factor: 8.0, slowdown_steps: 500, rewind_to: None, damage_allowance: 0.0 };
 
+    /// The setting validated for UCS runs of specimens with pores: [`AdaptiveLoading::RECOMMENDED`]
+    /// at x4. A porous specimen is weak, so at x8 its modulus window (10-50 % of the peak) is
+    /// crossed within about one axial period, partly during the speed ramp: over 20 pore
+    /// specimens (quick scale, 1 x 2 mm at F = 2) x8 gave E 1.9 % low, x4 0.3 % low, against
+    /// constant speed; UCS +0.5 % and +1.1 % on the mean, crack initiation +3.4 % and +1.7 %,
+    /// in 52 % and 63 % of the constant-speed steps (`docs/validation.md`). The pore studies
+    /// and `cargo xtask lab ucs --pores` use it.
+    pub const RECOMMENDED_POROUS: AdaptiveLoading =
+        AdaptiveLoading { elastic_factor: 4.0, ..AdaptiveLoading::RECOMMENDED };
+
     /// The setting validated for bending (3PB, SENB) at the default pin speed (x16 until the
     /// first break, i.e. 0.8 m/s at 0.05 m/s, then a rewind to 80 % of the load at the first
     /// break and a slowdown over 500 steps): the first break comes at 92-100 % of the peak

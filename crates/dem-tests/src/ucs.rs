@@ -167,9 +167,10 @@ pub struct UcsProperties {
     /// Axial strain at the peak.
     pub strain_at_peak: f64,
     /// Stress when the crack count first reached the initiation fraction of its value at
-    /// the peak (Pa); `None` if no bond broke before the peak.
+    /// the peak (Pa), at the time of that crack ([`stress_at_crack`]); `None` if no bond
+    /// broke before the peak.
     pub crack_initiation_stress: Option<f64>,
-    /// Stress at the first recorded bond break (Pa).
+    /// Stress at the first bond break (Pa), at the time of that break ([`stress_at_crack`]).
     pub first_break_stress: Option<f64>,
     /// Stress bounds of the modulus window actually used (Pa).
     pub window_stress: (f64, f64),
@@ -301,6 +302,14 @@ pub struct UcsRun {
 ///   break. At F = 2 the fitted E of the recommended x8 schedule was 2.9 % below that of
 ///   constant-speed runs, 0.8 % below with the stretched ramp (`docs/validation.md`).
 pub const SETUP_REVISION: u32 = 2;
+
+/// Revision of how [`derive_properties`] reads the crack stresses from a finished curve, for
+/// the fingerprints of cached study runs:
+/// - 1: the stress of the first sample at or past the crack count;
+/// - 2 (session 10): the stress at the time of the crack itself, interpolated between the
+///   samples around it ([`stress_at_crack`]). At the quick scale's elastic speed the first
+///   break and the crack-initiation stress read 1-3 % lower than under revision 1.
+pub const PROPERTIES_REVISION: u32 = 2;
 
 /// Period (s) of the first longitudinal mode of a bar of length `height` whose two ends are
 /// held (the platens), Young's modulus `emod` and density `density`: `T = 2 L / c` with
@@ -505,7 +514,7 @@ impl UcsRun {
 
     /// The result (with `seconds` of wall-clock time) and the final world.
     pub fn finish(self, seconds: f64) -> (UcsResult, World) {
-        let properties = derive_properties(&self.samples, &self.config);
+        let properties = derive_properties(&self.samples, self.world.cracks(), &self.config);
         let result = UcsResult {
             config: self.config,
             particles: self.initial.0,
@@ -525,8 +534,34 @@ impl UcsRun {
     }
 }
 
-/// Derives E, nu, peak, crack-initiation stresses and the platen mismatch from a curve.
-pub fn derive_properties(samples: &[UcsSample], config: &UcsConfig) -> UcsProperties {
+/// Stress when the `k`-th crack (1-based) formed: the axial stress interpolated linearly in
+/// time between the samples around the crack's time (the crack log, `cracks`, in the order
+/// of breaking). Without a log entry for it, the stress of the first sample whose crack count
+/// reaches `k`. `None` if no sample reaches `k`.
+///
+/// Taking the next sample instead reads the stress up to one sampling interval late: at the
+/// elastic speed of the quick-scale pore specimens that is 20 MPa per 100 steps, 5 % of a
+/// first-break stress of 400 MPa ([`PROPERTIES_REVISION`]).
+pub fn stress_at_crack(samples: &[UcsSample], cracks: &[BreakEvent], k: u64) -> Option<f64> {
+    let k = k.max(1);
+    let after = samples.iter().position(|s| s.cracks() >= k)?;
+    let Some(crack) = cracks.get(k as usize - 1) else {
+        return Some(samples[after].axial_stress);
+    };
+    let (b, t) = (&samples[after], crack.time);
+    match after.checked_sub(1).map(|i| &samples[i]) {
+        Some(a) if b.time > a.time && t > a.time && t < b.time => {
+            let w = (t - a.time) / (b.time - a.time);
+            Some(a.axial_stress + w * (b.axial_stress - a.axial_stress))
+        }
+        _ => Some(b.axial_stress),
+    }
+}
+
+/// Derives E, nu, peak, crack-initiation stresses and the platen mismatch from a curve and
+/// its crack log (`cracks`, in the order of breaking; it may be empty, then the crack
+/// stresses are those of the first sample past the crack count).
+pub fn derive_properties(samples: &[UcsSample], cracks: &[BreakEvent], config: &UcsConfig) -> UcsProperties {
     let ipeak =
         (0..samples.len()).max_by(|&a, &b| samples[a].axial_stress.total_cmp(&samples[b].axial_stress));
     let (peak, strain_at_peak, ipeak) = match ipeak {
@@ -552,12 +587,9 @@ pub fn derive_properties(samples: &[UcsSample], config: &UcsConfig) -> UcsProper
     );
     let cracks_at_peak = pre.last().map(|s| s.cracks()).unwrap_or(0);
     let threshold = (config.crack_initiation_fraction * cracks_at_peak as f64).ceil().max(1.0) as u64;
-    let crack_initiation_stress = if cracks_at_peak == 0 {
-        None
-    } else {
-        pre.iter().find(|s| s.cracks() >= threshold).map(|s| s.axial_stress)
-    };
-    let first_break_stress = samples.iter().find(|s| s.cracks() > 0).map(|s| s.axial_stress);
+    let crack_initiation_stress =
+        if cracks_at_peak == 0 { None } else { stress_at_crack(samples, cracks, threshold) };
+    let first_break_stress = stress_at_crack(samples, cracks, 1);
     let platen_mismatch = window
         .iter()
         .filter(|s| s.axial_stress > 0.0)
@@ -593,5 +625,77 @@ impl LabRun for UcsRun {
     }
     fn step(&mut self, stepper: &mut Stepper) -> Result<Tick> {
         UcsRun::step(self, stepper)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use dem_core::BreakMode;
+
+    /// A curve sampled every 1 us with the stress rising 10 MPa per us, and `breaks` the
+    /// times of the cracks.
+    fn curve(breaks: &[f64]) -> (Vec<UcsSample>, Vec<BreakEvent>) {
+        let samples = (0..10)
+            .map(|k| {
+                let time = k as f64 * 1e-6;
+                let n = breaks.iter().filter(|&&t| t <= time).count() as u64;
+                UcsSample {
+                    step: 100 * k,
+                    time,
+                    axial_strain: 1e-4 * k as f64,
+                    axial_stress: 1e7 * k as f64,
+                    top_stress: 1e7 * k as f64,
+                    bottom_stress: 1e7 * k as f64,
+                    lateral_strain: 0.0,
+                    gauge_axial_strain: 1e-4 * k as f64,
+                    cracks_tensile: n,
+                    cracks_shear: 0,
+                    kinetic_energy: 0.0,
+                    unbalanced_ratio: 0.0,
+                }
+            })
+            .collect();
+        let cracks = breaks
+            .iter()
+            .map(|&time| BreakEvent {
+                bond: 0,
+                i: 0,
+                j: 1,
+                step: (time * 1e8) as u64,
+                time,
+                midpoint: DVec2::ZERO,
+                orientation: 0.0,
+                length: 1e-5,
+                mode: BreakMode::Tensile,
+            })
+            .collect();
+        (samples, cracks)
+    }
+
+    #[test]
+    fn crack_stresses_are_read_at_the_time_of_the_crack_not_at_the_next_sample() {
+        // Cracks at 2.25 us and 2.75 us, then 5.5 us: the stress is 22.5, 27.5 and 55 MPa
+        // then; the next samples read 30 and 60 MPa.
+        let (samples, cracks) = curve(&[2.25e-6, 2.75e-6, 5.5e-6]);
+        let close = |a: Option<f64>, b: f64| (a.unwrap() - b).abs() < 1e-6 * b;
+        assert!(close(stress_at_crack(&samples, &cracks, 1), 2.25e7));
+        assert!(close(stress_at_crack(&samples, &cracks, 2), 2.75e7));
+        assert!(close(stress_at_crack(&samples, &cracks, 3), 5.5e7));
+        assert_eq!(stress_at_crack(&samples, &cracks, 4), None);
+        // Without the log, the next sample's stress.
+        assert!(close(stress_at_crack(&samples, &[], 1), 3e7));
+        let p = derive_properties(&samples, &cracks, &UcsConfig::default());
+        assert!(close(p.first_break_stress, 2.25e7));
+        // Three cracks at the peak (90 MPa at 9 us): 1 % of them is the first crack.
+        assert!(close(p.crack_initiation_stress, 2.25e7));
+        let half = UcsConfig { crack_initiation_fraction: 0.5, ..UcsConfig::default() };
+        assert!(close(derive_properties(&samples, &cracks, &half).crack_initiation_stress, 2.75e7));
+    }
+
+    #[test]
+    fn a_crack_at_a_sample_time_reads_that_sample() {
+        let (samples, cracks) = curve(&[4e-6]);
+        assert_eq!(stress_at_crack(&samples, &cracks, 1), Some(samples[4].axial_stress));
     }
 }

@@ -32,7 +32,7 @@ pub struct UcsTest {
     /// Steps between samples.
     pub sample_every: u64,
     /// Platen speed multiplier until the first bond break (`dem_tests::loading`); absent:
-    /// that of `AdaptiveLoading::RECOMMENDED`.
+    /// that of `AdaptiveLoading::RECOMMENDED_POROUS` (x4), validated on pore specimens.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub elastic_factor: Option<f64>,
     /// Friction coefficient of the platens; absent: frictionless (`UcsConfig::default`).
@@ -57,7 +57,10 @@ impl UcsTest {
             sample_every: self.sample_every,
             adaptive: AdaptiveLoading {
                 damage_allowance: self.damage_allowance.unwrap_or(0.0),
-                ..AdaptiveLoading::recommended_with(self.elastic_factor)
+                elastic_factor: self
+                    .elastic_factor
+                    .unwrap_or(AdaptiveLoading::RECOMMENDED_POROUS.elastic_factor),
+                ..AdaptiveLoading::RECOMMENDED_POROUS
             },
             platen_friction: self.platen_friction.unwrap_or(defaults.platen_friction),
             ..defaults
@@ -235,13 +238,15 @@ pub fn run(
         Some(k) => (1..=k as u64).collect(),
         None => scale.seeds.clone(),
     };
-    // Every run is a UCS run: the UCS set-up revision is part of the cache's fingerprint.
+    // Every run is a UCS run: the UCS set-up revision and the revision of the crack-stress
+    // readout are part of the cache's fingerprint.
     let fp = fingerprint(&(
         scale.specimen,
         scale.count_scale,
         &study.pores,
         &study.test,
         dem_tests::ucs::SETUP_REVISION,
+        dem_tests::ucs::PROPERTIES_REVISION,
     ));
     let runs_dir = out.join(format!("{}-{}-{fp}", study.runs, opts.scale));
     std::fs::create_dir_all(runs_dir.join("specimens")).map_err(|e| e.to_string())?;
@@ -501,13 +506,16 @@ mod tests {
     #[test]
     fn damage_allowance_is_optional_checked_and_reaches_the_ucs_config() {
         let (mut study, path) = fig8();
-        assert_eq!(study.test.config().adaptive, AdaptiveLoading::RECOMMENDED);
+        assert_eq!(study.test.config().adaptive, AdaptiveLoading::RECOMMENDED_POROUS);
         let json = serde_json::to_string(&study.test).unwrap();
         assert!(!json.contains("damage_allowance"), "{json}");
         study.test.damage_allowance = Some(0.0025);
         assert!(study.validate(&path).is_ok());
         assert_eq!(study.test.config().adaptive.damage_allowance, 0.0025);
-        assert_eq!(study.test.config().adaptive.elastic_factor, AdaptiveLoading::RECOMMENDED.elastic_factor);
+        assert_eq!(
+            study.test.config().adaptive.elastic_factor,
+            AdaptiveLoading::RECOMMENDED_POROUS.elastic_factor
+        );
         for bad in [-0.1, 0.2, f64::NAN] {
             study.test.damage_allowance = Some(bad);
             let e = study.validate(&path).unwrap_err();
