@@ -8,6 +8,7 @@
 use crate::error::{check, LabError, Result};
 use crate::lab_run::{LabRun, Tick};
 use crate::loading::{AdaptiveLoading, AdaptivePhase};
+use crate::specimen::{extent, mean_density};
 use dem_core::{BreakEvent, DVec2, DampingParams, Fire, Stepper, Wall, World};
 use dem_pack::Assembly;
 use serde::{Deserialize, Serialize};
@@ -427,9 +428,7 @@ impl BendRun {
         // The ramp period from the bond modulus (a lower bound of the beam's modulus: ours
         // is 1.5-2 times it, so the estimate errs long) and the beam's mean density; a notch
         // softens the beam, and the period grows with the square root of the compliance.
-        let t = world.config().thickness;
-        let mass: f64 = world.particles().mass().iter().sum();
-        let density = mass / (length * depth * t);
+        let density = mean_density(&world, length, depth);
         let period = flexural_period(config.span, depth, world.material().bond.emod, density)
             * notch_compliance_ratio(config.span, depth, config.notch_depth).sqrt();
         Ok(BendRun {
@@ -653,17 +652,6 @@ fn seat(pos: &[DVec2], radius: &[f64], x0: f64, x1: f64, face: Face) -> f64 {
         };
     }
     best
-}
-
-/// Bounding box of the disks (surfaces included).
-fn extent(world: &World) -> (DVec2, DVec2) {
-    let p = world.particles();
-    let (mut lo, mut hi) = (DVec2::splat(f64::INFINITY), DVec2::splat(f64::NEG_INFINITY));
-    for (x, r) in p.pos().iter().zip(p.radius()) {
-        lo = lo.min(*x - DVec2::splat(*r));
-        hi = hi.max(*x + DVec2::splat(*r));
-    }
-    (lo, hi)
 }
 
 #[cfg(test)]

@@ -35,6 +35,7 @@ pub mod lab_run;
 pub mod loading;
 pub mod modes;
 pub mod session;
+pub mod specimen;
 pub mod ucs;
 
 pub use error::{LabError, Result};

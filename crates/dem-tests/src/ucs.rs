@@ -7,6 +7,7 @@ use crate::error::{check, LabError, Result};
 use crate::fit::slope;
 use crate::lab_run::{LabRun, Tick};
 use crate::loading::{AdaptiveLoading, AdaptivePhase};
+use crate::specimen::{extent, mean_density};
 use dem_core::{BreakEvent, DVec2, DampingParams, Stepper, Wall, World};
 use dem_pack::Assembly;
 use serde::{Deserialize, Serialize};
@@ -337,12 +338,8 @@ impl UcsRun {
         world.clear_walls();
         world.reset_history();
 
+        let (lo, hi) = extent(&world);
         let p = world.particles();
-        let (mut lo, mut hi) = (DVec2::splat(f64::INFINITY), DVec2::splat(f64::NEG_INFINITY));
-        for (x, r) in p.pos().iter().zip(p.radius()) {
-            lo = lo.min(*x - DVec2::splat(*r));
-            hi = hi.max(*x + DVec2::splat(*r));
-        }
         let (w0, h0) = (hi.x - lo.x, hi.y - lo.y);
         let rmax = p.max_radius();
         // Gauge particles: the outermost layer on each side, over the middle half of the height.
@@ -378,9 +375,7 @@ impl UcsRun {
         let (ib, it) = (world.add_wall(bottom)?, world.add_wall(top)?);
         // The period from the bond modulus (a lower bound of the specimen's modulus: ours is
         // 1.4-2 times it, so the estimate errs long) and the specimen's mean density.
-        let t = world.config().thickness;
-        let mass: f64 = world.particles().mass().iter().sum();
-        let period = axial_period(h0, world.material().bond.emod, mass / (w0 * h0 * t));
+        let period = axial_period(h0, world.material().bond.emod, mean_density(&world, w0, h0));
         Ok(UcsRun {
             config: *config,
             world,
