@@ -62,9 +62,10 @@ impl AdaptiveLoading {
     /// the first break, i.e. 2 m/s at 0.25 m/s, slowing down over 500 steps or one axial
     /// period, see [`crate::ucs::UcsRun::adaptive`]): at F = 4, E and nu within 0.2 % and
     /// the strength within the seed-to-seed noise of constant-speed runs; at F = 2 and
-    /// F = 1, E about 1 % low (`docs/validation.md`). The studies, `cargo xtask lab` and
-    /// `cargo xtask bench ucs` use it; [`crate::ucs::UcsConfig::default`] does not, so that a
-    /// speed set by hand is the speed the test runs at.
+    /// F = 1, E about 1 % low (`docs/validation.md`). Table 1, the calibration, `cargo xtask
+    /// lab ucs` without pores and `cargo xtask bench ucs` use it (specimens with pores:
+    /// [`AdaptiveLoading::RECOMMENDED_POROUS`]); [`crate::ucs::UcsConfig::default`] does
+    /// not, so that a speed set by hand is the speed the test runs at.
     pub const RECOMMENDED: AdaptiveLoading =
         AdaptiveLoading { elastic_factor: 8.0, slowdown_steps: 500, rewind_to: None, damage_allowance: 0.0 };
 
@@ -72,7 +73,7 @@ impl AdaptiveLoading {
     /// at x4. A porous specimen is weak, so at x8 its modulus window (10-50 % of the peak) is
     /// crossed within about one axial period, partly during the speed ramp: over 20 pore
     /// specimens (quick scale, 1 x 2 mm at F = 2) x8 gave E 1.9 % low, x4 0.3 % low, against
-    /// constant speed; UCS +0.5 % and +1.1 % on the mean, crack initiation +3.4 % and +1.7 %,
+    /// constant speed; UCS +0.5 % and +1.1 % on the mean, crack initiation +1.7 % and +1.1 %,
     /// in 52 % and 63 % of the constant-speed steps (`docs/validation.md`). The pore studies
     /// and `cargo xtask lab ucs --pores` use it.
     pub const RECOMMENDED_POROUS: AdaptiveLoading =
