@@ -37,8 +37,10 @@ pub struct UcsBenchArgs {
 
 /// Packs, runs and reports.
 pub fn ucs(a: UcsBenchArgs) -> CmdResult {
-    let mut cfg =
-        UcsConfig { adaptive: AdaptiveLoading::recommended_with(a.elastic_factor), ..UcsConfig::default() };
+    let mut cfg = UcsConfig {
+        adaptive: AdaptiveLoading::RECOMMENDED.with_elastic_factor(a.elastic_factor),
+        ..UcsConfig::default()
+    };
     if let Some(v) = a.speed {
         cfg.platen_speed = v;
     }

@@ -489,10 +489,7 @@ pub fn run(a: LabArgs) -> CmdResult {
                     AdaptiveLoading::RECOMMENDED
                 };
                 let mut cfg = UcsConfig {
-                    adaptive: AdaptiveLoading {
-                        elastic_factor: a.elastic_factor.unwrap_or(schedule.elastic_factor),
-                        ..schedule
-                    },
+                    adaptive: schedule.with_elastic_factor(a.elastic_factor),
                     ..UcsConfig::default()
                 };
                 if let Some(d) = a.damage_allowance {
@@ -535,7 +532,7 @@ pub fn run(a: LabArgs) -> CmdResult {
                 let (specimen, meta) = prepare(&a, &settings)?;
                 let mut cfg =
                     if matches!(a.test, Test::Senb) { BendConfig::senb() } else { BendConfig::default() };
-                cfg.adaptive = AdaptiveLoading::recommended_bending_with(a.elastic_factor);
+                cfg.adaptive = AdaptiveLoading::RECOMMENDED_BENDING.with_elastic_factor(a.elastic_factor);
                 if let Some(v) = a.speed {
                     cfg.pin_speed = v;
                 }

@@ -92,16 +92,10 @@ impl AdaptiveLoading {
         damage_allowance: 0.0,
     };
 
-    /// [`AdaptiveLoading::RECOMMENDED`] with another elastic factor, if one is given.
-    pub fn recommended_with(elastic_factor: Option<f64>) -> AdaptiveLoading {
-        let r = AdaptiveLoading::RECOMMENDED;
-        AdaptiveLoading { elastic_factor: elastic_factor.unwrap_or(r.elastic_factor), ..r }
-    }
-
-    /// [`AdaptiveLoading::RECOMMENDED_BENDING`] with another elastic factor, if one is given.
-    pub fn recommended_bending_with(elastic_factor: Option<f64>) -> AdaptiveLoading {
-        let r = AdaptiveLoading::RECOMMENDED_BENDING;
-        AdaptiveLoading { elastic_factor: elastic_factor.unwrap_or(r.elastic_factor), ..r }
+    /// This schedule with another elastic factor, if one is given (e.g. a `--elastic-factor`
+    /// or a study file's `elastic_factor` over [`AdaptiveLoading::RECOMMENDED`]).
+    pub fn with_elastic_factor(self, elastic_factor: Option<f64>) -> AdaptiveLoading {
+        AdaptiveLoading { elastic_factor: elastic_factor.unwrap_or(self.elastic_factor), ..self }
     }
 
     /// Checks every field (named as the `adaptive` field of a test's settings).

@@ -57,10 +57,7 @@ impl UcsTest {
             sample_every: self.sample_every,
             adaptive: AdaptiveLoading {
                 damage_allowance: self.damage_allowance.unwrap_or(0.0),
-                elastic_factor: self
-                    .elastic_factor
-                    .unwrap_or(AdaptiveLoading::RECOMMENDED_POROUS.elastic_factor),
-                ..AdaptiveLoading::RECOMMENDED_POROUS
+                ..AdaptiveLoading::RECOMMENDED_POROUS.with_elastic_factor(self.elastic_factor)
             },
             platen_friction: self.platen_friction.unwrap_or(defaults.platen_friction),
             ..defaults

@@ -60,7 +60,7 @@ impl UcsSpeed {
     pub fn config(&self) -> UcsConfig {
         UcsConfig {
             platen_speed: self.platen_speed,
-            adaptive: AdaptiveLoading::recommended_with(self.elastic_factor),
+            adaptive: AdaptiveLoading::RECOMMENDED.with_elastic_factor(self.elastic_factor),
             ..UcsConfig::default()
         }
     }
@@ -83,7 +83,7 @@ impl BendSpeed {
     pub fn config(&self, base: BendConfig) -> BendConfig {
         BendConfig {
             pin_speed: self.pin_speed,
-            adaptive: AdaptiveLoading::recommended_bending_with(self.elastic_factor),
+            adaptive: AdaptiveLoading::RECOMMENDED_BENDING.with_elastic_factor(self.elastic_factor),
             ..base
         }
     }
