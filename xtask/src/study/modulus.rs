@@ -93,7 +93,7 @@ pub fn run(study: &ModulusStudy, opts: &StudyOptions, source: &Path, dir: &Path)
         scale,
         &study.aspect_ratios,
         &study.pores,
-        &study.test,
+        &study.test.at(scale),
         dem_tests::ucs::SETUP_REVISION,
     ));
     let cache = dir.join(format!("cache-{}-{fp}", opts.scale));
@@ -114,7 +114,7 @@ pub fn run(study: &ModulusStudy, opts: &StudyOptions, source: &Path, dir: &Path)
     let mut jobs: Vec<Job<ModulusRun>> = Vec::new();
     for &seed in &seeds {
         let lazy = LazySpecimen::new(scale, seed, &cache.join("specimens"));
-        let test = study.test;
+        let test = study.test.at(scale);
         let asm = lazy.clone();
         jobs.push(Job {
             id: format!("s{seed}-intact"),

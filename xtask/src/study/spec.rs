@@ -31,6 +31,11 @@ pub struct PoreScale {
     pub counts: Vec<usize>,
     /// Semi-minor axes b2 (um) of Table 4 to run (Ar = 0.5; other Ar by eq 10).
     pub b2_um: Vec<f64>,
+    /// Platen speed of this scale (m/s each), in place of `test.platen_speed`; absent: that.
+    /// The quick specimen is half as high as the paper's, so it needs half the speed for the
+    /// same strain rate (`docs/validation.md`, "The nominal speed of the quick pore specimens").
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub platen_speed: Option<f64>,
 }
 
 /// Pore placement policy of a study.
@@ -148,6 +153,9 @@ impl PoreScale {
         p.check(positive(self.count_scale), &format!("{at}.count_scale"), self.count_scale, "> 0");
         p.check(!self.counts.is_empty(), &format!("{at}.counts"), "[]", "at least one pore count");
         p.check(!self.b2_um.is_empty(), &format!("{at}.b2_um"), "[]", "at least one semi-minor axis");
+        if let Some(v) = self.platen_speed {
+            p.check(positive(v), &format!("{at}.platen_speed"), v, "> 0 m/s");
+        }
         for (k, &n) in self.counts.iter().enumerate() {
             p.check(n >= 1, &format!("{at}.counts[{k}]"), n, ">= 1 (the intact specimen is always run)");
         }
@@ -241,6 +249,11 @@ pub fn validate_scales(
 }
 
 impl ElasticTest {
+    /// These settings at `scale`: its platen speed, if it sets one, replaces `platen_speed`.
+    pub fn at(self, scale: &PoreScale) -> ElasticTest {
+        ElasticTest { platen_speed: scale.platen_speed.unwrap_or(self.platen_speed), ..self }
+    }
+
     /// Checks the loading and the fit window.
     pub fn validate(&self, p: &mut Problems) {
         p.check(positive(self.platen_speed), "test.platen_speed", self.platen_speed, "> 0 m/s");

@@ -48,6 +48,11 @@ pub struct UcsTest {
 }
 
 impl UcsTest {
+    /// These settings at `scale`: its platen speed, if it sets one, replaces `platen_speed`.
+    pub fn at(self, scale: &PoreScale) -> UcsTest {
+        UcsTest { platen_speed: scale.platen_speed.unwrap_or(self.platen_speed), ..self }
+    }
+
     /// The UCS settings of these test settings (defaults for the rest).
     pub fn config(&self) -> UcsConfig {
         let defaults = UcsConfig::default();
@@ -236,12 +241,13 @@ pub fn run(
         None => scale.seeds.clone(),
     };
     // Every run is a UCS run: the UCS set-up revision and the revision of the crack-stress
-    // readout are part of the cache's fingerprint.
+    // readout are part of the cache's fingerprint, and so are the test settings at this scale.
+    let test = study.test.at(scale);
     let fp = fingerprint(&(
         scale.specimen,
         scale.count_scale,
         &study.pores,
-        &study.test,
+        &test,
         dem_tests::ucs::SETUP_REVISION,
         dem_tests::ucs::PROPERTIES_REVISION,
     ));
@@ -272,7 +278,6 @@ pub fn run(
     let mut jobs: Vec<Job<StrengthRun>> = Vec::new();
     for &seed in &seeds {
         let lazy = LazySpecimen::new(scale, seed, &runs_dir.join("specimens"));
-        let test = study.test;
         let a0 = lazy.clone();
         let id = format!("s{seed}-intact");
         let vtk = vtk_for(&id);
@@ -497,6 +502,32 @@ mod tests {
             study.test.platen_friction = Some(bad);
             let e = study.validate(&path).unwrap_err();
             assert!(e.contains("test.platen_friction"), "{e}");
+        }
+    }
+
+    #[test]
+    fn a_scale_may_set_its_own_platen_speed() {
+        let (mut study, path) = fig8();
+        let nominal = study.test.platen_speed;
+        let paper = study.scales["paper"].clone();
+        assert_eq!(paper.platen_speed, None);
+        assert_eq!(study.test.at(&paper).config().platen_speed, nominal);
+        // Absent, it is not serialised: the fingerprints of existing caches stay as they were.
+        let json = serde_json::to_string(&paper).unwrap();
+        assert!(!json.contains("platen_speed"), "{json}");
+        let quick = study.scales.get_mut("quick").unwrap();
+        quick.platen_speed = Some(0.1);
+        let at_quick = study.test.at(&study.scales["quick"]);
+        assert_eq!(at_quick.config().platen_speed, 0.1);
+        assert_eq!(
+            (at_quick.ramp_steps, at_quick.elastic_factor),
+            (study.test.ramp_steps, study.test.elastic_factor)
+        );
+        assert!(study.validate(&path).is_ok());
+        for bad in [0.0, -0.1, f64::NAN] {
+            study.scales.get_mut("quick").unwrap().platen_speed = Some(bad);
+            let e = study.validate(&path).unwrap_err();
+            assert!(e.contains("scales.quick.platen_speed"), "{e}");
         }
     }
 
