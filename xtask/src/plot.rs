@@ -101,6 +101,18 @@ impl Render for Figure {
     }
 }
 
+/// The top of the data: the largest `y + y_error` over every point of `series` (NaN
+/// points skipped), at least `floor`. A figure's y range must reach it, or points beyond
+/// the range are drawn clipped at its edge.
+pub fn y_top(series: &[Series], floor: f64) -> f64 {
+    series
+        .iter()
+        .flat_map(|s| s.points.iter())
+        .map(|&(_, y, err)| y + err.max(0.0))
+        .filter(|v| v.is_finite())
+        .fold(floor, f64::max)
+}
+
 /// Writes `<stem>.svg` and `<stem>.png`; returns the files written.
 pub fn write(fig: &Figure, stem: &Path) -> Result<Vec<std::path::PathBuf>, String> {
     write_render(fig, stem)
@@ -181,4 +193,21 @@ where
         .map_err(e)?;
     root.present().map_err(e)?;
     Ok(())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn series(points: Vec<(f64, f64, f64)>) -> Series {
+        Series { label: String::new(), points, kind: Kind::Points, colour: 0 }
+    }
+
+    #[test]
+    fn y_top_reaches_every_point_and_its_error_bar() {
+        let s = [series(vec![(0.0, 1472.0, 0.0), (0.015, 997.0, 30.0)]), series(vec![(0.02, 1450.0, 40.0)])];
+        assert_eq!(y_top(&s, 1.0), 1490.0);
+        assert_eq!(y_top(&[series(vec![(0.0, f64::NAN, 0.0), (1.0, 2.0, -5.0)])], 1.0), 2.0);
+        assert_eq!(y_top(&[], 100.0), 100.0);
+    }
 }

@@ -419,7 +419,6 @@ fn summarise(
     let mut rows = Vec::new();
     let mut series = Vec::new();
     let mut pmax: f64 = 0.01;
-    let mut ymax: f64 = 1.0;
     for (k, &ar) in study.aspect_ratios.iter().enumerate() {
         let mut groups: BTreeMap<(usize, String), Vec<&StrengthRun>> = BTreeMap::new();
         for r in runs.iter().filter(|r| r.key.count > 0 && r.key.aspect_ratio == ar) {
@@ -434,7 +433,6 @@ fn summarise(
             let (m, sd) = mean_sd(&v);
             let p = g.iter().map(|r| r.key.p).sum::<f64>() / g.len() as f64;
             pmax = pmax.max(p);
-            ymax = ymax.max(m + sd);
             pts.push((p, m, sd));
             csv.push_str(&format!(
                 "{ar},{n},{},{b},{p:.5},{:.5},{m:.2},{sd:.2},{}\n",
@@ -467,7 +465,8 @@ fn summarise(
         x_label: "pore content p".into(),
         y_label: label.into(),
         x_range: (0.0, pmax * 1.1),
-        y_range: (0.0, ymax * 1.1),
+        // The intact specimen's point is usually the highest.
+        y_range: (0.0, plot::y_top(&series, 1.0) * 1.1),
         series,
     };
     match plot::write(&fig, &dir.join(&study.name)) {
