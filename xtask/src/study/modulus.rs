@@ -89,13 +89,8 @@ pub fn run(study: &ModulusStudy, opts: &StudyOptions, source: &Path, dir: &Path)
         None => scale.seeds.clone(),
     };
     // Every run is a UCS run: the UCS set-up revision is part of the cache's fingerprint.
-    let fp = fingerprint(&(
-        scale,
-        &study.aspect_ratios,
-        &study.pores,
-        &study.test.at(scale),
-        dem_tests::ucs::SETUP_REVISION,
-    ));
+    let test = study.test.at(scale);
+    let fp = fingerprint(&(scale, &study.aspect_ratios, &study.pores, &test, dem_tests::ucs::SETUP_REVISION));
     let cache = dir.join(format!("cache-{}-{fp}", opts.scale));
     std::fs::create_dir_all(cache.join("specimens")).map_err(|e| e.to_string())?;
     eprintln!(
@@ -114,7 +109,6 @@ pub fn run(study: &ModulusStudy, opts: &StudyOptions, source: &Path, dir: &Path)
     let mut jobs: Vec<Job<ModulusRun>> = Vec::new();
     for &seed in &seeds {
         let lazy = LazySpecimen::new(scale, seed, &cache.join("specimens"));
-        let test = study.test.at(scale);
         let asm = lazy.clone();
         jobs.push(Job {
             id: format!("s{seed}-intact"),
