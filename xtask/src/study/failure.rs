@@ -158,6 +158,7 @@ fn write_outputs(
     write_atomic(&dir.join(format!("{}.csv", study.name)), &csv)?;
     let summary = serde_json::json!({
         "study": study.name, "scale": opts.scale, "version": env!("CARGO_PKG_VERSION"),
+        "material": study.material.as_deref().unwrap_or("table2"),
         "seeds": rows.iter().map(|r| r.seed).collect::<std::collections::BTreeSet<_>>(),
         "rule": "docs/modes.md", "settings": ModeConfig::default(),
         "points": rows, "table5": table5(rows), "extra": extra,

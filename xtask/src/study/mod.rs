@@ -6,6 +6,7 @@
 mod cost;
 pub(crate) mod failure;
 mod json_path;
+mod material;
 pub(crate) mod modulus;
 pub mod run_file;
 pub mod runner;

@@ -4,6 +4,7 @@
 //! homogenisation schemes.
 
 use super::cost::{pore_area, run_cost};
+use super::material::StudyMaterial;
 use super::runner::{fingerprint, run_jobs, write_atomic, Job};
 use super::spec::{ModulusStudy, PoreScale};
 use super::specimens::LazySpecimen;
@@ -90,7 +91,13 @@ pub fn run(study: &ModulusStudy, opts: &StudyOptions, source: &Path, dir: &Path)
     };
     // Every run is a UCS run: the UCS set-up revision is part of the cache's fingerprint.
     let test = study.test.at(scale);
-    let fp = fingerprint(&(scale, &study.aspect_ratios, &study.pores, &test, dem_tests::ucs::SETUP_REVISION));
+    let material = StudyMaterial::resolve(study.material.as_deref(), source)?;
+    let settings = (scale, &study.aspect_ratios, &study.pores, &test, dem_tests::ucs::SETUP_REVISION);
+    // Table 2 (no material) keeps the fingerprint of the studies made before the field.
+    let fp = match &material {
+        None => fingerprint(&settings),
+        Some(m) => fingerprint(&(settings, m)),
+    };
     let cache = dir.join(format!("cache-{}-{fp}", opts.scale));
     std::fs::create_dir_all(cache.join("specimens")).map_err(|e| e.to_string())?;
     eprintln!(
@@ -108,7 +115,7 @@ pub fn run(study: &ModulusStudy, opts: &StudyOptions, source: &Path, dir: &Path)
     let validate = opts.plan.is_none() && !opts.merge && opts.shard.1 == 1;
     let mut jobs: Vec<Job<ModulusRun>> = Vec::new();
     for &seed in &seeds {
-        let lazy = LazySpecimen::new(scale, seed, &cache.join("specimens"));
+        let lazy = LazySpecimen::new(scale, material, seed, &cache.join("specimens"));
         let asm = lazy.clone();
         jobs.push(Job {
             id: format!("s{seed}-intact"),
@@ -364,6 +371,7 @@ fn summarise(
     let summary = serde_json::json!({
         "study": study.name,
         "scale": opts.scale,
+        "material": study.material.as_deref().unwrap_or("table2"),
         "specimen": scale.specimen,
         "seeds": e0.keys().collect::<Vec<_>>(),
         "E0_GPa": {"mean": e0m / 1e9, "sd": e0sd / 1e9, "seeds": e0s.len()},

@@ -4,6 +4,7 @@
 //! and s.d. over seeds; stress-strain and crack-count curves (Fig 9). The three share their
 //! runs (`runs` in the study file).
 
+use super::material::StudyMaterial;
 use super::modulus::{mean_sd, placed, pore_settings, setting_cost, shard_outcome, PoreRunKey};
 use super::runner::{fingerprint, run_jobs, write_atomic, Job};
 use super::spec::{validate_aspect_ratios, validate_scales, PorePolicy, PoreScale, Problems};
@@ -98,6 +99,10 @@ pub struct StrengthStudy {
     /// `aspect_ratios` list, so the runs are shared with studies over the full list).
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub only_aspect_ratios: Option<Vec<f64>>,
+    /// The material (`table2`, `calibrated` or a file, see [`StudyMaterial::resolve`]);
+    /// absent: Table 2.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub material: Option<String>,
 }
 
 impl StrengthStudy {
@@ -136,6 +141,9 @@ impl StrengthStudy {
         }
         if let Some(d) = t.damage_allowance {
             p.check((0.0..=0.05).contains(&d), "test.damage_allowance", d, "in [0, 0.05]");
+        }
+        if let Err(e) = StudyMaterial::resolve(self.material.as_deref(), file) {
+            p.0.push(e);
         }
         p.into_result(file)
     }
@@ -243,14 +251,20 @@ pub fn run(
     // Every run is a UCS run: the UCS set-up revision and the revision of the crack-stress
     // readout are part of the cache's fingerprint, and so are the test settings at this scale.
     let test = study.test.at(scale);
-    let fp = fingerprint(&(
+    let material = StudyMaterial::resolve(study.material.as_deref(), source)?;
+    let settings = (
         scale.specimen,
         scale.count_scale,
         &study.pores,
         &test,
         dem_tests::ucs::SETUP_REVISION,
         dem_tests::ucs::PROPERTIES_REVISION,
-    ));
+    );
+    // Table 2 (no material) keeps the fingerprint of the studies made before the field.
+    let fp = match &material {
+        None => fingerprint(&settings),
+        Some(m) => fingerprint(&(settings, m)),
+    };
     let runs_dir = out.join(format!("{}-{}-{fp}", study.runs, opts.scale));
     std::fs::create_dir_all(runs_dir.join("specimens")).map_err(|e| e.to_string())?;
     std::fs::create_dir_all(dir).map_err(|e| e.to_string())?;
@@ -277,7 +291,7 @@ pub fn run(
     };
     let mut jobs: Vec<Job<StrengthRun>> = Vec::new();
     for &seed in &seeds {
-        let lazy = LazySpecimen::new(scale, seed, &runs_dir.join("specimens"));
+        let lazy = LazySpecimen::new(scale, material, seed, &runs_dir.join("specimens"));
         let a0 = lazy.clone();
         let id = format!("s{seed}-intact");
         let vtk = vtk_for(&id);
@@ -456,6 +470,7 @@ fn summarise(
     }
     let summary = serde_json::json!({
         "study": study.name, "scale": opts.scale, "property": study.plot,
+        "material": study.material.as_deref().unwrap_or("table2"),
         "intact_MPa": {"mean": i_mean, "sd": i_sd, "seeds": intact.len()}, "rows": rows,
     });
     super::write_summary(dir, summary)?;
@@ -528,6 +543,19 @@ mod tests {
             let e = study.validate(&path).unwrap_err();
             assert!(e.contains("scales.quick.platen_speed"), "{e}");
         }
+    }
+
+    #[test]
+    fn the_material_is_optional_and_checked() {
+        let (mut study, path) = fig8();
+        assert_eq!(study.material, None);
+        // Absent, it is not serialised: the fingerprints of existing caches stay as they were.
+        assert!(!serde_json::to_string(&study).unwrap().contains("material"));
+        study.material = Some("calibrated".into());
+        assert!(study.validate(&path).is_ok());
+        study.material = Some("studies/materials/nothing-here.json".into());
+        let e = study.validate(&path).unwrap_err();
+        assert!(e.contains("field `material`") && e.contains("nothing-here.json"), "{e}");
     }
 
     #[test]
