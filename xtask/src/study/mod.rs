@@ -135,6 +135,7 @@ const STUDIES: &[(&str, &str)] = &[
     ("table1", "Table 1: E, nu, UCS, bending strength, K_IC from UCS/3PB/SENB per material set (studies/table1.json)"),
     ("table4", "Table 4: pore content p2 over pore number N and semi-minor axis b2 (Ar = 0.5)"),
     ("fig5", "Fig 5: crack maps at failure over pore content, Ar = 0.5, with the failure mode (studies/fig5.json, runs of fig11)"),
+    ("fig5-shear", "Fig 5 with shear-capable bonds (studies/materials/calibrated-shear.json, cohesion 1.28 x tensile strength; studies/fig5-shear.json)"),
     ("fig7", "Fig 7: crack maps for Ar = 1, 0.5, 0.2 at N = 30, p = 0.0212, with the failure mode (studies/fig7.json)"),
     ("fig8", "Fig 8: failure-mode map over 1/Ar and p, regions A/B/C with the seed spread (studies/fig8.json)"),
     ("fig9", "Fig 9: stress-strain and crack-count curves per aspect ratio (studies/fig9.json, runs of fig11)"),
@@ -246,7 +247,7 @@ fn run_named(name: &str, opts: &StudyOptions, out: &Path) -> CmdResult {
             Ok(())
         }
         "table4" => table4::run(&out.join("table4")),
-        "table1" | "fig5" | "fig7" | "fig8" | "fig9" | "fig11" | "fig12" | "fig13" => {
+        "table1" | "fig5" | "fig5-shear" | "fig7" | "fig8" | "fig9" | "fig11" | "fig12" | "fig13" => {
             run_file(&crate::project_root().join(format!("studies/{name}.json")), &opts, out)
         }
         other if Path::new(other).is_file() => run_file(Path::new(other), &opts, out),
