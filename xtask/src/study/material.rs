@@ -39,6 +39,15 @@ impl StudyMaterial {
             .then_some(StudyMaterial { material, genesis }))
     }
 
+    /// The fingerprint of a pore study's run cache over `settings` and this material; Table 2
+    /// (`None`) leaves it that of `settings` alone, as before studies had a material.
+    pub fn cache_fingerprint<T: Serialize>(this: Option<&StudyMaterial>, settings: &T) -> String {
+        match this {
+            None => super::runner::fingerprint(settings),
+            Some(m) => super::runner::fingerprint(&(settings, m)),
+        }
+    }
+
     /// The packing settings of a specimen of this material: packed and bonded with the
     /// genesis material if there is one.
     pub fn pack_spec(this: Option<&StudyMaterial>, spec: PackSpec) -> PackSpec {
@@ -77,6 +86,15 @@ mod tests {
         assert_eq!(beside, Some(cal));
         let spec = StudyMaterial::pack_spec(Some(&cal), PackSpec::default());
         assert_eq!(spec.material, Material::table2());
+        let settings = ("settings", 1);
+        assert_eq!(
+            StudyMaterial::cache_fingerprint(None, &settings),
+            super::super::runner::fingerprint(&settings)
+        );
+        assert_ne!(
+            StudyMaterial::cache_fingerprint(Some(&cal), &settings),
+            StudyMaterial::cache_fingerprint(None, &settings)
+        );
     }
 
     #[test]

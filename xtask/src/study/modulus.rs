@@ -5,7 +5,7 @@
 
 use super::cost::{pore_area, run_cost};
 use super::material::StudyMaterial;
-use super::runner::{fingerprint, run_jobs, write_atomic, Job};
+use super::runner::{run_jobs, write_atomic, Job};
 use super::spec::{ModulusStudy, PoreScale};
 use super::specimens::LazySpecimen;
 use super::StudyOptions;
@@ -93,11 +93,7 @@ pub fn run(study: &ModulusStudy, opts: &StudyOptions, source: &Path, dir: &Path)
     let test = study.test.at(scale);
     let material = StudyMaterial::resolve(study.material.as_deref(), source)?;
     let settings = (scale, &study.aspect_ratios, &study.pores, &test, dem_tests::ucs::SETUP_REVISION);
-    // Table 2 (no material) keeps the fingerprint of the studies made before the field.
-    let fp = match &material {
-        None => fingerprint(&settings),
-        Some(m) => fingerprint(&(settings, m)),
-    };
+    let fp = StudyMaterial::cache_fingerprint(material.as_ref(), &settings);
     let cache = dir.join(format!("cache-{}-{fp}", opts.scale));
     std::fs::create_dir_all(cache.join("specimens")).map_err(|e| e.to_string())?;
     eprintln!(

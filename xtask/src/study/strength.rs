@@ -6,7 +6,7 @@
 
 use super::material::StudyMaterial;
 use super::modulus::{mean_sd, placed, pore_settings, setting_cost, shard_outcome, PoreRunKey};
-use super::runner::{fingerprint, run_jobs, write_atomic, Job};
+use super::runner::{run_jobs, write_atomic, Job};
 use super::spec::{validate_aspect_ratios, validate_scales, PorePolicy, PoreScale, Problems};
 use super::specimens::LazySpecimen;
 use super::StudyOptions;
@@ -260,11 +260,7 @@ pub fn run(
         dem_tests::ucs::SETUP_REVISION,
         dem_tests::ucs::PROPERTIES_REVISION,
     );
-    // Table 2 (no material) keeps the fingerprint of the studies made before the field.
-    let fp = match &material {
-        None => fingerprint(&settings),
-        Some(m) => fingerprint(&(settings, m)),
-    };
+    let fp = StudyMaterial::cache_fingerprint(material.as_ref(), &settings);
     let runs_dir = out.join(format!("{}-{}-{fp}", study.runs, opts.scale));
     std::fs::create_dir_all(runs_dir.join("specimens")).map_err(|e| e.to_string())?;
     std::fs::create_dir_all(dir).map_err(|e| e.to_string())?;
