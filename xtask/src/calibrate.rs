@@ -4,6 +4,7 @@
 //! killed calibration rerun with the same settings replays the finished runs and continues.
 
 use crate::plot::{self, Figure, Kind, Series};
+use crate::specimen_material::SpecimenMaterial;
 use crate::study::modulus::mean_sd;
 use crate::study::runner::{fingerprint, run_jobs, write_atomic, Job};
 use crate::study::table1::{one, BendSpeed, MaterialSet, Table1Run, Table1Scale, UcsSpeed};
@@ -99,7 +100,10 @@ impl TargetsFile {
     /// `--material` of `cargo xtask lab` reads them; an inline material is also its genesis.
     pub fn start_material(&self) -> Result<(Material, Material), String> {
         let (m, genesis) = match &self.start {
-            Start::Named(n) => crate::lab::material(n).map_err(|e| format!("start: {e}"))?,
+            Start::Named(n) => {
+                let m = SpecimenMaterial::named(n).map_err(|e| format!("start: {e}"))?;
+                (m.material, m.genesis)
+            }
             Start::Inline(m) => (*m, None),
         };
         m.validate().map_err(|e| format!("start: {e}"))?;
@@ -331,7 +335,8 @@ mod tests {
         assert_eq!(f.start_material().unwrap(), (Material::table2(), Material::table2()));
         f.start = Start::Named("calibrated".into());
         let (start, genesis) = f.start_material().unwrap();
-        let text = std::fs::read_to_string(crate::project_root().join(crate::lab::CALIBRATED)).unwrap();
+        let text = std::fs::read_to_string(crate::project_root().join(crate::specimen_material::CALIBRATED))
+            .unwrap();
         let set: MaterialSet = serde_json::from_str(&text).unwrap();
         assert_eq!(start, set.material);
         assert_eq!(Some(genesis), set.genesis);
@@ -347,7 +352,7 @@ mod tests {
         let err = f.start_material().unwrap_err();
         assert!(err.contains("set.json") && err.contains("neither a Material nor a material set"), "{err}");
         // A workspace-relative path is found from any directory (tests run in xtask/).
-        f.start = Start::Named(crate::lab::CALIBRATED.into());
+        f.start = Start::Named(crate::specimen_material::CALIBRATED.into());
         assert_eq!(f.start_material().unwrap(), (start, genesis));
         f.start = Start::Named("no-such-material.json".into());
         assert!(f.start_material().unwrap_err().contains("no-such-material.json"));

@@ -5,14 +5,14 @@
 
 use crate::crackmap::{CrackMap, RoseDiagram};
 use crate::plot;
+use crate::specimen_material::SpecimenMaterial;
 use crate::study::runner::write_atomic;
-use crate::study::table1::MaterialSet;
 use crate::CmdResult;
 use clap::{Args, ValueEnum};
 use dem_core::vtk::Encoding;
 use dem_core::Material;
 use dem_defects::{carve, place, CarveReport, Placement, PoreSpec};
-use dem_pack::{pack, Assembly, GenesisReport, PackSpec};
+use dem_pack::{Assembly, GenesisReport, PackSpec};
 use dem_tests::bending::{BendConfig, BendRun, NotchShape};
 use dem_tests::loading::AdaptiveLoading;
 use dem_tests::modes::{analyse_microcracks, FailureMode, Microcrack, ModeConfig};
@@ -205,55 +205,6 @@ pub struct LabMeta {
     pub mean_radius: Option<f64>,
 }
 
-/// The calibrated material set (`studies/materials/calibrated.json`).
-pub const CALIBRATED: &str = "studies/materials/calibrated.json";
-
-/// The material of `--material` and, for a set measured on specimens packed with another
-/// material (a calibration), that genesis material.
-pub(crate) fn material(name: &str) -> Result<(Material, Option<Material>), String> {
-    match name {
-        "table2" => Ok((Material::table2(), None)),
-        "calibrated" => {
-            let path = crate::project_root().join(CALIBRATED);
-            let text = std::fs::read_to_string(&path).map_err(|e| format!("{}: {e}", path.display()))?;
-            let set: MaterialSet =
-                serde_json::from_str(&text).map_err(|e| format!("{}: {e}", path.display()))?;
-            for m in std::iter::once(&set.material).chain(set.genesis.as_ref()) {
-                m.validate().map_err(|e| format!("{}: {e}", path.display()))?;
-            }
-            Ok((set.material, set.genesis))
-        }
-        path => {
-            // A relative path that is not there from here is read from the workspace root
-            // (the files in `studies/materials/`), wherever cargo was started.
-            let root = crate::project_root().join(path);
-            let path = if Path::new(path).is_relative() && !Path::new(path).exists() && root.exists() {
-                root.to_str().unwrap_or(path).to_string()
-            } else {
-                path.to_string()
-            };
-            let path = path.as_str();
-            let text = std::fs::read_to_string(path).map_err(|e| format!("{path}: {e}"))?;
-            let (m, genesis) = match serde_json::from_str::<Material>(&text) {
-                Ok(m) => (m, None),
-                Err(as_material) => match serde_json::from_str::<MaterialSet>(&text) {
-                    Ok(set) => (set.material, set.genesis),
-                    Err(_) => {
-                        return Err(format!(
-                            "{path}: neither a Material nor a material set (name, note, material, genesis): \
-                             {as_material}"
-                        ))
-                    }
-                },
-            };
-            for m in std::iter::once(&m).chain(genesis.as_ref()) {
-                m.validate().map_err(|e| format!("{path}: {e}"))?;
-            }
-            Ok((m, genesis))
-        }
-    }
-}
-
 fn parse_pores(s: &str) -> Result<(usize, f64, f64), String> {
     let bad = || {
         format!(
@@ -289,11 +240,11 @@ fn prepare(a: &LabArgs, s: &LabSettings) -> Result<(Assembly, LabMeta), String> 
             let spec = PackSpec {
                 resolution: a.resolution,
                 seed: a.seed,
-                material: s.genesis.unwrap_or(s.material),
                 width: a.width.unwrap_or(base.width),
                 height: a.height.unwrap_or(base.height),
                 ..base
             };
+            let material = SpecimenMaterial { material: s.material, genesis: s.genesis };
             eprintln!(
                 "packing {:.2} x {:.2} mm at resolution {} (seed {}) ...",
                 spec.width * 1e3,
@@ -301,9 +252,8 @@ fn prepare(a: &LabArgs, s: &LabSettings) -> Result<(Assembly, LabMeta), String> 
                 spec.resolution,
                 spec.seed
             );
-            let mut asm = pack(&spec).map_err(|e| e.to_string())?;
+            let (asm, added) = material.pack(&spec)?;
             if s.genesis.is_some() {
-                let added = asm.apply_material(s.material).map_err(|e| e.to_string())?;
                 eprintln!("  packed with the genesis material, then given the set's ({added} bonds added)");
             }
             asm
@@ -447,7 +397,7 @@ pub fn run(a: LabArgs) -> CmdResult {
     if notch_shape == Some(NotchShape::Crack) && a.notch_width.is_some() {
         return Err("--notch-width does not apply to --notch-shape crack (a crack has no width)".into());
     }
-    let (material, genesis) = material(&a.material)?;
+    let SpecimenMaterial { material, genesis } = SpecimenMaterial::named(&a.material)?;
     let settings = LabSettings {
         test: a.test,
         material,

@@ -22,6 +22,7 @@ mod crackmap;
 mod lab;
 mod pack;
 mod plot;
+mod specimen_material;
 mod study;
 
 use clap::{Parser, Subcommand};

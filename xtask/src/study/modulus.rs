@@ -4,7 +4,7 @@
 //! homogenisation schemes.
 
 use super::cost::{pore_area, run_cost};
-use super::material::StudyMaterial;
+use super::material;
 use super::runner::{run_jobs, write_atomic, Job};
 use super::spec::{ModulusStudy, PoreScale};
 use super::specimens::LazySpecimen;
@@ -91,9 +91,9 @@ pub fn run(study: &ModulusStudy, opts: &StudyOptions, source: &Path, dir: &Path)
     };
     // Every run is a UCS run: the UCS set-up revision is part of the cache's fingerprint.
     let test = study.test.at(scale);
-    let material = StudyMaterial::resolve(study.material.as_deref(), source)?;
+    let material = material::resolve(study.material.as_deref(), source)?;
     let settings = (scale, &study.aspect_ratios, &study.pores, &test, dem_tests::ucs::SETUP_REVISION);
-    let fp = StudyMaterial::cache_fingerprint(material.as_ref(), &settings);
+    let fp = material::cache_fingerprint(material.as_ref(), &settings);
     let cache = dir.join(format!("cache-{}-{fp}", opts.scale));
     std::fs::create_dir_all(cache.join("specimens")).map_err(|e| e.to_string())?;
     eprintln!(

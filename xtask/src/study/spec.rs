@@ -83,7 +83,7 @@ pub struct ModulusStudy {
     /// Elastic test.
     pub test: ElasticTest,
     /// The material (`table2`, `calibrated` or a file, see
-    /// [`super::material::StudyMaterial::resolve`]); absent: Table 2.
+    /// [`super::material::resolve`]); absent: Table 2.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub material: Option<String>,
 }
@@ -280,7 +280,7 @@ impl ModulusStudy {
         validate_scales(&self.scales, &self.aspect_ratios, &self.pores, &mut p);
         self.pores.validate(&mut p);
         self.test.validate(&mut p);
-        if let Err(e) = super::material::StudyMaterial::resolve(self.material.as_deref(), file) {
+        if let Err(e) = super::material::resolve(self.material.as_deref(), file) {
             p.0.push(e);
         }
         p.into_result(file)

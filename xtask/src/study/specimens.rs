@@ -2,8 +2,8 @@
 //! `<cache>/specimens/seed<k>.json`) and shared by that seed's runs; planning a submission
 //! or running a shard that needs no run of a seed never packs it.
 
-use super::material::StudyMaterial;
 use super::spec::PoreScale;
+use crate::specimen_material::SpecimenMaterial;
 use dem_pack::{Assembly, PackSpec};
 use std::path::{Path, PathBuf};
 use std::sync::{Arc, OnceLock};
@@ -11,7 +11,7 @@ use std::sync::{Arc, OnceLock};
 /// The specimen of one seed, packed when a run first asks for it.
 pub struct LazySpecimen {
     scale: PoreScale,
-    material: Option<StudyMaterial>,
+    material: Option<SpecimenMaterial>,
     seed: u64,
     dir: PathBuf,
     cell: OnceLock<Result<Arc<Assembly>, String>>,
@@ -22,7 +22,7 @@ impl LazySpecimen {
     /// nothing is packed yet.
     pub fn new(
         scale: &PoreScale,
-        material: Option<StudyMaterial>,
+        material: Option<SpecimenMaterial>,
         seed: u64,
         dir: &Path,
     ) -> Arc<LazySpecimen> {
@@ -47,7 +47,7 @@ impl LazySpecimen {
 /// packing is deterministic and the file is written atomically, so any copy serves.
 fn specimen(
     scale: &PoreScale,
-    material: Option<&StudyMaterial>,
+    material: Option<&SpecimenMaterial>,
     seed: u64,
     dir: &Path,
 ) -> Result<Assembly, String> {
@@ -63,8 +63,7 @@ fn specimen(
         ..PackSpec::default()
     };
     eprintln!("  packing specimen seed {seed} ...");
-    let mut a = dem_pack::pack(&StudyMaterial::pack_spec(material, spec)).map_err(|e| e.to_string())?;
-    let added = StudyMaterial::apply(material, &mut a)?;
+    let (a, added) = super::material::pack(material, &spec)?;
     let r = &a.report;
     eprintln!(
         "  packed {} particles, {} bonds, porosity {:.4} in {:.1} s",
@@ -93,7 +92,7 @@ mod tests {
             platen_speed: None,
         };
         let file = crate::project_root().join("studies/fig11.json");
-        let cal = StudyMaterial::resolve(Some("calibrated"), &file).unwrap().unwrap();
+        let cal = super::super::material::resolve(Some("calibrated"), &file).unwrap().unwrap();
         let dir = std::env::temp_dir().join(format!("xtask-specimens-{}", std::process::id()));
         let _ = std::fs::remove_dir_all(&dir);
         for sub in ["table2", "cal"] {

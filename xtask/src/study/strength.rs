@@ -4,7 +4,7 @@
 //! and s.d. over seeds; stress-strain and crack-count curves (Fig 9). The three share their
 //! runs (`runs` in the study file).
 
-use super::material::StudyMaterial;
+use super::material;
 use super::modulus::{mean_sd, placed, pore_settings, setting_cost, shard_outcome, PoreRunKey};
 use super::runner::{run_jobs, write_atomic, Job};
 use super::spec::{validate_aspect_ratios, validate_scales, PorePolicy, PoreScale, Problems};
@@ -99,7 +99,7 @@ pub struct StrengthStudy {
     /// `aspect_ratios` list, so the runs are shared with studies over the full list).
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub only_aspect_ratios: Option<Vec<f64>>,
-    /// The material (`table2`, `calibrated` or a file, see [`StudyMaterial::resolve`]);
+    /// The material (`table2`, `calibrated` or a file, see [`super::material::resolve`]);
     /// absent: Table 2.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub material: Option<String>,
@@ -142,7 +142,7 @@ impl StrengthStudy {
         if let Some(d) = t.damage_allowance {
             p.check((0.0..=0.05).contains(&d), "test.damage_allowance", d, "in [0, 0.05]");
         }
-        if let Err(e) = StudyMaterial::resolve(self.material.as_deref(), file) {
+        if let Err(e) = material::resolve(self.material.as_deref(), file) {
             p.0.push(e);
         }
         p.into_result(file)
@@ -251,7 +251,7 @@ pub fn run(
     // Every run is a UCS run: the UCS set-up revision and the revision of the crack-stress
     // readout are part of the cache's fingerprint, and so are the test settings at this scale.
     let test = study.test.at(scale);
-    let material = StudyMaterial::resolve(study.material.as_deref(), source)?;
+    let material = material::resolve(study.material.as_deref(), source)?;
     let settings = (
         scale.specimen,
         scale.count_scale,
@@ -260,7 +260,7 @@ pub fn run(
         dem_tests::ucs::SETUP_REVISION,
         dem_tests::ucs::PROPERTIES_REVISION,
     );
-    let fp = StudyMaterial::cache_fingerprint(material.as_ref(), &settings);
+    let fp = material::cache_fingerprint(material.as_ref(), &settings);
     let runs_dir = out.join(format!("{}-{}-{fp}", study.runs, opts.scale));
     std::fs::create_dir_all(runs_dir.join("specimens")).map_err(|e| e.to_string())?;
     std::fs::create_dir_all(dir).map_err(|e| e.to_string())?;

@@ -7,8 +7,9 @@ use super::modulus::mean_sd;
 use super::runner::{fingerprint, run_jobs, write_atomic, Job};
 use super::StudyOptions;
 use crate::plot::{self, Figure, Kind, Series};
+use crate::specimen_material::SpecimenMaterial;
 use dem_core::Material;
-use dem_pack::{pack, PackSpec};
+use dem_pack::PackSpec;
 use dem_tests::bending::{run_bend, BendConfig, NotchShape};
 use dem_tests::loading::AdaptiveLoading;
 use dem_tests::modes::{analyse, FailureMode, ModeConfig};
@@ -183,11 +184,10 @@ pub(crate) fn one(
     genesis: Option<Material>,
 ) -> Result<Table1Run, String> {
     let base = if test == "ucs" { PackSpec::default() } else { PackSpec::beam() };
-    let spec = PackSpec { resolution: f, seed, material: genesis.unwrap_or(set.material), ..base };
-    let mut specimen = pack(&spec).map_err(|e| e.to_string())?;
-    if genesis.is_some() {
-        specimen.apply_material(set.material).map_err(|e| format!("{}: {e}", set.name))?;
-    }
+    let spec = PackSpec { resolution: f, seed, ..base };
+    let (specimen, _) = SpecimenMaterial { material: set.material, genesis }
+        .pack(&spec)
+        .map_err(|e| format!("{}: {e}", set.name))?;
     let mut values = BTreeMap::new();
     let mut mode = None;
     let (particles, steps, seconds, curve) = match test {

@@ -1,0 +1,127 @@
+//! The material of a specimen: the micro-parameters of its tests and, for a set measured on
+//! specimens packed with another material (a calibration), that genesis material. The one
+//! place that reads `--material` / `"material"` and packs such a specimen, for the lab, the
+//! calibration, Table 1 and the pore studies alike.
+
+use crate::study::table1::MaterialSet;
+use dem_core::Material;
+use dem_pack::{pack, Assembly, PackSpec};
+use serde::Serialize;
+use std::path::Path;
+
+/// The calibrated material set (`studies/materials/calibrated.json`).
+pub const CALIBRATED: &str = "studies/materials/calibrated.json";
+
+/// A specimen's micro-parameters and the material it is packed and bonded with.
+///
+/// The serialized form (`material`, `genesis`) is part of the pore studies' cache
+/// fingerprints: keep the field names and their order.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+pub struct SpecimenMaterial {
+    /// The micro-parameters of the tests.
+    pub material: Material,
+    /// The material the specimen is packed and bonded with, if not `material`; the specimen
+    /// is then given `material` keeping its strains (`Assembly::apply_material`).
+    pub genesis: Option<Material>,
+}
+
+impl SpecimenMaterial {
+    /// Table 2, packed with itself.
+    pub fn table2() -> SpecimenMaterial {
+        SpecimenMaterial { material: Material::table2(), genesis: None }
+    }
+
+    /// Reads a material the way `--material` takes it: `table2`, `calibrated`
+    /// ([`CALIBRATED`], with its genesis), or the path of a JSON file holding a `Material` or
+    /// a material set (the `set.json` of `cargo xtask calibrate`). A relative path that does
+    /// not exist from here is read from the workspace root. Every material is validated.
+    pub fn named(name: &str) -> Result<SpecimenMaterial, String> {
+        let (text, path) = match name {
+            "table2" => return Ok(SpecimenMaterial::table2()),
+            "calibrated" => {
+                let path = crate::project_root().join(CALIBRATED);
+                (std::fs::read_to_string(&path), path.display().to_string())
+            }
+            path => {
+                let root = crate::project_root().join(path);
+                let path = if Path::new(path).is_relative() && !Path::new(path).exists() && root.exists() {
+                    root.to_str().unwrap_or(path).to_string()
+                } else {
+                    path.to_string()
+                };
+                (std::fs::read_to_string(&path), path)
+            }
+        };
+        let text = text.map_err(|e| format!("{path}: {e}"))?;
+        let set = |s: MaterialSet| SpecimenMaterial { material: s.material, genesis: s.genesis };
+        let this = if name == "calibrated" {
+            serde_json::from_str::<MaterialSet>(&text).map(set).map_err(|e| format!("{path}: {e}"))?
+        } else {
+            match serde_json::from_str::<Material>(&text) {
+                Ok(material) => SpecimenMaterial { material, genesis: None },
+                Err(as_material) => serde_json::from_str::<MaterialSet>(&text).map(set).map_err(|_| {
+                    format!(
+                        "{path}: neither a Material nor a material set (name, note, material, genesis): \
+                         {as_material}"
+                    )
+                })?,
+            }
+        };
+        for m in std::iter::once(&this.material).chain(this.genesis.as_ref()) {
+            m.validate().map_err(|e| format!("{path}: {e}"))?;
+        }
+        Ok(this)
+    }
+
+    /// The material the specimen is packed and bonded with.
+    pub fn pack_material(&self) -> Material {
+        self.genesis.unwrap_or(self.material)
+    }
+
+    /// Packs the specimen of `spec` (whose `material` is replaced by [`Self::pack_material`])
+    /// and, with a genesis material, gives it `material`; returns the assembly and the bonds
+    /// a larger bond gap added.
+    pub fn pack(&self, spec: &PackSpec) -> Result<(Assembly, usize), String> {
+        let spec = PackSpec { material: self.pack_material(), ..spec.clone() };
+        let mut asm = pack(&spec).map_err(|e| e.to_string())?;
+        let added = match self.genesis {
+            Some(_) => asm.apply_material(self.material).map_err(|e| e.to_string())?,
+            None => 0,
+        };
+        Ok((asm, added))
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn named_materials_carry_their_genesis_and_bad_files_name_themselves() {
+        assert_eq!(SpecimenMaterial::named("table2").unwrap(), SpecimenMaterial::table2());
+        let cal = SpecimenMaterial::named("calibrated").unwrap();
+        assert_eq!(cal.genesis, Some(Material::table2()));
+        assert_eq!(cal.pack_material(), Material::table2());
+        assert_eq!(SpecimenMaterial::named(CALIBRATED).unwrap(), cal);
+        let e = SpecimenMaterial::named("no-such-material.json").unwrap_err();
+        assert!(e.contains("no-such-material.json"), "{e}");
+        let e = SpecimenMaterial::named("Cargo.toml").unwrap_err();
+        assert!(e.contains("neither a Material nor a material set"), "{e}");
+    }
+
+    #[test]
+    fn packing_with_a_genesis_gives_the_specimen_the_set_material() {
+        let spec =
+            PackSpec { width: 0.3e-3, height: 0.3e-3, resolution: 4.0, seed: 3, ..PackSpec::default() };
+        let cal = SpecimenMaterial::named("calibrated").unwrap();
+        let (with_set, _) = cal.pack(&spec).unwrap();
+        let (plain, added) = SpecimenMaterial::table2().pack(&spec).unwrap();
+        assert_eq!(added, 0);
+        // The world holds the bond gap scaled by the resolution; the rest as given.
+        assert_eq!(plain.world.material().bond, Material::table2().bond);
+        assert_eq!(with_set.world.material().bond, cal.material.bond);
+        assert_eq!(with_set.world.material().contact, cal.material.contact);
+        // Same disks: the genesis packed both.
+        assert_eq!(with_set.world.particles().len(), plain.world.particles().len());
+    }
+}
