@@ -254,7 +254,11 @@ pub fn run_bend(assembly: &Assembly, config: &BendConfig) -> Result<BendResult> 
 ///   fast phase's swing (the held beam settled from 343 to 4,552 N/m). Against a run at
 ///   constant speed (K_IC 3.141, 284,400 steps) the same specimen now gives 3.138 in 189,900
 ///   steps (3.159 with the stop and the ramp fixed but no hold).
-pub const SETUP_REVISION: u32 = 5;
+/// - 6 (session 13): the post-peak stop also fires when the load stays below the threshold
+///   for a whole flexural period ([`post_peak_drop`]). A beam broken through carries nothing
+///   in equilibrium, so under revision 5 alone it loaded on to the deflection cap (seed 2 of
+///   the calibrated 3PB at F = 1: more than 2.5 hours).
+pub const SETUP_REVISION: u32 = 6;
 
 /// A bending test in progress: the (notched) beam on its supports under the pin and the
 /// loop's state; serialises completely, so it can be checkpointed and resumed bit-identically.
@@ -338,6 +342,27 @@ fn equilibrium_load(s: &BendSample) -> f64 {
     } else {
         0.0
     }
+}
+
+/// The post-peak stop rule on the samples so far (the last one just taken), with `window`
+/// samples spanning at least one flexural period. The load has dropped below `fraction` of
+/// `peak` after the first break either
+/// - on a sample in equilibrium ([`EQUILIBRIUM_TOLERANCE`]): like the peak, the stop does
+///   not read a beam swinging off its supports, whose pin load dips far below the static
+///   one; or
+/// - on every sample over the window: an oscillation about a static load above the
+///   threshold rises above it within each period, so a drop sustained for a whole period is
+///   real. This catches the beam broken through, whose halves carry nothing in equilibrium
+///   (seed 2 of the calibrated 3PB at F = 1 fell from 88 kN/m to below 1 kN/m and, under
+///   the first rule alone, would have loaded on to the deflection cap, millions of steps).
+///
+/// Samples without a broken bond never count: a rewind's hold starts before the first break.
+pub fn post_peak_drop(samples: &[BendSample], peak: f64, fraction: f64, window: usize) -> bool {
+    let below = |x: &BendSample| x.load < fraction * peak && x.cracks.0 + x.cracks.1 > 0;
+    let Some(last) = samples.last() else { return false };
+    peak > 0.0
+        && ((equilibrium_load(last) > 0.0 && below(last))
+            || (samples.len() >= window && samples.iter().rev().take(window).all(below)))
 }
 
 /// Period (s) of the first flexural mode of a simply supported Euler-Bernoulli beam of span
@@ -526,13 +551,9 @@ impl BendRun {
             let candidate = equilibrium_load(&s);
             tick.new_peak = candidate > self.peak;
             self.peak = self.peak.max(candidate);
-            // The post-peak stop, like the peak, reads only samples in equilibrium: a beam
-            // swinging off its supports shows pin loads far below the static one.
-            if self.peak > 0.0
-                && candidate > 0.0
-                && s.load < config.post_peak_fraction * self.peak
-                && s.cracks.0 + s.cracks.1 > 0
-            {
+            // A whole flexural period from the window's first sample to its last.
+            let window = (ramp_steps.div_ceil(config.sample_every) + 1) as usize;
+            if post_peak_drop(&self.samples, self.peak, config.post_peak_fraction, window) {
                 self.stopped = Some(true);
                 tick.post_peak = true;
             } else if s.deflection > config.deflection_cap * self.size.1 {
@@ -657,6 +678,35 @@ fn seat(pos: &[DVec2], radius: &[f64], x0: f64, x1: f64, face: Face) -> f64 {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    fn sample(step: u64, load: f64, reaction: f64, cracks: u64) -> BendSample {
+        BendSample { step, deflection: 0.0, load, reaction, cracks: (cracks, 0) }
+    }
+
+    #[test]
+    fn the_post_peak_stop_reads_equilibrium_or_a_drop_sustained_over_the_window() {
+        let (peak, f, window) = (100.0, 0.8, 4);
+        // Below 80 % in equilibrium, after a break: stop.
+        assert!(post_peak_drop(&[sample(1, 70.0, 71.0, 3)], peak, f, window));
+        // The same before any break (a rewind's hold), or with no peak yet: no stop.
+        assert!(!post_peak_drop(&[sample(1, 70.0, 71.0, 0)], peak, f, window));
+        assert!(!post_peak_drop(&[sample(1, 70.0, 71.0, 3)], 0.0, f, window));
+        // A swing: low pin loads out of equilibrium, but one sample of the window above the
+        // threshold: no stop. All of the window below it: stop.
+        let swing: Vec<BendSample> = [95.0, 60.0, 20.0, 60.0, 30.0]
+            .iter()
+            .enumerate()
+            .map(|(k, &l)| sample(k as u64, l, 90.0, 5))
+            .collect();
+        assert!(!post_peak_drop(&swing[..4], peak, f, window));
+        assert!(post_peak_drop(&swing, peak, f, window));
+        // Fewer samples than the window: no stop on the sustained rule.
+        assert!(!post_peak_drop(&swing[1..4], peak, f, window));
+        // A sustained drop whose first sample has no break yet does not count.
+        let mut fresh = swing.clone();
+        fresh[1].cracks = (0, 0);
+        assert!(!post_peak_drop(&fresh, peak, f, window));
+    }
 
     #[test]
     fn astm_geometry_factor_at_half_depth_is_2_66() {

@@ -268,3 +268,25 @@ fn a_fast_pin_does_not_strike_the_beam() {
     let after = new.samples.iter().find(|s| s.step > resumed + new.ramp_steps()).unwrap();
     assert!(after.deflection > held[0].deflection, "loading went on after the hold");
 }
+
+#[test]
+fn a_beam_broken_through_reaches_its_post_peak_stop() {
+    // At a 5 % threshold the stop waits until the beam has broken through (peak 80.8 kN/m at
+    // 6.5 um; the halves then carry a few hundred N/m). It must fire there, not load on to
+    // the deflection cap (37.5 um, about 600,000 steps): `max_steps` ends such a run as a
+    // cap. Which of `post_peak_drop`'s two rules fires is the unit tests' business.
+    let cfg = BendConfig {
+        pin_speed: 0.1,
+        ramp_steps: 500,
+        sample_every: 50,
+        post_peak_fraction: 0.05,
+        max_steps: 200_000,
+        ..BendConfig::default()
+    };
+    let r = run_bend(beam(), &cfg).unwrap();
+    assert!(r.post_peak_stop, "stopped by a cap after {} steps", r.steps);
+    let last = r.samples.last().unwrap();
+    let at_peak = r.samples.iter().find(|s| s.load == r.peak_load).unwrap();
+    assert!(last.load < 0.05 * r.peak_load);
+    assert!(last.deflection < 2.0 * at_peak.deflection, "{} against {}", last.deflection, at_peak.deflection);
+}
