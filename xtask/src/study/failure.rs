@@ -312,7 +312,8 @@ pub fn mode_map(
         x_label: "1 / Ar".into(),
         y_label: "pore content p".into(),
         x_range: (0.5, xmax + 0.5),
-        y_range: (-0.003, pmax * 1.15),
+        // Room below p = 0 for the intact markers: 5 % of the range (0.003 for fig8's grid).
+        y_range: (-0.05 * pmax, pmax * 1.15),
         series,
     };
     report(plot::write(&fig, &dir.join(&study.name)));

@@ -139,6 +139,7 @@ const STUDIES: &[(&str, &str)] = &[
     ("fig7", "Fig 7: crack maps for Ar = 1, 0.5, 0.2 at N = 30, p = 0.0212, with the failure mode (studies/fig7.json)"),
     ("fig8", "Fig 8: failure-mode map over 1/Ar and p, regions A/B/C with the seed spread (studies/fig8.json)"),
     ("fig8-shear", "Fig 8 with shear-capable bonds (studies/materials/calibrated-shear.json; studies/fig8-shear.json)"),
+    ("modes-low-p", "Failure modes of intact and low-porosity (p < 0.01) 2 x 4 mm specimens, shear-capable bonds (studies/modes-low-p.json)"),
     ("fig9", "Fig 9: stress-strain and crack-count curves per aspect ratio (studies/fig9.json, runs of fig11)"),
     ("fig11", "Fig 11: compressive strength against pore content for Ar = 1, 0.5, 0.2 (studies/fig11.json)"),
     ("fig12", "Fig 12: crack-initiation stress against pore content (studies/fig12.json, runs of fig11)"),
@@ -248,8 +249,10 @@ fn run_named(name: &str, opts: &StudyOptions, out: &Path) -> CmdResult {
             Ok(())
         }
         "table4" => table4::run(&out.join("table4")),
-        "table1" | "fig5" | "fig5-shear" | "fig7" | "fig8" | "fig8-shear" | "fig9" | "fig11" | "fig12"
-        | "fig13" => run_file(&crate::project_root().join(format!("studies/{name}.json")), &opts, out),
+        "table1" | "fig5" | "fig5-shear" | "fig7" | "fig8" | "fig8-shear" | "modes-low-p" | "fig9"
+        | "fig11" | "fig12" | "fig13" => {
+            run_file(&crate::project_root().join(format!("studies/{name}.json")), &opts, out)
+        }
         other if Path::new(other).is_file() => run_file(Path::new(other), &opts, out),
         other => Err(format!(
             "unknown study '{other}'; available: {}",
@@ -331,6 +334,9 @@ mod tests {
                 if let Err(e) = super::load_file(&path) {
                     panic!("{e}");
                 }
+                // Listed, so that `cargo xtask study list` and `all` know it.
+                let stem = path.file_stem().and_then(|s| s.to_str()).unwrap();
+                assert!(super::STUDIES.iter().any(|s| s.0 == stem), "{stem} is not in STUDIES");
                 n += 1;
             }
         }
