@@ -353,7 +353,7 @@ fn equilibrium_load(s: &BendSample) -> f64 {
 /// - on every sample over the window: an oscillation about a static load above the
 ///   threshold rises above it within each period, so a drop sustained for a whole period is
 ///   real. This catches the beam broken through, whose halves carry nothing in equilibrium
-///   (seed 2 of the calibrated 3PB at F = 1 fell from 88 kN/m to below 1 kN/m and, under
+///   (seed 2 of the calibrated 3PB at F = 1 fell from 91 kN/m to below 1 kN/m and, under
 ///   the first rule alone, would have loaded on to the deflection cap, millions of steps).
 ///
 /// Samples without a broken bond never count: a rewind's hold starts before the first break.
