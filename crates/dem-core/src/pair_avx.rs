@@ -32,7 +32,6 @@ const GROUPS: usize = 4;
 struct Geometry {
     dx: __m256d,
     dy: __m256d,
-    d2: __m256d,
     d: __m256d,
     inv_d: __m256d,
     ri: __m256d,
@@ -40,15 +39,14 @@ struct Geometry {
     inv_sum: __m256d,
 }
 
-/// Force state `(normal, shear, moment)` of a pair's bond, zeros if it has none.
+/// Force state `(normal, shear, moment)` of a pair's bond, read without a branch: a pair
+/// without a bond reads the chunk's last bond, and the caller masks such lanes to zero.
+/// `bonds` must not be empty.
 #[inline]
 fn bond_state(bonds: &[Bond], bond_base: u32, c: &Pair) -> (f64, f64, f64) {
-    if c.bond == NO_BOND {
-        (0.0, 0.0, 0.0)
-    } else {
-        let b = &bonds[(c.bond - bond_base) as usize];
-        (b.normal, b.shear, b.moment)
-    }
+    // NO_BOND - bond_base is past the end, so the min picks the last bond.
+    let b = &bonds[(c.bond.wrapping_sub(bond_base) as usize).min(bonds.len() - 1)];
+    (b.normal, b.shear, b.moment)
 }
 
 /// The pairs of one particle chunk (particles `base..`, whose forces and moments are `force`
@@ -95,8 +93,7 @@ pub(crate) fn chunk_pairs(
         splat(inp.law.tan_phi),
     );
     let n = pairs.len();
-    let none =
-        Geometry { dx: zero, dy: zero, d2: zero, d: zero, inv_d: zero, ri: zero, rj: zero, inv_sum: zero };
+    let none = Geometry { dx: zero, dy: zero, d: zero, inv_d: zero, ri: zero, rj: zero, inv_sum: zero };
     let mut geometry = [none; GROUPS];
     let mut block = 0;
     while block < n {
@@ -121,7 +118,7 @@ pub(crate) fn chunk_pairs(
             let d = _mm256_sqrt_pd(d2);
             let inv_d = _mm256_div_pd(one, d);
             let inv_sum = _mm256_div_pd(one, _mm256_add_pd(ri, rj));
-            *geo = Geometry { dx, dy, d2, d, inv_d, ri, rj, inv_sum };
+            *geo = Geometry { dx, dy, d, inv_d, ri, rj, inv_sum };
         }
         for (q, geo) in geometry.iter().enumerate().take(groups) {
             let g = block + 4 * q;
@@ -141,19 +138,26 @@ pub(crate) fn chunk_pairs(
             let wi = lanes4!(|k| omega[i[k]]);
             let wj = lanes4!(|k| omega[j[k]]);
             let shear_old = lanes4!(|k| c[k].shear);
-            let state = [
-                bond_state(bonds, bond_base, c[0]),
-                bond_state(bonds, bond_base, c[1]),
-                bond_state(bonds, bond_base, c[2]),
-                bond_state(bonds, bond_base, c[3]),
-            ];
-            let bn0 = lanes4!(|k| state[k].0);
-            let bs0 = lanes4!(|k| state[k].1);
-            let bm0 = lanes4!(|k| state[k].2);
-            let bonded_mask = lanes4!(|k| if bonded[k] { -0.0 } else { 0.0 });
+            let bonded_mask = lanes4!(|k| if bonded[k] { f64::from_bits(u64::MAX) } else { 0.0 });
+            // Zeros for the lanes without a bond, as the scalar loop has them.
+            let (bn0, bs0, bm0) = if bonds.is_empty() {
+                (zero, zero, zero)
+            } else {
+                let state = [
+                    bond_state(bonds, bond_base, c[0]),
+                    bond_state(bonds, bond_base, c[1]),
+                    bond_state(bonds, bond_base, c[2]),
+                    bond_state(bonds, bond_base, c[3]),
+                ];
+                (
+                    _mm256_and_pd(lanes4!(|k| state[k].0), bonded_mask),
+                    _mm256_and_pd(lanes4!(|k| state[k].1), bonded_mask),
+                    _mm256_and_pd(lanes4!(|k| state[k].2), bonded_mask),
+                )
+            };
 
             // PairFrame::ball_ball.
-            let Geometry { dx, dy, d2, d, inv_d, ri, rj, inv_sum } = *geo;
+            let Geometry { dx, dy, d, inv_d, ri, rj, inv_sum } = *geo;
             let apart = _mm256_cmp_pd::<_CMP_GT_OQ>(d, zero);
             let nx = _mm256_blendv_pd(one, _mm256_mul_pd(dx, inv_d), apart);
             let ny = _mm256_blendv_pd(zero, _mm256_mul_pd(dy, inv_d), apart);
@@ -238,7 +242,6 @@ pub(crate) fn chunk_pairs(
             mj = _mm256_blendv_pd(mj, _mm256_add_pd(mj, b_mj), bonded_mask);
 
             // Back to the pairs, in pair order.
-            let (d2, reach) = (lanes(d2), lanes(reach));
             let (pair_shear, fx, fy, mi, mj) =
                 (lanes(pair_shear), lanes(fx), lanes(fy), lanes(mi), lanes(mj));
             let (bn, bs, bm) = (lanes(bn), lanes(bs), lanes(bm));
@@ -246,13 +249,11 @@ pub(crate) fn chunk_pairs(
             let tensile_bits = _mm256_movemask_pd(tensile);
             let rad_lanes = lanes(rad);
             for k in 0..active {
+                // An unbonded pair out of reach (the scalar loop's early exit) needs no branch
+                // here: its lanes hold +0 shear, force and moments (not touching, since
+                // `sqrt(fl(r^2)) = r`), and adding +0 leaves the particle's sums as they are.
                 let c = &mut pairs[g + k];
                 let slot = &mut out[g + k];
-                if !bonded[k] && d2[k] >= reach[k] * reach[k] {
-                    c.shear = 0.0;
-                    *slot = JSlot::default();
-                    continue;
-                }
                 c.shear = pair_shear[k];
                 if bonded[k] {
                     let b = &mut bonds[(c.bond - bond_base) as usize];
@@ -261,16 +262,16 @@ pub(crate) fn chunk_pairs(
                     b.moment = bm[k];
                     if broke_bits & (1 << k) != 0 {
                         b.broken = true;
-                        let (i, frame) = (c.i as usize, lane_frame(nx, ny, arm_i, k));
+                        let frame = lane_frame(nx, ny, arm_i, k);
                         let (normal, tangent) = (frame.0, DVec2::new(-frame.0.y, frame.0.x));
                         let mode =
                             if tensile_bits & (1 << k) != 0 { BreakMode::Tensile } else { BreakMode::Shear };
-                        let midpoint = pos[i] + frame.1 * normal;
+                        let midpoint = pos[i[k]] + frame.1 * normal;
                         events.push(BreakEvent::new(c.bond, b, midpoint, tangent, rad_lanes[k], mode));
                         c.bond = NO_BOND;
                     }
                 }
-                let li = c.i as usize - base;
+                let li = i[k] - base;
                 let fj = DVec2::new(fx[k], fy[k]);
                 force[li] -= fj;
                 moment[li] += mi[k];
