@@ -49,6 +49,17 @@ fn bond_state(bonds: &[Bond], bond_base: u32, c: &Pair) -> (f64, f64, f64) {
     (b.normal, b.shear, b.moment)
 }
 
+/// The pairs of a group of one to four, as four lanes: lanes past the end repeat the last
+/// pair (they are computed and never stored).
+#[inline]
+fn four(cs: &[Pair]) -> [&Pair; 4] {
+    if let [a, b, c, d] = cs {
+        return [a, b, c, d];
+    }
+    let last = cs.len() - 1;
+    [&cs[0], &cs[1.min(last)], &cs[2.min(last)], &cs[3.min(last)]]
+}
+
 /// The pairs of one particle chunk (particles `base..`, whose forces and moments are `force`
 /// and `moment`, already holding `m g` and 0), as the scalar loop of `Stepper::interactions`
 /// does them: `i` side added to the particle, `j` side into `out`, bonds updated, breaks
@@ -102,9 +113,7 @@ pub(crate) fn chunk_pairs(
         // overlap with each other and with the laws, instead of each group waiting on its own.
         for (q, geo) in geometry.iter_mut().enumerate().take(groups) {
             let g = block + 4 * q;
-            let last = (n - g).min(4) - 1;
-            let c: [&Pair; 4] =
-                [&pairs[g], &pairs[g + last.min(1)], &pairs[g + last.min(2)], &pairs[g + last.min(3)]];
+            let c = four(&pairs[g..(g + 4).min(n)]);
             let (i, j) = (
                 [c[0].i as usize, c[1].i as usize, c[2].i as usize, c[3].i as usize],
                 [c[0].j as usize, c[1].j as usize, c[2].j as usize, c[3].j as usize],
@@ -123,10 +132,7 @@ pub(crate) fn chunk_pairs(
         for (q, geo) in geometry.iter().enumerate().take(groups) {
             let g = block + 4 * q;
             let active = (n - g).min(4);
-            // Lanes past the end repeat the last pair; they are computed and never stored.
-            let last = active - 1;
-            let c: [&Pair; 4] =
-                [&pairs[g], &pairs[g + last.min(1)], &pairs[g + last.min(2)], &pairs[g + last.min(3)]];
+            let c = four(&pairs[g..g + active]);
             let bonded =
                 [c[0].bond != NO_BOND, c[1].bond != NO_BOND, c[2].bond != NO_BOND, c[3].bond != NO_BOND];
             let (i, j) = (
@@ -248,12 +254,11 @@ pub(crate) fn chunk_pairs(
             let broke_bits = _mm256_movemask_pd(broke);
             let tensile_bits = _mm256_movemask_pd(tensile);
             let rad_lanes = lanes(rad);
-            for k in 0..active {
+            let (cs, slots) = (&mut pairs[g..g + active], &mut out[g..g + active]);
+            for (k, (c, slot)) in cs.iter_mut().zip(slots.iter_mut()).enumerate() {
                 // An unbonded pair out of reach (the scalar loop's early exit) needs no branch
                 // here: its lanes hold +0 shear, force and moments (not touching, since
                 // `sqrt(fl(r^2)) = r`), and adding +0 leaves the particle's sums as they are.
-                let c = &mut pairs[g + k];
-                let slot = &mut out[g + k];
                 c.shear = pair_shear[k];
                 if bonded[k] {
                     let b = &mut bonds[(c.bond - bond_base) as usize];
