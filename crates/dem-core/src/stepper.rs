@@ -76,6 +76,26 @@ type ChunkWork<'a> = (u32, &'a mut [Bond], &'a mut [Pair], &'a mut [JSlot]);
 
 /// Scratch state for stepping a [`World`]. Holds nothing that the world's future depends
 /// on: any fresh stepper continues a world bit-identically.
+///
+/// It also times its stages, which tells where a run spends its time:
+///
+/// ```
+/// use dem_core::{DVec2, Material, Stepper, World, WorldConfig};
+///
+/// let mut world = World::new(Material::table2(), WorldConfig::default())?;
+/// let r = 5e-6;
+/// for k in 0..100 {
+///     world.add_particle(DVec2::new(2.0 * r * (k % 10) as f64, 2.0 * r * (k / 10) as f64), r)?;
+/// }
+/// world.install_bonds();
+/// let mut stepper = Stepper::new();
+/// stepper.run(&mut world, 50)?;
+/// let t = stepper.stage_times();
+/// let total = t.rebuild + t.interactions + t.gather + t.walls + t.integrate;
+/// println!("interactions: {:.0} % of {total:?}", 100.0 * t.interactions.as_secs_f64() / total.as_secs_f64());
+/// assert_eq!(world.clock().step, 50);
+/// # Ok::<(), dem_core::CoreError>(())
+/// ```
 #[derive(Debug, Default)]
 pub struct Stepper {
     topology: Option<u64>,

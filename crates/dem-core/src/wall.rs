@@ -7,6 +7,27 @@ use glam::DVec2;
 use serde::{Deserialize, Serialize};
 
 /// A rigid segment wall from `p0` to `p1`.
+///
+/// A platen moving down onto a disk that rests on a fixed floor: the force the disk exerts
+/// on each wall is read back after every step, and the two balance once it is squeezed.
+///
+/// ```
+/// use dem_core::{DampingParams, DVec2, Material, Stepper, Wall, World, WorldConfig};
+///
+/// let config = WorldConfig { damping: DampingParams::QUASI_STATIC, ..WorldConfig::default() };
+/// let mut world = World::new(Material::table2(), config)?;
+/// let r = 5e-6;
+/// world.add_particle(DVec2::new(0.0, r), r)?;
+/// let floor = world.add_wall(Wall::segment(DVec2::new(-2.0 * r, 0.0), DVec2::new(2.0 * r, 0.0))?)?;
+/// let platen = Wall::segment(DVec2::new(2.0 * r, 2.0 * r), DVec2::new(-2.0 * r, 2.0 * r))?
+///     .with_velocity(DVec2::new(0.0, -0.05));
+/// let platen = world.add_wall(platen)?;
+/// Stepper::new().run(&mut world, 2_000)?;
+/// let (down, up) = (world.walls()[platen].force.y, world.walls()[floor].force.y);
+/// assert!(down > 0.0 && up < 0.0, "the disk pushes the platen up and the floor down");
+/// assert!((down + up).abs() < 0.05 * down, "near equilibrium: {down:e} against {up:e} N");
+/// # Ok::<(), dem_core::CoreError>(())
+/// ```
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct Wall {
     /// First end point (m).

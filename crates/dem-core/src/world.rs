@@ -178,6 +178,19 @@ impl World {
     }
 
     /// Adds a disk of `radius` at `pos` with the material's density; returns its index.
+    ///
+    /// Bad input is refused with an error that names the field, the value and the range:
+    ///
+    /// ```
+    /// use dem_core::{CoreError, DVec2, Material, World, WorldConfig};
+    ///
+    /// let mut world = World::new(Material::table2(), WorldConfig::default())?;
+    /// let err = world.add_particle(DVec2::ZERO, -1e-6).unwrap_err();
+    /// assert!(matches!(err, CoreError::InvalidParameter { field: "particle.radius", .. }));
+    /// assert_eq!(err.to_string(), "invalid particle.radius = -1e-6: allowed finite and > 0");
+    /// assert!(world.add_particle(DVec2::new(f64::NAN, 0.0), 1e-6).is_err());
+    /// # Ok::<(), CoreError>(())
+    /// ```
     pub fn add_particle(&mut self, pos: DVec2, radius: f64) -> Result<u32> {
         let k = self.particles.push(pos, radius, self.material.density, self.config.thickness)?;
         self.mark_stale();
@@ -866,6 +879,33 @@ impl World {
     }
 
     /// Current energies. Strain energies are evaluated from the stored forces and overlaps.
+    ///
+    /// Without damping, kinetic plus strain energy is conserved. The kinetic energy uses
+    /// half-step velocities, so the total wobbles within a period; its mean over a window does
+    /// not drift. A bonded pair (with a gap, so that only the bond acts) set vibrating:
+    ///
+    /// ```
+    /// use dem_core::{DampingParams, DVec2, Material, Stepper, World, WorldConfig};
+    ///
+    /// let config = WorldConfig { damping: DampingParams::NONE, ..WorldConfig::default() };
+    /// let mut world = World::new(Material::table2(), config)?;
+    /// let r = 5e-6;
+    /// world.add_particle(DVec2::ZERO, r)?;
+    /// world.add_particle(DVec2::new(2.0 * r + 1e-7, 0.0), r)?; // a 0.1 um gap
+    /// assert_eq!(world.install_bonds(), 1, "bonded: the material's bond_gap is 0.2 um");
+    /// world.set_velocity(1, DVec2::new(1e-3, 0.0))?;
+    /// let mut stepper = Stepper::new();
+    /// let mut total = Vec::new();
+    /// for _ in 0..5_000 {
+    ///     stepper.step(&mut world)?;
+    ///     let e = world.energies();
+    ///     total.push(e.kinetic + e.bond_strain + e.contact_strain);
+    /// }
+    /// let mean = |s: &[f64]| s.iter().sum::<f64>() / s.len() as f64;
+    /// let (first, last) = (mean(&total[..500]), mean(&total[4_500..]));
+    /// assert!((last / first - 1.0).abs() < 1e-3, "{first:e} J, then {last:e} J");
+    /// # Ok::<(), dem_core::CoreError>(())
+    /// ```
     pub fn energies(&self) -> Energies {
         let p = &self.particles;
         let t = self.config.thickness;
@@ -921,6 +961,29 @@ impl World {
     }
 
     /// Serialises the whole state to JSON (every `f64` round-trips exactly).
+    ///
+    /// A checkpoint continues bit-identically: stepping the reloaded world gives the state the
+    /// uninterrupted run reaches.
+    ///
+    /// ```
+    /// use dem_core::{DVec2, Material, Stepper, World, WorldConfig};
+    ///
+    /// let mut world = World::new(Material::table2(), WorldConfig::default())?;
+    /// let r = 5e-6;
+    /// for k in 0..4 {
+    ///     world.add_particle(DVec2::new(2.0 * r * k as f64, 0.0), r)?;
+    /// }
+    /// world.install_bonds();
+    /// world.set_velocity(3, DVec2::new(0.02, 0.01))?;
+    /// Stepper::new().run(&mut world, 200)?;
+    ///
+    /// let checkpoint = world.to_json()?;
+    /// Stepper::new().run(&mut world, 300)?;
+    /// let mut resumed = World::from_json(&checkpoint)?;
+    /// Stepper::new().run(&mut resumed, 300)?;
+    /// assert_eq!(resumed.to_json()?, world.to_json()?);
+    /// # Ok::<(), dem_core::CoreError>(())
+    /// ```
     pub fn to_json(&self) -> Result<String> {
         serde_json::to_string(self).map_err(|e| CoreError::Checkpoint(e.to_string()))
     }
