@@ -1,5 +1,5 @@
 //! Runs a study's jobs in parallel, each finished run written atomically and sealed to
-//! `<dir>/runs/<id>.json` ([`super::run_file`]); a rerun loads finished runs instead of recomputing them, so a
+//! `<dir>/runs/<id>.json` ([`super::run_file()`]); a rerun loads finished runs instead of recomputing them, so a
 //! killed study resumes where it stopped. Callers put a [`fingerprint`] of the settings into
 //! `dir`, so changed settings start a fresh cache. A job that fails or panics is recorded as failed
 //! (`<id>.failed.txt`) without stopping the others. Shards split the jobs by expected cost

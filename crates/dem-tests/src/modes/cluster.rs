@@ -45,7 +45,8 @@ pub fn near_pore(e: &Ellipse, p: DVec2, margin: f64) -> bool {
 }
 
 /// Groups `cracks` whose midpoints are at most `link` apart (transitively); with `pores`
-/// non-empty, all microcracks within `link` of one pore (see [`near_pore`]) join one group.
+/// non-empty, all microcracks within `link` of one pore (inside the pore's ellipse grown by
+/// `link` on both semi-axes) join one group.
 pub fn cluster(cracks: &[Microcrack], link: f64, pores: &[Ellipse]) -> Clusters {
     let n = cracks.len();
     let pos: Vec<DVec2> = cracks.iter().map(|c| c.midpoint).collect();
