@@ -8,7 +8,7 @@ use crate::bond::{Bond, BondLaw, BreakEvent, BreakMode, THIRD};
 use crate::lanes::{lanes, lanes4, xy4};
 use crate::pairs::{Pair, NO_BOND};
 use crate::params::ContactParams;
-use crate::stepper::JSlot;
+use crate::stepper::{in_chunk, JSlot};
 use glam::DVec2;
 use std::arch::x86_64::*;
 
@@ -62,8 +62,8 @@ fn four(cs: &[Pair]) -> [&Pair; 4] {
 
 /// The pairs of one particle chunk (particles `base..`, whose forces and moments are `force`
 /// and `moment`, already holding `m g` and 0), as the scalar loop of `Stepper::interactions`
-/// does them: `i` side added to the particle, `j` side into `out`, bonds updated, breaks
-/// pushed to `events` in pair order.
+/// does them: `i` side added to the particle, `j` side too if `j` lies in the chunk, else
+/// into the next slot of `out`; bonds updated, breaks pushed to `events` in pair order.
 #[target_feature(enable = "avx2")]
 #[allow(clippy::too_many_arguments)]
 pub(crate) fn chunk_pairs(
@@ -80,7 +80,7 @@ pub(crate) fn chunk_pairs(
     // One length for all particle arrays, so that one bounds check of an index covers them.
     let np = inp.pos.len();
     let (pos, vel, omega, radius) = (inp.pos, &inp.vel[..np], &inp.omega[..np], &inp.radius[..np]);
-    let out = &mut out[..pairs.len()];
+    let mut next_slot = 0;
     let cp = inp.contact;
     let bp = inp.law.params;
     let splat = _mm256_set1_pd;
@@ -254,8 +254,7 @@ pub(crate) fn chunk_pairs(
             let broke_bits = _mm256_movemask_pd(broke);
             let tensile_bits = _mm256_movemask_pd(tensile);
             let rad_lanes = lanes(rad);
-            let (cs, slots) = (&mut pairs[g..g + active], &mut out[g..g + active]);
-            for (k, (c, slot)) in cs.iter_mut().zip(slots.iter_mut()).enumerate() {
+            for (k, c) in pairs[g..g + active].iter_mut().enumerate() {
                 // An unbonded pair out of reach (the scalar loop's early exit) needs no branch
                 // here: its lanes hold +0 shear, force and moments (not touching, since
                 // `sqrt(fl(r^2)) = r`), and adding +0 leaves the particle's sums as they are.
@@ -280,7 +279,13 @@ pub(crate) fn chunk_pairs(
                 let fj = DVec2::new(fx[k], fy[k]);
                 force[li] -= fj;
                 moment[li] += mi[k];
-                *slot = JSlot { force: fj, moment: mj[k] };
+                if in_chunk(j[k], base, force.len()) {
+                    force[j[k] - base] += fj;
+                    moment[j[k] - base] += mj[k];
+                } else {
+                    out[next_slot] = JSlot { force: fj, moment: mj[k] };
+                    next_slot += 1;
+                }
             }
         }
         block += 4 * GROUPS;

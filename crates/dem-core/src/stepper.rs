@@ -5,10 +5,12 @@
 //!
 //! Force accumulation: the pair list is sorted by `(i, j)`, so the pairs of particle `i` as
 //! the lower index are contiguous. The interaction stage runs over fixed chunks of particles
-//! (2048 particles, `par::CHUNK`) with their pairs; it starts each particle's force at `m g` (moment 0) and adds
-//! the `i` side of its pairs directly, in pair order. The `j` side of each pair goes to a force
-//! slot, and the gather adds a particle's `j`-side slots in pair order. The summation order
-//! of every particle is thus fixed by the pair list alone, whatever the thread count.
+//! (2048 particles, `par::CHUNK`) with their pairs; it starts each particle's force at `m g`
+//! (moment 0) and adds both sides of every pair whose particles lie in the chunk directly, in
+//! pair order. The `j` side of a pair whose `j` lies in a later chunk goes to a force slot,
+//! and the gather then adds a particle's slots in pair order. The summation order of every
+//! particle is thus fixed by the pair list and the fixed chunks alone, whatever the thread
+//! count.
 //!
 //! On x86-64 CPUs with AVX2 the pair loop (with undamped contacts, the lab tests' setting)
 //! and the integration run four pairs or particles at a time (`pair_avx`,
@@ -46,7 +48,8 @@ pub struct StageTimes {
     pub integrate: Duration,
 }
 
-/// The part of a pair's force that acts on its higher particle `j`: force and moment.
+/// The part of a pair's force that acts on its higher particle `j` when `j` lies in a later
+/// chunk than `i`: force and moment.
 #[derive(Debug, Default, Clone, Copy)]
 pub(crate) struct JSlot {
     pub(crate) force: DVec2,
@@ -74,6 +77,13 @@ const FRAME_ZERO: PairFrame = PairFrame {
 /// bonds, its pairs and their slots.
 type ChunkWork<'a> = (u32, &'a mut [Bond], &'a mut [Pair], &'a mut [JSlot]);
 
+/// Whether particle `j` lies in the chunk of particles `base..base + len` (its force and
+/// moment are then added directly), rather than in a later one (through a slot).
+#[inline]
+pub(crate) fn in_chunk(j: usize, base: usize, len: usize) -> bool {
+    j.wrapping_sub(base) < len
+}
+
 /// Scratch state for stepping a [`World`]. Holds nothing that the world's future depends
 /// on: any fresh stepper continues a world bit-identically.
 ///
@@ -99,12 +109,20 @@ type ChunkWork<'a> = (u32, &'a mut [Bond], &'a mut [Pair], &'a mut [JSlot]);
 #[derive(Debug, Default)]
 pub struct Stepper {
     topology: Option<u64>,
-    /// `adj_start[p]..adj_start[p+1]` indexes `adj`: the slots of the pairs whose `j` is `p`,
-    /// in pair order.
+    /// The particles that take slots (the `j` of a pair whose `i` lies in an earlier chunk),
+    /// ascending.
+    targets: Vec<u32>,
+    /// `adj_start[t]..adj_start[t + 1]` indexes `adj`: the slots of `targets[t]`, in pair
+    /// order.
     adj_start: Vec<u32>,
     adj: Vec<u32>,
-    /// Force and moment on `j` of every pair of the list.
+    /// Particle chunk `c` holds `targets[target_split[c]..target_split[c + 1]]`.
+    target_split: Vec<u32>,
+    /// Force and moment on `j` of every pair whose `j` lies in a later chunk than its `i`, in
+    /// pair order.
     slots: Vec<JSlot>,
+    /// Particle chunk `c` writes `slots[slot_split[c]..slot_split[c + 1]]`.
+    slot_split: Vec<u32>,
     /// Particle chunk `c` (particles `c * CHUNK..`) owns the pairs
     /// `pair_split[c]..pair_split[c + 1]` (those whose `i` lies in the chunk).
     pair_split: Vec<u32>,
@@ -224,6 +242,7 @@ impl Stepper {
     /// Frees the buffers that depend on the topology; the next step rebuilds them.
     fn release_scratch(&mut self) {
         self.topology = None;
+        self.targets = Vec::new();
         self.adj_start = Vec::new();
         self.adj = Vec::new();
         self.slots = Vec::new();
@@ -232,31 +251,45 @@ impl Stepper {
     fn build_adjacency(&mut self, world: &World) {
         let n = world.particles.len();
         let pairs = &world.pairs;
-        // The j side: a counting sort of the slots by j, stable, so in pair order.
+        let crosses = |c: &Pair| c.j as usize / CHUNK != c.i as usize / CHUNK;
+        // The j side of the pairs across chunks: a counting sort of their slots by j, stable,
+        // so in pair order. Slots are numbered in pair order over those pairs alone.
         let mut start = vec![0u32; n + 1];
-        for c in pairs {
+        for c in pairs.iter().filter(|c| crosses(c)) {
             start[c.j as usize + 1] += 1;
         }
+        // The particles that take slots, and their slot ranges.
+        let targets: Vec<u32> = (0..n as u32).filter(|&p| start[p as usize + 1] > 0).collect();
         for k in 0..n {
             start[k + 1] += start[k];
         }
-        let mut adj = vec![0u32; pairs.len()];
-        // `start[j]` runs ahead while filling and ends at the next particle's start.
-        for (slot, c) in pairs.iter().enumerate() {
+        let mut adj = vec![0u32; start[n] as usize];
+        let mut fill = start.clone();
+        for (slot, c) in pairs.iter().filter(|c| crosses(c)).enumerate() {
             let j = c.j as usize;
-            adj[start[j] as usize] = slot as u32;
-            start[j] += 1;
+            adj[fill[j] as usize] = slot as u32;
+            fill[j] += 1;
         }
-        start.copy_within(0..n, 1);
-        start[0] = 0;
-        self.adj_start = start;
+        let mut adj_start: Vec<u32> = targets.iter().map(|&p| start[p as usize]).collect();
+        adj_start.push(start[n]);
+        let nchunks = n.div_ceil(CHUNK);
+        self.target_split =
+            (0..=nchunks).map(|c| targets.partition_point(|&p| (p as usize) < c * CHUNK) as u32).collect();
+        self.slots = vec![JSlot::default(); adj.len()];
+        self.targets = targets;
+        self.adj_start = adj_start;
         self.adj = adj;
-        self.slots = vec![JSlot::default(); pairs.len()];
         // Pairs per particle chunk (sorted by i), and the bonds they refer to: bond indices
         // increase along the sorted pair list, so chunk c owns bonds[bond_split[c]..bond_split[c + 1]].
-        let nchunks = n.div_ceil(CHUNK);
         self.pair_split =
             (0..=nchunks).map(|c| pairs.partition_point(|p| (p.i as usize) < c * CHUNK) as u32).collect();
+        let mut slot_split = Vec::with_capacity(nchunks + 1);
+        slot_split.push(0u32);
+        for c in 0..nchunks {
+            let own = &pairs[self.pair_split[c] as usize..self.pair_split[c + 1] as usize];
+            slot_split.push(slot_split[c] + own.iter().filter(|c| crosses(c)).count() as u32);
+        }
+        self.slot_split = slot_split;
         let mut split = vec![world.bonds.len() as u32; nchunks + 1];
         for c in (0..nchunks).rev() {
             let first = pairs[self.pair_split[c] as usize..self.pair_split[c + 1] as usize]
@@ -273,8 +306,9 @@ impl Stepper {
 
     /// Contact and bond forces of every pair, in parallel over fixed chunks of particles with
     /// the pairs whose `i` they hold; each chunk owns the contiguous range of bonds its pairs
-    /// refer to. The chunk's particle forces start at `m g` and take the `i` side of their
-    /// pairs; the `j` side goes to the slots. Breaks are recorded in pair order (bond order).
+    /// refer to. The chunk's particle forces start at `m g` and take both sides of the pairs
+    /// within the chunk; the `j` side of a pair into a later chunk goes to a slot. Breaks are
+    /// recorded in pair order (bond order).
     fn interactions(&mut self, world: &mut World) {
         let g = world.config.gravity;
         let p = &mut world.particles;
@@ -302,7 +336,8 @@ impl Stepper {
             let len = (self.pair_split[c + 1] - self.pair_split[c]) as usize;
             let (pairs, tail) = std::mem::take(&mut rest_pairs).split_at_mut(len);
             rest_pairs = tail;
-            let (slots, tail) = std::mem::take(&mut rest_slots).split_at_mut(len);
+            let own_slots = (self.slot_split[c + 1] - self.slot_split[c]) as usize;
+            let (slots, tail) = std::mem::take(&mut rest_slots).split_at_mut(own_slots);
             rest_slots = tail;
             work.push((lo, bonds, pairs, slots));
         }
@@ -350,7 +385,8 @@ impl Stepper {
                 }
                 let mut frames = [FRAME_ZERO; BLOCK];
                 let mut inv_sums = [0.0; BLOCK];
-                for (pairs, out) in pairs.chunks_mut(BLOCK).zip(out.chunks_mut(BLOCK)) {
+                let mut next_slot = 0;
+                for pairs in pairs.chunks_mut(BLOCK) {
                     // First the frames of a block of pairs: they do not depend on each other, so
                     // their square roots and divisions overlap instead of forming one chain per pair.
                     for (k, c) in pairs.iter().enumerate() {
@@ -359,15 +395,19 @@ impl Stepper {
                         frames[k] = PairFrame::ball_ball(pos[i], pos[j], ri, rj);
                         inv_sums[k] = 1.0 / (ri + rj);
                     }
-                    for (k, (c, slot)) in pairs.iter_mut().zip(out.iter_mut()).enumerate() {
+                    for (k, c) in pairs.iter_mut().enumerate() {
                         let (i, j) = (c.i as usize, c.j as usize);
                         let (ri, rj) = (radius[i], radius[j]);
                         let (xi, xj) = (pos[i], pos[j]);
                         let reach = ri + rj;
+                        let local_j = in_chunk(j, base, force.len());
                         if c.bond == NO_BOND && xi.distance_squared(xj) >= reach * reach {
-                            // No force: the i side would add zeros.
+                            // No force: the sides would add zeros.
                             c.shear = 0.0;
-                            *slot = JSlot::default();
+                            if !local_j {
+                                out[next_slot] = JSlot::default();
+                                next_slot += 1;
+                            }
                             continue;
                         }
                         let frame = frames[k];
@@ -422,7 +462,13 @@ impl Stepper {
                         let li = i - base;
                         force[li] -= pf.force_j;
                         moment[li] += pf.moment_i;
-                        *slot = JSlot { force: pf.force_j, moment: pf.moment_j };
+                        if local_j {
+                            force[j - base] += pf.force_j;
+                            moment[j - base] += pf.moment_j;
+                        } else {
+                            out[next_slot] = JSlot { force: pf.force_j, moment: pf.moment_j };
+                            next_slot += 1;
+                        }
                     }
                 }
                 events
@@ -436,24 +482,25 @@ impl Stepper {
         }
     }
 
-    /// Adds the `j` side of every pair to its particle, in pair order (parallel over fixed
-    /// chunks of particles).
+    /// Adds the slots (the `j` side of the pairs across chunks) to their particles, in pair
+    /// order (parallel over fixed chunks of particles).
     fn gather(&mut self, world: &mut World) {
         let p = &mut world.particles;
-        let (adj_start, adj, slots) = (&self.adj_start, &self.adj, &self.slots);
+        let (targets, adj_start, adj, slots) = (&self.targets, &self.adj_start, &self.adj, &self.slots);
+        let split = &self.target_split;
         p.force.par_chunks_mut(CHUNK).zip(p.moment.par_chunks_mut(CHUNK)).enumerate().for_each(
             |(chunk, (force, moment))| {
                 let base = chunk * CHUNK;
-                let starts = &adj_start[base..=base + force.len()];
-                for (k, (f, m)) in force.iter_mut().zip(moment.iter_mut()).enumerate() {
-                    let (mut fsum, mut msum) = (*f, *m);
-                    for &e in &adj[starts[k] as usize..starts[k + 1] as usize] {
+                for t in split[chunk] as usize..split[chunk + 1] as usize {
+                    let k = targets[t] as usize - base;
+                    let (mut fsum, mut msum) = (force[k], moment[k]);
+                    for &e in &adj[adj_start[t] as usize..adj_start[t + 1] as usize] {
                         let s = &slots[e as usize];
                         fsum += s.force;
                         msum += s.moment;
                     }
-                    *f = fsum;
-                    *m = msum;
+                    force[k] = fsum;
+                    moment[k] = msum;
                 }
             },
         );

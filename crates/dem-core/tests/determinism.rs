@@ -117,7 +117,7 @@ fn state_digest_after_1000_steps_is_pinned() {
     let digest = state_digest(&w);
     assert_eq!(
         digest,
-        0xc922_2ec3_3cf2_01fb,
+        0xa904_a2a8_7c6e_3fda,
         "state digest {digest:#018x} after 1000 steps ({} cracks)",
         w.cracks().len()
     );

@@ -247,11 +247,12 @@ fn a_fast_pin_does_not_strike_the_beam() {
     assert!(imbalance(&old) > 0.9, "the one-step ramp should strike: {}", imbalance(&old));
     assert!(imbalance(&new) < 0.5, "the period ramp struck: {}", imbalance(&new));
     assert!(new.ramp_steps() > 1000, "ramp {} steps", new.ramp_steps());
-    // The peak is a sample in equilibrium, and the strike cost the old run a rewind to near
-    // the start (its first break came from the strike).
+    // The peak is a sample in equilibrium. (What the strike does to the rest of the old run
+    // depends on the last bits of the arithmetic: a rewind to near the start under results
+    // revision 4, a stop on a load drop of the ringing beam after 7,400 steps under revision
+    // 5. Either is wrong, and neither is asserted here.)
     let at_peak = new.samples.iter().find(|s| s.load == new.peak).unwrap();
     assert!((at_peak.reaction - at_peak.load).abs() <= EQUILIBRIUM_TOLERANCE * at_peak.load);
-    assert!(new.steps < old.steps, "{} vs {}", new.steps, old.steps);
     // After the rewind the pin held still until the beam was at rest: the deflection did not
     // change, and the samples of the last flexural period of the hold were balanced.
     use dem_tests::bending::{Settling, SETTLE_TOLERANCE};

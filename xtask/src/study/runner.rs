@@ -25,7 +25,7 @@ pub struct Job<T> {
 /// Revision of the results: bump it with any change that alters what the same settings
 /// compute (a new genesis or contact algorithm, say). Changed defaults need no bump: the
 /// [`fingerprint`] covers them.
-pub const RESULTS_REVISION: u32 = 4;
+pub const RESULTS_REVISION: u32 = 5;
 
 /// The defaults every run inherits (genesis, Table 2, UCS and bending settings) and
 /// [`RESULTS_REVISION`], as JSON.
