@@ -10,7 +10,21 @@ use serde::{Deserialize, Serialize};
 pub const NO_BOND: u32 = u32::MAX;
 
 /// A potential ball-ball contact (within the skin, or bonded) and its shear history.
+///
+/// Packed to 4-byte alignment: 20 bytes instead of 24, for a list that holds about three
+/// pairs per particle and is streamed through at every step (`docs/performance.md`). Fields
+/// are read and written by value; a reference to `shear` is not allowed (it may be
+/// unaligned), so macros that borrow their arguments take a copy in braces:
+///
+/// ```
+/// use dem_core::pairs::{Pair, NO_BOND};
+///
+/// let pair = Pair { i: 0, j: 1, shear: 2.5e-3, bond: NO_BOND };
+/// assert_eq!({ pair.shear }, 2.5e-3);
+/// assert_eq!(std::mem::size_of::<Pair>(), 20);
+/// ```
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[repr(C, packed(4))]
 pub struct Pair {
     /// Lower particle index.
     pub i: u32,
