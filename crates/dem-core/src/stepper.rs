@@ -251,31 +251,40 @@ impl Stepper {
     fn build_adjacency(&mut self, world: &World) {
         let n = world.particles.len();
         let pairs = &world.pairs;
+        let nchunks = n.div_ceil(CHUNK);
         let crosses = |c: &Pair| c.j as usize / CHUNK != c.i as usize / CHUNK;
         // The j side of the pairs across chunks: a counting sort of their slots by j, stable,
-        // so in pair order. Slots are numbered in pair order over those pairs alone.
+        // so in pair order. Slots are numbered in pair order over those pairs alone, so chunk
+        // c's slots follow those of the chunks before it.
         let mut start = vec![0u32; n + 1];
+        let mut slot_split = vec![0u32; nchunks + 1];
         for c in pairs.iter().filter(|c| crosses(c)) {
             start[c.j as usize + 1] += 1;
+            slot_split[c.i as usize / CHUNK + 1] += 1;
         }
-        // The particles that take slots, and their slot ranges.
+        for c in 0..nchunks {
+            slot_split[c + 1] += slot_split[c];
+        }
+        // The particles that take slots.
         let targets: Vec<u32> = (0..n as u32).filter(|&p| start[p as usize + 1] > 0).collect();
         for k in 0..n {
             start[k + 1] += start[k];
         }
         let mut adj = vec![0u32; start[n] as usize];
-        let mut fill = start.clone();
+        // `start[j]` runs ahead while filling and ends at the next particle's start.
         for (slot, c) in pairs.iter().filter(|c| crosses(c)).enumerate() {
             let j = c.j as usize;
-            adj[fill[j] as usize] = slot as u32;
-            fill[j] += 1;
+            adj[start[j] as usize] = slot as u32;
+            start[j] += 1;
         }
-        let mut adj_start: Vec<u32> = targets.iter().map(|&p| start[p as usize]).collect();
+        // So `start[p]` is now where particle p + 1's slots begin.
+        let mut adj_start: Vec<u32> =
+            targets.iter().map(|&p| if p == 0 { 0 } else { start[p as usize - 1] }).collect();
         adj_start.push(start[n]);
-        let nchunks = n.div_ceil(CHUNK);
         self.target_split =
             (0..=nchunks).map(|c| targets.partition_point(|&p| (p as usize) < c * CHUNK) as u32).collect();
         self.slots = vec![JSlot::default(); adj.len()];
+        self.slot_split = slot_split;
         self.targets = targets;
         self.adj_start = adj_start;
         self.adj = adj;
@@ -283,13 +292,6 @@ impl Stepper {
         // increase along the sorted pair list, so chunk c owns bonds[bond_split[c]..bond_split[c + 1]].
         self.pair_split =
             (0..=nchunks).map(|c| pairs.partition_point(|p| (p.i as usize) < c * CHUNK) as u32).collect();
-        let mut slot_split = Vec::with_capacity(nchunks + 1);
-        slot_split.push(0u32);
-        for c in 0..nchunks {
-            let own = &pairs[self.pair_split[c] as usize..self.pair_split[c + 1] as usize];
-            slot_split.push(slot_split[c] + own.iter().filter(|c| crosses(c)).count() as u32);
-        }
-        self.slot_split = slot_split;
         let mut split = vec![world.bonds.len() as u32; nchunks + 1];
         for c in (0..nchunks).rev() {
             let first = pairs[self.pair_split[c] as usize..self.pair_split[c + 1] as usize]
