@@ -2,7 +2,8 @@
 //!
 //! - `cargo xtask bench step`: throughput on a bonded, randomly packed specimen of N disks at
 //!   Table 2 radii (packed by dem-pack with a shortened genesis: the bench measures stepping,
-//!   not packing quality), printed as one JSON line.
+//!   not packing quality), printed as one JSON line. `--save-world F` writes that specimen,
+//!   `--world F` steps a saved one instead of packing (to time two builds on one specimen).
 //! - `cargo xtask bench scaling`: throughput and peak memory against N on a bonded hexagonal
 //!   lattice (packing a million disks with dem-pack would take far longer than stepping them).
 //!   Each size runs in a fresh child process (`bench scaling-child`), so that its peak resident
@@ -12,7 +13,7 @@
 
 use crate::CmdResult;
 use clap::{Args, Subcommand};
-use dem_core::Stepper;
+use dem_core::{Stepper, World};
 use dem_pack::{GenesisControl, PackSpec};
 use std::time::Instant;
 
@@ -78,6 +79,14 @@ pub struct StepArgs {
     /// Seed of the packing.
     #[arg(long, default_value_t = 1)]
     seed: u64,
+    /// Steps this saved world (a `World::save` file, e.g. written by `--save-world`) instead
+    /// of packing one; `--particles` and `--seed` are then ignored. Two builds timed on the
+    /// same file step the same specimen, even when one of them changes the physics.
+    #[arg(long)]
+    world: Option<std::path::PathBuf>,
+    /// Writes the specimen to this file before the timed steps.
+    #[arg(long)]
+    save_world: Option<std::path::PathBuf>,
 }
 
 /// Runs a benchmark.
@@ -118,9 +127,14 @@ fn step(a: StepArgs) -> CmdResult {
     };
     let pool = rayon::ThreadPoolBuilder::new().num_threads(a.threads).build().map_err(|e| e.to_string())?;
     let t_pack = Instant::now();
-    let asm = pool.install(|| dem_pack::pack(&spec)).map_err(|e| e.to_string())?;
-    let pack_seconds = t_pack.elapsed().as_secs_f64();
-    let mut world = asm.world;
+    let mut world = match &a.world {
+        Some(path) => World::load(path).map_err(|e| format!("--world {}: {e}", path.display()))?,
+        None => pool.install(|| dem_pack::pack(&spec)).map_err(|e| e.to_string())?.world,
+    };
+    let pack_seconds = if a.world.is_some() { None } else { Some(t_pack.elapsed().as_secs_f64()) };
+    if let Some(path) = &a.save_world {
+        world.save(path).map_err(|e| format!("--save-world {}: {e}", path.display()))?;
+    }
     let mut stepper = Stepper::new();
     let result: Result<f64, String> = pool.install(|| {
         stepper.step(&mut world).map_err(|e| e.to_string())?;
