@@ -126,12 +126,15 @@ fn step(a: StepArgs) -> CmdResult {
         ..base
     };
     let pool = rayon::ThreadPoolBuilder::new().num_threads(a.threads).build().map_err(|e| e.to_string())?;
-    let t_pack = Instant::now();
-    let mut world = match &a.world {
-        Some(path) => World::load(path).map_err(|e| format!("--world {}: {e}", path.display()))?,
-        None => pool.install(|| dem_pack::pack(&spec)).map_err(|e| e.to_string())?.world,
+    // A loaded world has no packing time (`pack_seconds` is null).
+    let (mut world, pack_seconds) = match &a.world {
+        Some(path) => (World::load(path).map_err(|e| format!("--world {}: {e}", path.display()))?, None),
+        None => {
+            let t_pack = Instant::now();
+            let asm = pool.install(|| dem_pack::pack(&spec)).map_err(|e| e.to_string())?;
+            (asm.world, Some(t_pack.elapsed().as_secs_f64()))
+        }
     };
-    let pack_seconds = if a.world.is_some() { None } else { Some(t_pack.elapsed().as_secs_f64()) };
     if let Some(path) = &a.save_world {
         world.save(path).map_err(|e| format!("--save-world {}: {e}", path.display()))?;
     }
