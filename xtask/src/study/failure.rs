@@ -4,7 +4,7 @@
 
 use super::modulus::mean_sd;
 use super::runner::write_atomic;
-use super::strength::{StrengthRun, StrengthStudy};
+use super::strength::{RecordedFailure, StrengthRun, StrengthStudy};
 use super::StudyOptions;
 use crate::crackmap::{CrackMap, RoseDiagram};
 use crate::plot::{self, Figure, Kind, Series};
@@ -54,12 +54,28 @@ pub struct ModeRow {
     pub mode_label: String,
 }
 
-fn analyse(r: &StrengthRun) -> Result<FailureAnalysis, String> {
+/// The failure analysis of a run's crack list.
+pub(super) fn analyse(r: &StrengthRun) -> Result<FailureAnalysis, String> {
     analyse_microcracks(&r.microcracks, &r.specimen, &r.pores, r.mean_radius, &ModeConfig::default())
         .map_err(|e| e.to_string())
 }
 
-fn row(r: &StrengthRun, a: &FailureAnalysis) -> ModeRow {
+/// A run's failure measures and mode, with the whole analysis when the run has its crack
+/// list (a committed record keeps only the measures and the mode).
+struct Analysed {
+    failure: RecordedFailure,
+    full: Option<FailureAnalysis>,
+}
+
+fn analysed_one(r: &StrengthRun) -> Result<Analysed, String> {
+    if let (true, Some(f)) = (r.microcracks.is_empty(), &r.failure) {
+        return Ok(Analysed { failure: f.clone(), full: None });
+    }
+    let a = analyse(r)?;
+    Ok(Analysed { failure: RecordedFailure { features: a.features.clone(), mode: a.mode }, full: Some(a) })
+}
+
+fn row(r: &StrengthRun, a: &RecordedFailure) -> ModeRow {
     let f = &a.features;
     ModeRow {
         seed: r.key.seed,
@@ -84,9 +100,9 @@ fn row(r: &StrengthRun, a: &FailureAnalysis) -> ModeRow {
 }
 
 /// Runs sorted by aspect ratio (intact first), pore content and seed, with their analyses.
-fn analysed(runs: &[StrengthRun]) -> Result<Vec<(&StrengthRun, FailureAnalysis)>, String> {
-    let mut out: Vec<(&StrengthRun, FailureAnalysis)> =
-        runs.iter().map(|r| analyse(r).map(|a| (r, a))).collect::<Result<_, _>>()?;
+fn analysed(runs: &[StrengthRun]) -> Result<Vec<(&StrengthRun, Analysed)>, String> {
+    let mut out: Vec<(&StrengthRun, Analysed)> =
+        runs.iter().map(|r| analysed_one(r).map(|a| (r, a))).collect::<Result<_, _>>()?;
     out.sort_by(|a, b| {
         (a.0.key.aspect_ratio, a.0.key.p, a.0.key.seed)
             .partial_cmp(&(b.0.key.aspect_ratio, b.0.key.p, b.0.key.seed))
@@ -158,7 +174,7 @@ fn write_outputs(
     write_atomic(&dir.join(format!("{}.csv", study.name)), &csv)?;
     let summary = serde_json::json!({
         "study": study.name, "scale": opts.scale, "version": env!("CARGO_PKG_VERSION"),
-        "material": study.material.as_deref().unwrap_or("table2"),
+        "material": super::strength::opts_material(study, opts),
         "seeds": rows.iter().map(|r| r.seed).collect::<std::collections::BTreeSet<_>>(),
         "rule": "docs/modes.md", "settings": ModeConfig::default(),
         "points": rows, "table5": table5(rows), "extra": extra,
@@ -187,7 +203,13 @@ pub fn crack_maps(
     std::fs::create_dir_all(&maps).map_err(|e| e.to_string())?;
     let all = analysed(runs)?;
     let mut rows = Vec::new();
-    for (r, a) in &all {
+    let mut without_cracks = 0;
+    for (r, an) in &all {
+        rows.push(row(r, &an.failure));
+        let Some(a) = &an.full else {
+            without_cracks += 1;
+            continue;
+        };
         let k = &r.key;
         let (stem, title) = if k.count == 0 {
             (format!("{}_s{}_intact", study.name, k.seed), format!("intact, seed {}", k.seed))
@@ -221,7 +243,12 @@ pub fn crack_maps(
             bins: a.config.rose_bins,
         };
         report(plot::write_render(&rose, &maps.join(format!("{stem}_rose"))));
-        rows.push(row(r, a));
+    }
+    if without_cracks > 0 {
+        eprintln!(
+            "{without_cracks} runs come from committed records, which keep no crack list: their modes \
+             are in the summary, their maps are not drawn (recompute them with a run cache)"
+        );
     }
     write_outputs(study, opts, &rows, serde_json::Value::Null, dir)
 }
@@ -244,7 +271,7 @@ pub fn mode_map(
     dir: &Path,
 ) -> Result<(), String> {
     let all = analysed(runs)?;
-    let rows: Vec<ModeRow> = all.iter().map(|(r, a)| row(r, a)).collect();
+    let rows: Vec<ModeRow> = all.iter().map(|(r, a)| row(r, &a.failure)).collect();
     let seeds: Vec<u64> =
         rows.iter().map(|r| r.seed).collect::<std::collections::BTreeSet<_>>().into_iter().collect();
     let offset = |seed: u64| {
@@ -265,10 +292,10 @@ pub fn mode_map(
         let x = 1.0 / ar;
         let mut per_seed: BTreeMap<u64, Vec<(f64, FailureMode)>> = BTreeMap::new();
         for (r, a) in &all {
-            let k = &r.key;
+            let (k, mode) = (&r.key, a.failure.mode);
             if k.count == 0 || k.aspect_ratio == ar {
-                per_seed.entry(k.seed).or_default().push((k.p + 0.0, a.mode));
-                points.entry(a.mode).or_default().push((x + offset(k.seed), k.p, 0.0));
+                per_seed.entry(k.seed).or_default().push((k.p + 0.0, mode));
+                points.entry(mode).or_default().push((x + offset(k.seed), k.p, 0.0));
                 pmax = pmax.max(k.p);
             }
         }

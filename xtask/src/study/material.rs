@@ -31,10 +31,24 @@ pub fn resolve(name: Option<&str>, file: &Path) -> Result<Option<SpecimenMateria
 /// The fingerprint of a pore study's run cache over `settings` and its material; Table 2
 /// (`None`) leaves it that of `settings` alone, as before studies had a material.
 pub fn cache_fingerprint<T: Serialize>(material: Option<&SpecimenMaterial>, settings: &T) -> String {
+    cache_fingerprint_at(material, settings, super::runner::RESULTS_REVISION)
+}
+
+/// [`cache_fingerprint`] under results revision `revision` (for older committed records).
+pub fn cache_fingerprint_at<T: Serialize>(
+    material: Option<&SpecimenMaterial>,
+    settings: &T,
+    revision: u32,
+) -> String {
     match material {
-        None => super::runner::fingerprint(settings),
-        Some(m) => super::runner::fingerprint(&(settings, m)),
+        None => super::runner::fingerprint_at(settings, revision),
+        Some(m) => super::runner::fingerprint_at(&(settings, m), revision),
     }
+}
+
+/// The material name that applies at `scale`: the scale's own, else the study's.
+pub fn of_scale<'a>(study: Option<&'a str>, scale: &'a super::spec::PoreScale) -> Option<&'a str> {
+    scale.material.as_deref().or(study)
 }
 
 /// Packs a pore-study specimen of `spec` in the study's material (Table 2 when `None`);

@@ -8,6 +8,7 @@ pub(crate) mod failure;
 mod json_path;
 mod material;
 pub(crate) mod modulus;
+pub mod records;
 pub mod run_file;
 pub mod runner;
 #[cfg(test)]
@@ -33,7 +34,8 @@ pub struct StudyArgs {
     name: String,
     /// With `merge`: the study whose shards to merge.
     target: Option<String>,
-    /// `quick` (coarse, minutes) or `paper` (Table 2 resolution, all seeds).
+    /// `quick` (coarse, minutes), `full` (the paper's specimen and pore grid at F = 2, five
+    /// seeds; from the committed records where they exist) or `paper` (Table 2 resolution).
     #[arg(long, default_value = "quick")]
     scale: String,
     /// Use seeds 1..=K instead of the scale's seed list.
@@ -63,6 +65,14 @@ pub struct StudyArgs {
     /// Snapshots at peak, 80 % post-peak and end of each failure run computed now.
     #[arg(long)]
     vtk_events: bool,
+    /// Folder of the committed run records of scales with `"records": true` (relative to
+    /// the project root unless absolute).
+    #[arg(long, default_value = records::DEFAULT_DIR)]
+    records: PathBuf,
+    /// Also use the records of this older results revision where this revision has none
+    /// (the figure and summary then say so).
+    #[arg(long)]
+    accept_revision: Option<u32>,
     /// Slurm job arrays instead of a local run (`--slurm`, see docs/cluster.md).
     #[command(flatten)]
     slurm: slurm::SlurmArgs,
@@ -105,6 +115,10 @@ pub struct StudyOptions {
     pub sets: Option<Vec<String>>,
     /// Table 1 studies: only these tests.
     pub tests: Option<Vec<String>>,
+    /// Root folder of the committed run records ([`records`]).
+    pub records: PathBuf,
+    /// Older results revisions whose records are accepted.
+    pub accept_revisions: Vec<u32>,
 }
 
 impl StudyOptions {
@@ -120,6 +134,8 @@ impl StudyOptions {
             vtk: VtkRequest::default(),
             sets: None,
             tests: None,
+            records: crate::project_root().join(records::DEFAULT_DIR),
+            accept_revisions: Vec::new(),
         }
     }
 
@@ -200,14 +216,28 @@ pub fn run(args: StudyArgs) -> CmdResult {
     if args.seeds == Some(0) {
         return Err("--seeds must be >= 1 (seeds 1..=K), got 0".into());
     }
-    if !matches!(args.scale.as_str(), "quick" | "paper") {
-        return Err(format!("--scale must be quick or paper, got '{}'", args.scale));
+    if !matches!(args.scale.as_str(), "quick" | "full" | "paper") {
+        return Err(format!("--scale must be quick, full or paper, got '{}'", args.scale));
+    }
+    if let Some(r) = args.accept_revision {
+        if r == 0 || r > runner::RESULTS_REVISION {
+            return Err(format!(
+                "--accept-revision must be an earlier results revision, 1 to {}, got {r}",
+                runner::RESULTS_REVISION
+            ));
+        }
     }
     let mut opts = StudyOptions {
         shard: parse_shard(&args.shard)?,
         vtk: VtkRequest { every: args.vtk_every, events: args.vtk_events || args.vtk_every > 0 },
         sets: args.sets.as_ref().map(|s| s.split(',').map(|n| n.trim().to_string()).collect()),
         tests: args.tests.as_ref().map(|s| s.split(',').map(|n| n.trim().to_string()).collect()),
+        records: if args.records.is_absolute() {
+            args.records.clone()
+        } else {
+            crate::project_root().join(&args.records)
+        },
+        accept_revisions: args.accept_revision.into_iter().collect(),
         ..StudyOptions::local(&args.scale, args.seeds, args.jobs)
     };
     let name = match (args.name.as_str(), &args.target) {

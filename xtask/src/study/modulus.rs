@@ -91,7 +91,7 @@ pub fn run(study: &ModulusStudy, opts: &StudyOptions, source: &Path, dir: &Path)
     };
     // Every run is a UCS run: the UCS set-up revision is part of the cache's fingerprint.
     let test = study.test.at(scale);
-    let material = material::resolve(study.material.as_deref(), source)?;
+    let material = material::resolve(material::of_scale(study.material.as_deref(), scale), source)?;
     let settings = (scale, &study.aspect_ratios, &study.pores, &test, dem_tests::ucs::SETUP_REVISION);
     let fp = material::cache_fingerprint(material.as_ref(), &settings);
     let cache = dir.join(format!("cache-{}-{fp}", opts.scale));

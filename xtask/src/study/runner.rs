@@ -5,6 +5,7 @@
 //! (`<id>.failed.txt`) without stopping the others. Shards split the jobs by expected cost
 //! ([`super::shard`]); each shard writes only its own run files.
 
+use super::records::Records;
 use serde::{de::DeserializeOwned, Serialize};
 use std::path::{Path, PathBuf};
 use std::sync::atomic::{AtomicUsize, Ordering};
@@ -29,9 +30,9 @@ pub const RESULTS_REVISION: u32 = 5;
 
 /// The defaults every run inherits (genesis, Table 2, UCS and bending settings) and
 /// [`RESULTS_REVISION`], as JSON.
-fn model_defaults() -> String {
+fn model_defaults(revision: u32) -> String {
     let defaults = serde_json::json!({
-        "revision": RESULTS_REVISION,
+        "revision": revision,
         "pack": dem_pack::PackSpec::default(),
         "material": dem_core::Material::table2(),
         "ucs": dem_tests::ucs::UcsConfig::default(),
@@ -46,7 +47,13 @@ fn model_defaults() -> String {
 /// their JSON): run caches are kept per fingerprint, so neither an edited study file nor a
 /// new version with other defaults reuses runs made with other settings.
 pub fn fingerprint<T: Serialize>(config: &T) -> String {
-    let text = serde_json::to_string(config).unwrap_or_default() + &model_defaults();
+    fingerprint_at(config, RESULTS_REVISION)
+}
+
+/// The [`fingerprint`] that the same settings had under results revision `revision` (the
+/// other model defaults as today's): where the records of an older revision live.
+pub fn fingerprint_at<T: Serialize>(config: &T, revision: u32) -> String {
+    let text = serde_json::to_string(config).unwrap_or_default() + &model_defaults(revision);
     let mut h: u64 = 0xcbf2_9ce4_8422_2325;
     for b in text.bytes() {
         h ^= b as u64;
@@ -100,6 +107,18 @@ pub fn run_jobs<T: Serialize + DeserializeOwned + Send>(
     jobs: Vec<Job<T>>,
     opts: &super::StudyOptions,
 ) -> Result<Outcomes<T>, String> {
+    run_jobs_recorded(dir, jobs, opts, None)
+}
+
+/// As [`run_jobs`], with committed [`Records`]: a job whose run file is missing from the cache
+/// is read from its record if there is one (computing nothing), and every run finished or
+/// found in the cache gets its record written if it has none yet.
+pub fn run_jobs_recorded<T: Serialize + DeserializeOwned + Send>(
+    dir: &Path,
+    jobs: Vec<Job<T>>,
+    opts: &super::StudyOptions,
+    records: Option<&Records<T>>,
+) -> Result<Outcomes<T>, String> {
     let (threads, shard) = (opts.jobs, if opts.merge { (0, 1) } else { opts.shard });
     let runs = dir.join("runs");
     std::fs::create_dir_all(&runs).map_err(|e| format!("{}: {e}", runs.display()))?;
@@ -110,7 +129,7 @@ pub fn run_jobs<T: Serialize + DeserializeOwned + Send>(
             .map(|j| PlannedJob {
                 id: j.id.clone(),
                 cost: j.cost,
-                done: cached::<T>(&path_of(&j.id)).is_some(),
+                done: cached::<T>(&path_of(&j.id)).is_some() || records.is_some_and(|r| r.has(&j.id)),
             })
             .collect();
         plan.lock().map_err(|_| "plan lock poisoned".to_string())?.push((runs.clone(), list));
@@ -138,7 +157,17 @@ pub fn run_jobs<T: Serialize + DeserializeOwned + Send>(
         .map_err(|e| e.to_string())?;
     let run_one = |job: &Job<T>| -> Outcome<T> {
         let path = path_of(&job.id);
-        if let Some(v) = cached::<T>(&path) {
+        let found = cached::<T>(&path)
+            .inspect(|v| {
+                // A run cached before its scale kept records gets its record now.
+                if let Some(r) = records {
+                    if let Err(e) = r.write(&job.id, v) {
+                        eprintln!("  record of {} not written: {e}", job.id);
+                    }
+                }
+            })
+            .or_else(|| records.and_then(|r| r.read(&job.id)));
+        if let Some(v) = found {
             done.fetch_add(1, Ordering::SeqCst);
             costs.lock().unwrap_or_else(|e| e.into_inner()).1 -= job.cost;
             if let Some(b) = &bar {
@@ -161,11 +190,13 @@ pub fn run_jobs<T: Serialize + DeserializeOwned + Send>(
             });
         let failure_note = runs.join(format!("{}.failed.txt", job.id));
         let outcome = match outcome {
-            Ok(v) => super::run_file::write(&path, &v).map(|_| {
-                // A retried run that now succeeds leaves no stale failure note.
-                let _ = std::fs::remove_file(&failure_note);
-                v
-            }),
+            Ok(v) => super::run_file::write(&path, &v)
+                .and_then(|_| records.map_or(Ok(()), |r| r.write(&job.id, &v)))
+                .map(|_| {
+                    // A retried run that now succeeds leaves no stale failure note.
+                    let _ = std::fs::remove_file(&failure_note);
+                    v
+                }),
             Err(e) => {
                 let _ = write_atomic(&failure_note, &e);
                 Err(e)

@@ -36,6 +36,16 @@ pub struct PoreScale {
     /// same strain rate (`docs/validation.md`, "The nominal speed of the quick pore specimens").
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub platen_speed: Option<f64>,
+    /// Material of this scale, in place of the study's `material` (as that field is read,
+    /// see [`super::material::resolve`]); absent: the study's. A coarser resolution needs its
+    /// own calibrated set to meet Table 1.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub material: Option<String>,
+    /// Whether each finished run of this scale also writes a compact record into the
+    /// repository (`studies/results/`, see [`super::records`]), so that a fresh clone
+    /// regenerates the figures without computing a run; absent: false.
+    #[serde(default, skip_serializing_if = "std::ops::Not::not")]
+    pub records: bool,
 }
 
 /// Pore placement policy of a study.
@@ -282,6 +292,11 @@ impl ModulusStudy {
         self.test.validate(&mut p);
         if let Err(e) = super::material::resolve(self.material.as_deref(), file) {
             p.0.push(e);
+        }
+        for (name, scale) in &self.scales {
+            if let Err(e) = super::material::resolve(scale.material.as_deref(), file) {
+                p.0.push(format!("scales.{name}: {e}"));
+            }
         }
         p.into_result(file)
     }

@@ -90,6 +90,8 @@ mod tests {
             counts: vec![10],
             b2_um: vec![40.0],
             platen_speed: None,
+            material: None,
+            records: false,
         };
         let file = crate::project_root().join("studies/fig11.json");
         let cal = super::super::material::resolve(Some("calibrated"), &file).unwrap().unwrap();

@@ -6,7 +6,7 @@
 
 use super::material;
 use super::modulus::{mean_sd, placed, pore_settings, setting_cost, shard_outcome, PoreRunKey};
-use super::runner::{run_jobs, write_atomic, Job};
+use super::runner::{run_jobs_recorded, write_atomic, Job};
 use super::spec::{validate_aspect_ratios, validate_scales, PorePolicy, PoreScale, Problems};
 use super::specimens::LazySpecimen;
 use super::StudyOptions;
@@ -145,6 +145,11 @@ impl StrengthStudy {
         if let Err(e) = material::resolve(self.material.as_deref(), file) {
             p.0.push(e);
         }
+        for (name, scale) in &self.scales {
+            if let Err(e) = material::resolve(scale.material.as_deref(), file) {
+                p.0.push(format!("scales.{name}: {e}"));
+            }
+        }
         p.into_result(file)
     }
 }
@@ -177,8 +182,41 @@ pub struct StrengthRun {
     pub mean_radius: f64,
     /// The pores carved (empty for the intact specimen).
     pub pores: Vec<dem_defects::Ellipse>,
-    /// Every microcrack at the end of the test, in the order they formed.
+    /// Every microcrack at the end of the test, in the order they formed (empty in a
+    /// committed record, which keeps `failure` instead).
     pub microcracks: Vec<Microcrack>,
+    /// The failure-mode measures and mode of the crack list, kept in a committed record in
+    /// place of the list; absent in a full run (computed from `microcracks`).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub failure: Option<RecordedFailure>,
+}
+
+/// The failure-mode analysis of a run as a committed record keeps it.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct RecordedFailure {
+    /// Specimen-level measures.
+    pub features: dem_tests::modes::SpecimenFeatures,
+    /// The classified mode.
+    pub mode: dem_tests::modes::FailureMode,
+}
+
+/// Points of the stress-strain curve a committed record keeps.
+const RECORD_CURVE_POINTS: usize = 120;
+
+impl StrengthRun {
+    /// The compact form committed as a record: the crack list replaced by its failure-mode
+    /// analysis, the curve thinned to [`RECORD_CURVE_POINTS`] (peak kept).
+    pub fn compact(&self) -> StrengthRun {
+        let failure = self.failure.clone().or_else(|| {
+            super::failure::analyse(self).ok().map(|a| RecordedFailure { features: a.features, mode: a.mode })
+        });
+        StrengthRun {
+            curve: super::records::decimate(&self.curve, RECORD_CURVE_POINTS, |p| p.1),
+            microcracks: Vec::new(),
+            failure,
+            ..self.clone()
+        }
+    }
 }
 
 /// Runs the UCS test of one setting; with `vtk`, through a lab session that writes ParaView
@@ -226,6 +264,7 @@ fn measure(
         mean_radius,
         pores: pores.to_vec(),
         microcracks: r.cracks.iter().map(Microcrack::from).collect(),
+        failure: None,
     })
 }
 
@@ -251,7 +290,7 @@ pub fn run(
     // Every run is a UCS run: the UCS set-up revision and the revision of the crack-stress
     // readout are part of the cache's fingerprint, and so are the test settings at this scale.
     let test = study.test.at(scale);
-    let material = material::resolve(study.material.as_deref(), source)?;
+    let material = material::resolve(material::of_scale(study.material.as_deref(), scale), source)?;
     let settings = (
         scale.specimen,
         scale.count_scale,
@@ -262,6 +301,23 @@ pub fn run(
     );
     let fp = material::cache_fingerprint(material.as_ref(), &settings);
     let runs_dir = out.join(format!("{}-{}-{fp}", study.runs, opts.scale));
+    let records = scale.records.then(|| {
+        super::records::Records::new(
+            &opts.records,
+            &format!("{}-{}", study.runs, opts.scale),
+            |rev| material::cache_fingerprint_at(material.as_ref(), &settings, rev),
+            &opts.accept_revisions,
+            StrengthRun::compact,
+        )
+    });
+    if let Some(r) = &records {
+        eprintln!("records of finished runs: {}", r.dir.display());
+    }
+    // A run already in the cache or the records needs no specimen and no placement check.
+    let finished = |id: &str| {
+        runs_dir.join("runs").join(format!("{id}.json")).is_file()
+            || records.as_ref().is_some_and(|r| r.has(id))
+    };
     std::fs::create_dir_all(runs_dir.join("specimens")).map_err(|e| e.to_string())?;
     std::fs::create_dir_all(dir).map_err(|e| e.to_string())?;
     eprintln!(
@@ -302,14 +358,14 @@ pub fn run(
                     continue;
                 }
             }
-            if validate {
+            let id = format!("{}-d{}", setting.id, setting.pore_seed);
+            if validate && !finished(&id) {
                 placed(&*lazy.get()?, &setting, &study.pores, source)?;
             }
             let lazy = lazy.clone();
             let policy = study.pores.clone();
             let source = source.to_path_buf();
             let s = setting.clone();
-            let id = format!("{}-d{}", setting.id, setting.pore_seed);
             let vtk = vtk_for(&id);
             jobs.push(Job {
                 id,
@@ -325,13 +381,18 @@ pub fn run(
     }
     let total = jobs.len();
     eprintln!("{total} UCS runs on {} job thread(s); finished runs are reused", opts.jobs);
-    let results = run_jobs(&runs_dir, jobs, opts)?;
+    let results = run_jobs_recorded(&runs_dir, jobs, opts, records.as_ref())?;
+    let older = records.as_ref().map_or(0, |r| r.older_used.load(std::sync::atomic::Ordering::SeqCst));
+    let provenance = match opts.accept_revisions.first() {
+        Some(rev) if older > 0 => Some(format!("{older} runs from records of results revision {rev}")),
+        _ => None,
+    };
     let failed: Vec<String> = results.iter().filter(|r| r.1.is_err()).map(|r| r.0.clone()).collect();
     let runs: Vec<StrengthRun> = results.into_iter().filter_map(|r| r.1.ok()).collect();
     if !opts.summarises() {
         return shard_outcome(&failed, failed.len() + runs.len());
     }
-    summarise(study, opts, &runs, dir)?;
+    summarise(study, opts, &runs, provenance.as_deref(), dir)?;
     if failed.is_empty() {
         Ok(())
     } else {
@@ -399,10 +460,19 @@ fn curves(
     Ok(())
 }
 
+/// The material name that applies at the study's scale (`table2` when none is given).
+pub(super) fn opts_material<'a>(study: &'a StrengthStudy, opts: &StudyOptions) -> &'a str {
+    let scale_material = study.scales.get(&opts.scale).and_then(|s| s.material.as_deref());
+    scale_material.or(study.material.as_deref()).unwrap_or("table2")
+}
+
+/// Writes the study's outputs; `older` says which runs came from an older results
+/// revision's records (`--accept-revision`), for the title and the summary.
 fn summarise(
     study: &StrengthStudy,
     opts: &StudyOptions,
     runs: &[StrengthRun],
+    older: Option<&str>,
     dir: &Path,
 ) -> Result<(), String> {
     match study.plot.as_str() {
@@ -466,13 +536,17 @@ fn summarise(
     }
     let summary = serde_json::json!({
         "study": study.name, "scale": opts.scale, "property": study.plot,
-        "material": study.material.as_deref().unwrap_or("table2"),
+        "material": opts_material(study, opts),
         "intact_MPa": {"mean": i_mean, "sd": i_sd, "seeds": intact.len()}, "rows": rows,
+        "older_records": older,
     });
     super::write_summary(dir, summary)?;
     write_atomic(&dir.join(format!("{}.csv", study.name)), &csv)?;
     let fig = Figure {
-        title: format!("{} ({} scale)", study.title, opts.scale),
+        title: match older {
+            None => format!("{} ({} scale)", study.title, opts.scale),
+            Some(o) => format!("{} ({} scale; {o})", study.title, opts.scale),
+        },
         x_label: "pore content p".into(),
         y_label: label.into(),
         x_range: (0.0, pmax * 1.1),
