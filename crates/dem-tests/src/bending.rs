@@ -230,34 +230,7 @@ pub fn run_bend(assembly: &Assembly, config: &BendConfig) -> Result<BendResult> 
     Ok(run.finish(start.elapsed().as_secs_f64()))
 }
 
-/// Revision of the beam set-up, for result caches (the study run ids of bending tests carry
-/// it): bump it when a change alters what a bending run computes.
-/// - 1: supports and pin on the beam's bounding box, speed ramp over `ramp_steps`.
-/// - 2 (session 5): supports and pin seated on the disks they face ([`BendRun::new`]).
-/// - 3 (session 5): the ramp lasts at least one flexural period of the beam
-///   ([`flexural_period`]) and only balanced samples count for the peak (the supports
-///   carrying at least half the pin load). The 1000-step ramp to x16 lasted 0.12 us at F = 1 against a
-///   period of about 2 us, so the pin struck the beam (22.6 kN/m with no support reaction),
-///   the spike was read as the peak, and the SENB of seed 2 stopped after one crack.
-/// - 4 (session 6): a sample counts for the peak only if the beam is in static equilibrium
-///   ([`EQUILIBRIUM_TOLERANCE`]). The rewind of the fast phase leaves the beam oscillating;
-///   at F = 1 (SENB, sharp notch, seed 2) a sample of that transient read 12,556 N/m with
-///   9,645 N/m on the supports, against an equilibrium peak of 11,913 N/m, and the post-peak
-///   stop fired early from the inflated peak.
-/// - 5 (session 7): the post-peak stop reads only samples in equilibrium, and the ramp of a
-///   notched beam lasts its own flexural period (the unnotched one times the square root of
-///   [`notch_compliance_ratio`], 1.82 for the SENB). With the unnotched period, the sharp
-///   SENB of Table 2 at F = 1 (seed 1) swung off its supports during the x16 phase (no
-///   support reaction for 10,000 steps under a pin load of up to 4.6 kN/m) and stopped on a
-///   swing's low after one break, with K_IC 2.54 against the slot's 3.36. And after a rewind
-///   the pin holds still while the beam relaxes ([`Settling`]): the saved state carried the
-///   fast phase's swing (the held beam settled from 343 to 4,552 N/m). Against a run at
-///   constant speed (K_IC 3.141, 284,400 steps) the same specimen now gives 3.138 in 189,900
-///   steps (3.159 with the stop and the ramp fixed but no hold).
-/// - 6 (session 13): the post-peak stop also fires when the load stays below the threshold
-///   for a whole flexural period ([`post_peak_drop`]). A beam broken through carries nothing
-///   in equilibrium, so under revision 5 alone it loaded on to the deflection cap (seed 2 of
-///   the calibrated 3PB at F = 1: more than 2.5 hours).
+/// Beam set-up revision in the ids of cached bending runs; bump it when a run's result changes.
 pub const SETUP_REVISION: u32 = 6;
 
 /// A bending test in progress: the (notched) beam on its supports under the pin and the
@@ -435,7 +408,7 @@ impl BendRun {
         // Each support and the pin are seated on the beam's rough surface where they are (they
         // touch the disk that reaches furthest towards them, with zero overlap), so the pin
         // loads a supported beam from the first step instead of pushing it, free, into the
-        // supports (see `SETUP_REVISION`).
+        // supports.
         let s2 = 0.5 * config.span;
         let p = world.particles();
         let (xl, xr) = (xc - s2, xc + s2);

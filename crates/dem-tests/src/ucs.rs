@@ -292,24 +292,10 @@ pub struct UcsRun {
     pub period_steps: u64,
 }
 
-/// Revision of the UCS set-up, for result caches (the study run ids of UCS runs carry it
-/// from revision 2 on): bump it when a change alters what a UCS run computes.
-/// - 1: speed ramp over `ramp_steps`, slowdown after the first break over
-///   `adaptive.slowdown_steps`.
-/// - 2 (session 9): the ramp and the slowdown last at least one period of the specimen's
-///   first axial mode ([`axial_period`]; 0.81 us, 5,000 steps at F = 1). The 1000-step ramp
-///   lasted a fifth of it at F = 1, so the platens struck the specimen and the stress still
-///   rang through the modulus window; the 500-step slowdown struck it again at the first
-///   break. At F = 2 the fitted E of the recommended x8 schedule was 2.9 % below that of
-///   constant-speed runs, 0.8 % below with the stretched ramp (`docs/validation.md`).
+/// UCS set-up revision in the ids of cached UCS runs (from 2 on); bump it when a result changes.
 pub const SETUP_REVISION: u32 = 2;
 
-/// Revision of how [`derive_properties`] reads the crack stresses from a finished curve, for
-/// the fingerprints of cached study runs:
-/// - 1: the stress of the first sample at or past the crack count;
-/// - 2 (session 10): the stress at the time of the crack itself, interpolated between the
-///   samples around it ([`stress_at_crack`]). At the quick scale's elastic speed the first
-///   break and the crack-initiation stress read 1-3 % lower than under revision 1.
+/// Revision of how [`derive_properties`] reads crack stresses, in cached study fingerprints.
 pub const PROPERTIES_REVISION: u32 = 2;
 
 /// Period (s) of the first longitudinal mode of a bar of length `height` whose two ends are
