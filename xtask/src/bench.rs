@@ -343,7 +343,7 @@ fn scaling(a: ScalingArgs) -> CmdResult {
 
 /// Figure of ns per particle-step and RSS per particle (/10) against log10 N.
 fn plot_scaling(rows: &[serde_json::Value], stem: &std::path::Path) -> CmdResult {
-    use crate::plot::{Figure, Kind, Series};
+    use dem_plot::plot::{Figure, Kind, Series};
     let pts = |key: &str, scale: f64| -> Vec<(f64, f64, f64)> {
         rows.iter()
             .filter_map(|r| Some(((r["particles"].as_f64()?).log10(), r[key].as_f64()? * scale, 0.0)))
@@ -370,7 +370,7 @@ fn plot_scaling(rows: &[serde_json::Value], stem: &std::path::Path) -> CmdResult
         y_range: (0.0, ymax.max(1.0)),
         series: all,
     };
-    let files = crate::plot::write(&fig, stem)?;
+    let files = dem_plot::plot::write(&fig, stem)?;
     for f in files {
         eprintln!("wrote {}", f.display());
     }

@@ -6,6 +6,7 @@ use crate::lab::{print_ucs_sample, throttle};
 use crate::CmdResult;
 use clap::Args;
 use dem_pack::PackSpec;
+use dem_study::{SpecimenMaterial, SpecimenRecipe};
 use dem_tests::loading::AdaptiveLoading;
 use dem_tests::ucs::{run_ucs_with_progress, UcsConfig};
 use std::time::Instant;
@@ -62,7 +63,7 @@ pub fn ucs(a: UcsBenchArgs) -> CmdResult {
     pool.install(|| {
         eprintln!("packing the 2 x 4 mm specimen at resolution {} ...", a.resolution);
         let t_pack = Instant::now();
-        let specimen = dem_pack::pack(&spec).map_err(|e| e.to_string())?;
+        let (specimen, _) = SpecimenRecipe::intact(SpecimenMaterial::table2(), spec).pack()?;
         let pack_seconds = t_pack.elapsed().as_secs_f64();
         eprintln!("  {} disks in {pack_seconds:.1} s; loading ...", specimen.report.particles);
         let mut due = throttle();

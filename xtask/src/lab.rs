@@ -3,29 +3,26 @@
 //! continues a killed run); writes `<out>/result.json` (and, for UCS, the failure mode with a
 //! crack map and rose diagram) and prints a one-line JSON summary.
 
-use crate::crackmap::{CrackMap, RoseDiagram};
-use crate::plot;
-use crate::specimen_material::SpecimenMaterial;
-use crate::study::runner::write_atomic;
 use crate::CmdResult;
 use clap::{Args, ValueEnum};
 use dem_core::vtk::Encoding;
-use dem_core::Material;
-use dem_defects::{carve, place, CarveReport, Placement, PoreSpec};
-use dem_pack::{Assembly, GenesisReport, PackSpec};
+use dem_plot::crackmap::{CrackMap, RoseDiagram};
+use dem_plot::plot;
+use dem_study::lab::{prepare, session, LabMeta, LabSettings, Test};
+use dem_study::run_file::write_text;
+use dem_study::specimen_material::SpecimenMaterial;
 use dem_tests::bending::{BendConfig, BendRun, NotchShape};
 use dem_tests::loading::AdaptiveLoading;
 use dem_tests::modes::{analyse_microcracks, FailureMode, Microcrack, ModeConfig};
-use dem_tests::session::{Session, SessionOptions};
+use dem_tests::session::SessionOptions;
 use dem_tests::ucs::{UcsConfig, UcsRun};
-use dem_tests::{LabRun, Tick};
-use serde::{Deserialize, Serialize};
+use dem_tests::Tick;
 use std::path::{Path, PathBuf};
 use std::time::Instant;
 
-/// Which test.
-#[derive(Debug, Clone, Copy, PartialEq, ValueEnum, Serialize, Deserialize)]
-pub enum Test {
+/// The test on the command line (dem-study stays free of clap).
+#[derive(Debug, Clone, Copy, PartialEq, ValueEnum)]
+pub enum TestArg {
     /// Uniaxial compression of the 2 x 4 mm specimen.
     Ucs,
     /// Three-point bending of the 3.6 x 0.75 mm beam, span 3 mm.
@@ -33,6 +30,16 @@ pub enum Test {
     ThreePoint,
     /// Single-edge-notched beam, notch 0.375 mm.
     Senb,
+}
+
+impl From<TestArg> for Test {
+    fn from(a: TestArg) -> Test {
+        match a {
+            TestArg::Ucs => Test::Ucs,
+            TestArg::ThreePoint => Test::ThreePoint,
+            TestArg::Senb => Test::Senb,
+        }
+    }
 }
 
 /// The SENB notch shape on the command line (dem-tests stays free of clap).
@@ -57,7 +64,7 @@ impl From<NotchShapeArg> for NotchShape {
 #[derive(Args, Debug)]
 pub struct LabArgs {
     /// The test.
-    test: Test,
+    test: TestArg,
     /// `table2` (the paper's micro-parameters), `calibrated` (`studies/materials/calibrated.json`,
     /// packed with its genesis material) or a JSON file holding a `Material` or a material set
     /// (the `set.json` of `cargo xtask calibrate`).
@@ -132,208 +139,6 @@ pub struct LabArgs {
     resume: bool,
 }
 
-/// What defines a lab run; a checkpoint resumes only under the same settings.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
-#[serde(deny_unknown_fields)]
-pub struct LabSettings {
-    /// The test.
-    pub test: Test,
-    /// The micro-parameters.
-    pub material: Material,
-    /// The material the specimen was packed with, if not `material` (then given `material`).
-    #[serde(default)]
-    pub genesis: Option<Material>,
-    /// Resolution factor.
-    pub resolution: f64,
-    /// Seed.
-    pub seed: u64,
-    /// Specimen width and height (m), if given.
-    pub size: (Option<f64>, Option<f64>),
-    /// Assembly file, if one was loaded.
-    pub specimen: Option<PathBuf>,
-    /// Pore argument.
-    pub pores: Option<String>,
-    /// Speed (m/s).
-    pub speed: Option<f64>,
-    /// Speed multiplier until the first bond break, if given.
-    #[serde(default)]
-    pub elastic_factor: Option<f64>,
-    /// Damage allowance of the UCS adaptive loading, if given.
-    #[serde(default, skip_serializing_if = "Option::is_none")]
-    pub damage_allowance: Option<f64>,
-    /// Friction coefficient of the UCS platens, if given.
-    #[serde(default)]
-    pub platen_friction: Option<f64>,
-    /// SENB notch width (m), if given.
-    #[serde(default)]
-    pub notch_width: Option<f64>,
-    /// SENB notch shape, if not the default slot.
-    #[serde(default, skip_serializing_if = "Option::is_none")]
-    pub notch_shape: Option<NotchShape>,
-    /// `dem_tests::bending::SETUP_REVISION` of a bending run, so that a checkpoint of an older
-    /// set-up is not resumed under the new rules.
-    #[serde(default, skip_serializing_if = "Option::is_none")]
-    pub bending_revision: Option<u32>,
-    /// `dem_tests::ucs::SETUP_REVISION` of a UCS run (from revision 2 on), for the same
-    /// reason.
-    #[serde(default, skip_serializing_if = "Option::is_none")]
-    pub ucs_revision: Option<u32>,
-    /// Bending span (m).
-    pub span: Option<f64>,
-}
-
-/// What a checkpoint of `cargo xtask lab` carries besides the run.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
-#[serde(deny_unknown_fields)]
-pub struct LabMeta {
-    /// The settings.
-    pub settings: LabSettings,
-    /// Genesis report of the specimen.
-    pub genesis: GenesisReport,
-    /// Pores carved, if any.
-    pub pores: Option<CarveReport>,
-    /// Seconds spent packing and carving.
-    pub prepare_seconds: f64,
-    /// The specimen rectangle before loading (m), for the failure analysis.
-    #[serde(default)]
-    pub region: Option<dem_core::Rect>,
-    /// The pores carved (empty for an intact specimen).
-    #[serde(default)]
-    pub pore_ellipses: Vec<dem_defects::Ellipse>,
-    /// Mean particle radius after carving (m).
-    #[serde(default)]
-    pub mean_radius: Option<f64>,
-}
-
-fn parse_pores(s: &str) -> Result<(usize, f64, f64), String> {
-    let bad = || {
-        format!(
-            "--pores must be N,AR,B_M: a pore count N >= 1, an aspect ratio b/a AR in (0, 1] and a \
-             semi-minor axis B_M > 0 in metres (e.g. 30,0.5,30e-6), got '{s}'"
-        )
-    };
-    let v: Vec<&str> = s.split(',').collect();
-    if v.len() != 3 {
-        return Err(bad());
-    }
-    Ok((
-        v[0].trim().parse().map_err(|_| bad())?,
-        v[1].trim().parse().map_err(|_| bad())?,
-        v[2].trim().parse().map_err(|_| bad())?,
-    ))
-}
-
-/// Packs (or loads) the specimen and carves the pores.
-fn prepare(a: &LabArgs, s: &LabSettings) -> Result<(Assembly, LabMeta), String> {
-    let t0 = Instant::now();
-    let mut specimen = match &a.specimen {
-        Some(path) => {
-            let asm = Assembly::load(path).map_err(|e| e.to_string())?;
-            eprintln!("loaded {} ({} particles)", path.display(), asm.world.particles().len());
-            asm
-        }
-        None => {
-            let base = match a.test {
-                Test::Ucs => PackSpec::default(),
-                _ => PackSpec::beam(),
-            };
-            let spec = PackSpec {
-                resolution: a.resolution,
-                seed: a.seed,
-                width: a.width.unwrap_or(base.width),
-                height: a.height.unwrap_or(base.height),
-                ..base
-            };
-            let material = SpecimenMaterial { material: s.material, genesis: s.genesis };
-            eprintln!(
-                "packing {:.2} x {:.2} mm at resolution {} (seed {}) ...",
-                spec.width * 1e3,
-                spec.height * 1e3,
-                spec.resolution,
-                spec.seed
-            );
-            let (asm, added) = material.pack(&spec)?;
-            if s.genesis.is_some() {
-                eprintln!("  packed with the genesis material, then given the set's ({added} bonds added)");
-            }
-            asm
-        }
-    };
-    let r = &specimen.report;
-    eprintln!(
-        "  {} particles, {} bonds, porosity {:.4}, {:.1} s",
-        r.particles, r.bonds, r.porosity, r.seconds
-    );
-    let mut carve_report = None;
-    let mut pore_ellipses = Vec::new();
-    if let Some(p) = &a.pores {
-        let (n, ar, b) = parse_pores(p)?;
-        let pore_spec = PoreSpec::new(n, ar, b).map_err(|e| e.to_string())?;
-        let region = dem_defects::Rect::try_new(specimen.specimen.min, specimen.specimen.max)
-            .map_err(|e| e.to_string())?;
-        let pores = place(&pore_spec, &Placement::new(region), a.seed).map_err(|e| e.to_string())?;
-        let area = specimen.specimen.area();
-        let r = carve(&mut specimen.world, &pores, area).map_err(|e| e.to_string())?;
-        eprintln!(
-            "  carved {} pores: p = {:.4}, q = {:.4}, {} particles removed",
-            n, r.content, r.eccentricity, r.removed_particles
-        );
-        carve_report = Some(r);
-        pore_ellipses = pores;
-    }
-    let mean_radius = Some(specimen.world.particles().mean_radius());
-    let meta = LabMeta {
-        settings: s.clone(),
-        genesis: specimen.report.clone(),
-        pores: carve_report,
-        prepare_seconds: t0.elapsed().as_secs_f64(),
-        region: Some(specimen.specimen),
-        pore_ellipses,
-        mean_radius,
-    };
-    Ok((specimen, meta))
-}
-
-/// The session of a run: resumed from the checkpoint under `--resume` (refused if it was made
-/// with other settings), otherwise a fresh run from `make`.
-fn session<R: LabRun>(
-    a: &LabArgs,
-    opts: &SessionOptions,
-    settings: &LabSettings,
-    make: impl FnOnce() -> Result<(R, LabMeta), String>,
-) -> Result<Session<R, LabMeta>, String> {
-    let ckpt = opts.checkpoint_path();
-    if a.resume && ckpt.exists() {
-        let s: Session<R, LabMeta> = Session::resume(opts).map_err(|e| e.to_string())?;
-        let was = serde_json::to_value(&s.meta().settings).map_err(|e| e.to_string())?;
-        let now = serde_json::to_value(settings).map_err(|e| e.to_string())?;
-        if was != now {
-            let differ: Vec<String> = now
-                .as_object()
-                .into_iter()
-                .flatten()
-                .filter(|(k, v)| was.get(k.as_str()) != Some(v))
-                .map(|(k, v)| {
-                    format!("{k}: checkpoint {} vs now {v}", was.get(k.as_str()).unwrap_or(&"none".into()))
-                })
-                .collect();
-            return Err(format!(
-                "{}: made with other settings than this command ({}); rerun with the same arguments or \
-                 without --resume",
-                ckpt.display(),
-                differ.join("; ")
-            ));
-        }
-        eprintln!("resuming from {} at step {}", ckpt.display(), s.run_state().steps());
-        return Ok(s);
-    }
-    if a.resume {
-        eprintln!("no checkpoint at {}; starting a fresh run", ckpt.display());
-    }
-    let (run, meta) = make()?;
-    Ok(Session::new(run, meta, opts))
-}
-
 /// One progress line of a UCS run on stderr.
 pub(crate) fn print_ucs_sample(s: &dem_tests::ucs::UcsSample) {
     eprintln!(
@@ -360,6 +165,7 @@ pub(crate) fn throttle() -> impl FnMut() -> bool {
 
 /// Runs the command.
 pub fn run(a: LabArgs) -> CmdResult {
+    let test: Test = a.test.into();
     let out = if a.out.is_absolute() { a.out.clone() } else { crate::project_root().join(&a.out) };
     std::fs::create_dir_all(&out).map_err(|e| format!("{}: {e}", out.display()))?;
     for (name, v) in [
@@ -379,19 +185,19 @@ pub fn run(a: LabArgs) -> CmdResult {
         if !(mu.is_finite() && mu >= 0.0) {
             return Err(format!("--platen-friction must be finite and >= 0, got {mu}"));
         }
-        if a.test != Test::Ucs {
+        if test != Test::Ucs {
             return Err("--platen-friction applies to the UCS test only".into());
         }
     }
-    if a.damage_allowance.is_some() && a.test != Test::Ucs {
+    if a.damage_allowance.is_some() && test != Test::Ucs {
         return Err("--damage-allowance applies to the UCS test only".into());
     }
-    if a.notch_width.is_some() && a.test != Test::Senb {
+    if a.notch_width.is_some() && test != Test::Senb {
         return Err("--notch-width applies to the SENB test only".into());
     }
     // The default shape is stored as absent, so `--notch-shape slot` and no flag are the same run.
     let notch_shape = a.notch_shape.map(NotchShape::from).filter(|s| *s != NotchShape::Slot);
-    if notch_shape.is_some() && a.test != Test::Senb {
+    if notch_shape.is_some() && test != Test::Senb {
         return Err("--notch-shape applies to the SENB test only".into());
     }
     if notch_shape == Some(NotchShape::Crack) && a.notch_width.is_some() {
@@ -399,7 +205,7 @@ pub fn run(a: LabArgs) -> CmdResult {
     }
     let SpecimenMaterial { material, genesis } = SpecimenMaterial::named(&a.material)?;
     let settings = LabSettings {
-        test: a.test,
+        test,
         material,
         genesis,
         resolution: a.resolution,
@@ -413,8 +219,8 @@ pub fn run(a: LabArgs) -> CmdResult {
         platen_friction: a.platen_friction,
         notch_width: a.notch_width,
         notch_shape,
-        bending_revision: (a.test != Test::Ucs).then_some(dem_tests::bending::SETUP_REVISION),
-        ucs_revision: (a.test == Test::Ucs).then_some(dem_tests::ucs::SETUP_REVISION),
+        bending_revision: (test != Test::Ucs).then_some(dem_tests::bending::SETUP_REVISION),
+        ucs_revision: (test == Test::Ucs).then_some(dem_tests::ucs::SETUP_REVISION),
         span: a.span,
     };
     let opts = SessionOptions {
@@ -424,15 +230,15 @@ pub fn run(a: LabArgs) -> CmdResult {
         encoding: if a.vtk_ascii { Encoding::Ascii } else { Encoding::Base64 },
         checkpoint_every: a.checkpoint_every,
     };
-    let test_name = match a.test {
+    let test_name = match test {
         Test::Ucs => "ucs",
         Test::ThreePoint => "3pb",
         Test::Senb => "senb",
     };
-    let (summary, full, meta, seconds) = match a.test {
+    let (summary, full, meta, seconds) = match test {
         Test::Ucs => {
-            let s = session(&a, &opts, &settings, || {
-                let (specimen, meta) = prepare(&a, &settings)?;
+            let s = session(a.resume, &opts, &settings, || {
+                let (specimen, meta) = prepare(&settings)?;
                 let schedule = if a.pores.is_some() {
                     AdaptiveLoading::RECOMMENDED_POROUS
                 } else {
@@ -478,10 +284,10 @@ pub fn run(a: LabArgs) -> CmdResult {
             (summary, serde_json::to_value(&r).map_err(|e| e.to_string())?, meta, seconds)
         }
         Test::ThreePoint | Test::Senb => {
-            let s = session(&a, &opts, &settings, || {
-                let (specimen, meta) = prepare(&a, &settings)?;
+            let s = session(a.resume, &opts, &settings, || {
+                let (specimen, meta) = prepare(&settings)?;
                 let mut cfg =
-                    if matches!(a.test, Test::Senb) { BendConfig::senb() } else { BendConfig::default() };
+                    if matches!(test, Test::Senb) { BendConfig::senb() } else { BendConfig::default() };
                 cfg.adaptive = AdaptiveLoading::RECOMMENDED_BENDING.with_elastic_factor(a.elastic_factor);
                 if let Some(v) = a.speed {
                     cfg.pin_speed = v;
@@ -541,7 +347,7 @@ pub fn run(a: LabArgs) -> CmdResult {
         "total_seconds": meta.prepare_seconds + seconds,
     });
     let path = out.join("result.json");
-    write_atomic(&path, &serde_json::to_string(&doc).map_err(|e| e.to_string())?)?;
+    write_text(&path, &serde_json::to_string(&doc).map_err(|e| e.to_string())?)?;
     remove_checkpoint(&opts.checkpoint_path())?;
     eprintln!("wrote {}", path.display());
     if opts.vtk_events {
@@ -587,8 +393,8 @@ fn failure_pictures(
         cracks: &micro,
         bins: config.rose_bins,
     };
-    crate::study::failure::report(plot::write_render(&map, &out.join("crackmap")));
-    crate::study::failure::report(plot::write_render(&rose, &out.join("rose")));
+    dem_plot::report(plot::write_render(&map, &out.join("crackmap")));
+    dem_plot::report(plot::write_render(&rose, &out.join("rose")));
     Some((analysis.mode, analysis.features.axial_fraction))
 }
 

@@ -18,30 +18,14 @@
 mod bench;
 mod bench_ucs;
 mod calibrate;
-mod crackmap;
 mod lab;
 mod pack;
-mod plot;
-mod specimen_material;
 mod study;
 
 use clap::{Parser, Subcommand};
-use std::path::PathBuf;
 use std::process::ExitCode;
 
-/// When this process started (set first thing in `main`).
-pub fn started() -> std::time::Instant {
-    static START: std::sync::OnceLock<std::time::Instant> = std::sync::OnceLock::new();
-    *START.get_or_init(std::time::Instant::now)
-}
-
-/// Workspace root (the parent of this crate's manifest directory).
-pub fn project_root() -> PathBuf {
-    PathBuf::from(env!("CARGO_MANIFEST_DIR"))
-        .parent()
-        .expect("xtask lives in the workspace root")
-        .to_path_buf()
-}
+pub use dem_study::{project_root, started};
 
 #[derive(Parser)]
 #[command(name = "cargo xtask", about = "Bonded-particle studies, benchmarks and single runs")]
@@ -86,5 +70,4 @@ fn main() -> ExitCode {
     }
 }
 
-/// Error type of the commands: a message for the user.
-pub type CmdResult = Result<(), String>;
+pub use dem_study::CmdResult;

@@ -106,7 +106,7 @@ fn state_digest(w: &World) -> u64 {
 /// inputs give the same bits as when it was computed, and a user who depends on `dem-core`
 /// gets the same trajectories from one release to the next. A change that moves a single
 /// rounding (reordered sums, a reciprocal instead of a division, FMA) changes this digest.
-/// If such a change is intended: bump `RESULTS_REVISION` (`xtask/src/study/runner.rs`) so
+/// If such a change is intended: bump `RESULTS_REVISION` (`crates/dem-study/src/fingerprint.rs`) so
 /// the study caches recompute, say so in `docs/model.md`, and pin the new digest here.
 #[test]
 fn state_digest_after_1000_steps_is_pinned() {

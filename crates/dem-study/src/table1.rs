@@ -3,13 +3,16 @@
 //! test on the 3.6 x 0.75 mm beam (bending strength) and a SENB test on the same beam with the
 //! 0.375 mm notch (K_IC). Mean and s.d. over seeds beside the paper's DEM column.
 
-use super::modulus::mean_sd;
-use super::runner::{fingerprint, run_jobs, write_atomic, Job};
-use super::StudyOptions;
-use crate::plot::{self, Figure, Kind, Series};
-use crate::specimen_material::SpecimenMaterial;
+use crate::fingerprint::fingerprint;
+use crate::recipe::SpecimenRecipe;
+use crate::run_file::write_text;
+use crate::runner::{run_jobs, Job};
+use crate::specimen_material::{MaterialSet, SpecimenMaterial};
+use crate::stats::mean_sd;
+use crate::StudyOptions;
 use dem_core::Material;
 use dem_pack::PackSpec;
+use dem_plot::plot::{self, Figure, Kind, Series};
 use dem_tests::bending::{run_bend, BendConfig, NotchShape};
 use dem_tests::loading::AdaptiveLoading;
 use dem_tests::modes::{analyse, FailureMode, ModeConfig};
@@ -17,22 +20,6 @@ use dem_tests::ucs::{run_ucs, UcsConfig};
 use serde::{Deserialize, Serialize};
 use std::collections::BTreeMap;
 use std::path::Path;
-
-/// A material set of the study.
-#[derive(Debug, Clone, Serialize, Deserialize)]
-#[serde(deny_unknown_fields)]
-pub struct MaterialSet {
-    /// Short name (file-name safe).
-    pub name: String,
-    /// What it is.
-    pub note: String,
-    /// The micro-parameters.
-    pub material: Material,
-    /// Pack with this material instead, then give the specimens `material` (keeping their
-    /// strains, bonding the further pairs a larger gap reaches): how a calibration measured it.
-    #[serde(default, skip_serializing_if = "Option::is_none")]
-    pub genesis: Option<Material>,
-}
 
 /// Resolution and seeds of a scale.
 #[derive(Debug, Clone, Serialize, Deserialize)]
@@ -113,7 +100,7 @@ pub struct Table1Study {
 impl Table1Study {
     /// Checks the whole file; the error names the file and every bad field.
     pub fn validate(&self, file: &Path) -> Result<(), String> {
-        let mut p = super::spec::Problems::default();
+        let mut p = crate::spec::Problems::default();
         p.check(!self.scales.is_empty(), "scales", "{}", "at least one scale");
         for (name, s) in &self.scales {
             let f = s.resolution;
@@ -174,7 +161,7 @@ pub struct Table1Run {
 /// `genesis` if given (then given `set`'s material keeping its strains, see
 /// `World::set_material_keeping_strains`), else with `set`'s material.
 #[allow(clippy::too_many_arguments)]
-pub(crate) fn one(
+pub fn one(
     set: &MaterialSet,
     seed: u64,
     test: &str,
@@ -185,8 +172,8 @@ pub(crate) fn one(
 ) -> Result<Table1Run, String> {
     let base = if test == "ucs" { PackSpec::default() } else { PackSpec::beam() };
     let spec = PackSpec { resolution: f, seed, ..base };
-    let (specimen, _) = SpecimenMaterial { material: set.material, genesis }
-        .pack(&spec)
+    let (specimen, _) = SpecimenRecipe::intact(SpecimenMaterial { material: set.material, genesis }, spec)
+        .pack()
         .map_err(|e| format!("{}: {e}", set.name))?;
     let mut values = BTreeMap::new();
     let mut mode = None;
@@ -276,7 +263,7 @@ pub(crate) fn selected_tests(only: Option<&[String]>) -> Result<Vec<&'static str
 /// [`dem_tests::bending::SETUP_REVISION`] (`-b5`) and UCS runs, from revision 2 on,
 /// [`dem_tests::ucs::SETUP_REVISION`] (`-u2`), so a changed beam set-up recomputes the
 /// bending runs of a cache and keeps its UCS runs, and the other way round.
-pub(crate) fn setup_tag(test: &str) -> String {
+pub fn setup_tag(test: &str) -> String {
     match test {
         "3pb" | "senb" | SHARP_SENB => format!("-b{}", dem_tests::bending::SETUP_REVISION),
         "ucs" if dem_tests::ucs::SETUP_REVISION > 1 => format!("-u{}", dem_tests::ucs::SETUP_REVISION),
@@ -286,9 +273,9 @@ pub(crate) fn setup_tag(test: &str) -> String {
 
 /// Expected relative cost of one lab test at resolution `f`: the UCS specimen or the beam,
 /// loaded to about the same strain.
-pub(crate) fn test_cost(test: &str, f: f64) -> f64 {
+pub fn test_cost(test: &str, f: f64) -> f64 {
     let spec = if test == "ucs" { PackSpec::default() } else { PackSpec::beam() };
-    super::cost::run_cost(spec.width * spec.height, spec.height.max(spec.width) * 3e-3, f)
+    crate::cost::run_cost(spec.width * spec.height, spec.height.max(spec.width) * 3e-3, f)
 }
 
 /// Runs the study into `dir`.
@@ -332,7 +319,7 @@ pub fn run(study: &Table1Study, opts: &StudyOptions, dir: &Path) -> Result<(), S
     let failed: Vec<String> = results.iter().filter(|r| r.1.is_err()).map(|r| r.0.clone()).collect();
     let runs: Vec<Table1Run> = results.into_iter().filter_map(|r| r.1.ok()).collect();
     if !opts.summarises() {
-        return super::modulus::shard_outcome(&failed, failed.len() + runs.len());
+        return crate::runner::shard_outcome(&failed, failed.len() + runs.len());
     }
     let keys = ["E_GPa", "nu", "UCS_MPa", "bending_MPa", "KIC_MPa_sqrt_m", "KIC_sharp_MPa_sqrt_m"];
     let mut sets = serde_json::Map::new();
@@ -396,8 +383,8 @@ pub fn run(study: &Table1Study, opts: &StudyOptions, dir: &Path) -> Result<(), S
         "study": study.name, "scale": opts.scale, "resolution": scale.resolution, "seeds": seeds,
         "material_sets": sets, "paper": study.paper,
     });
-    super::write_summary(dir, summary)?;
-    write_atomic(&dir.join("table1.md"), &table)?;
+    crate::provenance::write_summary(dir, summary)?;
+    write_text(&dir.join("table1.md"), &table)?;
     print!("{table}");
     // Stress-strain curves of the UCS runs.
     let mut series = Vec::new();

@@ -3,8 +3,8 @@
 //! exactly the runs whose files are missing, truncated, corrupted or only a leftover
 //! temporary, and reuses the intact ones.
 
-use super::runner::{run_jobs, Job};
-use super::StudyOptions;
+use crate::runner::{run_jobs, Job};
+use crate::StudyOptions;
 use std::path::{Path, PathBuf};
 use std::sync::atomic::{AtomicUsize, Ordering};
 use std::sync::Arc;

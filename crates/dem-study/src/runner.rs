@@ -1,11 +1,11 @@
 //! Runs a study's jobs in parallel, each finished run written atomically and sealed to
-//! `<dir>/runs/<id>.json` ([`super::run_file()`]); a rerun loads finished runs instead of recomputing them, so a
+//! `<dir>/runs/<id>.json` ([`crate::run_file()`]); a rerun loads finished runs instead of recomputing them, so a
 //! killed study resumes where it stopped. Callers put a [`fingerprint`] of the settings into
 //! `dir`, so changed settings start a fresh cache. A job that fails or panics is recorded as failed
 //! (`<id>.failed.txt`) without stopping the others. Shards split the jobs by expected cost
-//! ([`super::shard`]); each shard writes only its own run files.
+//! ([`crate::shard`]); each shard writes only its own run files.
 
-use super::records::Records;
+use crate::records::Records;
 use serde::{de::DeserializeOwned, Serialize};
 use std::path::{Path, PathBuf};
 use std::sync::atomic::{AtomicUsize, Ordering};
@@ -16,50 +16,11 @@ use std::time::Instant;
 pub struct Job<T> {
     /// File-name-safe identifier.
     pub id: String,
-    /// Expected cost relative to the other jobs of the study ([`super::cost::run_cost`]), used
+    /// Expected cost relative to the other jobs of the study ([`crate::cost::run_cost`]), used
     /// to balance shards.
     pub cost: f64,
     /// The computation.
     pub work: Box<dyn Fn() -> Result<T, String> + Send + Sync>,
-}
-
-/// Revision of the results: bump it with any change that alters what the same settings
-/// compute (a new genesis or contact algorithm, say). Changed defaults need no bump: the
-/// [`fingerprint`] covers them.
-pub const RESULTS_REVISION: u32 = 5;
-
-/// The defaults every run inherits (genesis, Table 2, UCS and bending settings) and
-/// [`RESULTS_REVISION`], as JSON.
-fn model_defaults(revision: u32) -> String {
-    let defaults = serde_json::json!({
-        "revision": revision,
-        "pack": dem_pack::PackSpec::default(),
-        "material": dem_core::Material::table2(),
-        "ucs": dem_tests::ucs::UcsConfig::default(),
-        "adaptive": dem_tests::loading::AdaptiveLoading::RECOMMENDED,
-        "adaptive_bending": dem_tests::loading::AdaptiveLoading::RECOMMENDED_BENDING,
-        "bending": dem_tests::bending::BendConfig::default(),
-    });
-    defaults.to_string()
-}
-
-/// A short, stable fingerprint of a run configuration and of the model defaults (FNV-1a 64 of
-/// their JSON): run caches are kept per fingerprint, so neither an edited study file nor a
-/// new version with other defaults reuses runs made with other settings.
-pub fn fingerprint<T: Serialize>(config: &T) -> String {
-    fingerprint_at(config, RESULTS_REVISION)
-}
-
-/// The [`fingerprint`] that the same settings had under results revision `revision` (the
-/// other model defaults as today's): where the records of an older revision live.
-pub fn fingerprint_at<T: Serialize>(config: &T, revision: u32) -> String {
-    let text = serde_json::to_string(config).unwrap_or_default() + &model_defaults(revision);
-    let mut h: u64 = 0xcbf2_9ce4_8422_2325;
-    for b in text.bytes() {
-        h ^= b as u64;
-        h = h.wrapping_mul(0x0000_0100_0000_01b3);
-    }
-    format!("{h:016x}")
 }
 
 /// The outcome of each job: its id and its result or error message.
@@ -79,25 +40,16 @@ pub struct PlannedJob {
     pub done: bool,
 }
 
-/// With [`super::StudyOptions::plan`] set, `run_jobs` runs nothing and records here, per
+/// With [`crate::StudyOptions::plan`] set, `run_jobs` runs nothing and records here, per
 /// call, the run directory and the full job list in job order.
 pub type Plan = Arc<Mutex<Vec<(PathBuf, Vec<PlannedJob>)>>>;
 
-/// Writes `text` to `path` through a temporary file and a rename. The temporary file is
-/// named after the process, so concurrent shards never write into each other's.
-pub fn write_atomic(path: &Path, text: &str) -> Result<(), String> {
-    let name = path.file_name().map(|n| n.to_string_lossy().into_owned()).unwrap_or_default();
-    let tmp = path.with_file_name(format!(".{name}.{}.tmp", std::process::id()));
-    std::fs::write(&tmp, text).map_err(|e| format!("{}: {e}", tmp.display()))?;
-    std::fs::rename(&tmp, path).map_err(|e| format!("{}: {e}", path.display()))
-}
-
 /// Whether the run file of a job is in the cache and readable as a `T`.
 fn cached<T: DeserializeOwned>(path: &Path) -> Option<T> {
-    super::run_file::read::<T>(path)
+    crate::run_file::read::<T>(path)
 }
 
-/// Runs the jobs of shard `i` of `n` (`opts.shard`, assigned by [`super::shard::assign`] over
+/// Runs the jobs of shard `i` of `n` (`opts.shard`, assigned by [`crate::shard::assign`] over
 /// the ids and costs) on `opts.jobs` threads; returns `(id, result)` in job order for the jobs
 /// of this shard. With `opts.merge` nothing is computed: every job is read from the cache (all
 /// shards) and the missing ones are reported as failed. With `opts.plan` nothing is computed
@@ -105,7 +57,7 @@ fn cached<T: DeserializeOwned>(path: &Path) -> Option<T> {
 pub fn run_jobs<T: Serialize + DeserializeOwned + Send>(
     dir: &Path,
     jobs: Vec<Job<T>>,
-    opts: &super::StudyOptions,
+    opts: &crate::StudyOptions,
 ) -> Result<Outcomes<T>, String> {
     run_jobs_recorded(dir, jobs, opts, None)
 }
@@ -116,7 +68,7 @@ pub fn run_jobs<T: Serialize + DeserializeOwned + Send>(
 pub fn run_jobs_recorded<T: Serialize + DeserializeOwned + Send>(
     dir: &Path,
     jobs: Vec<Job<T>>,
-    opts: &super::StudyOptions,
+    opts: &crate::StudyOptions,
     records: Option<&Records<T>>,
 ) -> Result<Outcomes<T>, String> {
     let (threads, shard) = (opts.jobs, if opts.merge { (0, 1) } else { opts.shard });
@@ -136,7 +88,7 @@ pub fn run_jobs_recorded<T: Serialize + DeserializeOwned + Send>(
         return Ok(Vec::new());
     }
     let owner =
-        super::shard::assign(&jobs.iter().map(|j| (j.id.as_str(), j.cost)).collect::<Vec<_>>(), shard.1);
+        crate::shard::assign(&jobs.iter().map(|j| (j.id.as_str(), j.cost)).collect::<Vec<_>>(), shard.1);
     let mine: Vec<Job<T>> =
         jobs.into_iter().zip(owner).filter(|(_, s)| *s == shard.0).map(|(j, _)| j).collect();
     let total = mine.len();
@@ -190,7 +142,7 @@ pub fn run_jobs_recorded<T: Serialize + DeserializeOwned + Send>(
             });
         let failure_note = runs.join(format!("{}.failed.txt", job.id));
         let outcome = match outcome {
-            Ok(v) => super::run_file::write(&path, &v)
+            Ok(v) => crate::run_file::write(&path, &v)
                 .and_then(|_| records.map_or(Ok(()), |r| r.write(&job.id, &v)))
                 .map(|_| {
                     // A retried run that now succeeds leaves no stale failure note.
@@ -198,7 +150,7 @@ pub fn run_jobs_recorded<T: Serialize + DeserializeOwned + Send>(
                     v
                 }),
             Err(e) => {
-                let _ = write_atomic(&failure_note, &e);
+                let _ = crate::run_file::write_text(&failure_note, &e);
                 Err(e)
             }
         };
@@ -278,4 +230,17 @@ fn progress_bar(total: usize) -> Option<indicatif::ProgressBar> {
     .ok()?;
     bar.set_style(style);
     Some(bar)
+}
+
+/// What a shard reports: success, or the failed runs (the shard is then not complete, and
+/// `--resubmit-missing` reruns it).
+pub fn shard_outcome(failed: &[String], total: usize) -> Result<(), String> {
+    if failed.is_empty() {
+        Ok(())
+    } else {
+        Err(format!(
+            "{} of {total} runs of this shard failed: {failed:?} (see runs/*.failed.txt)",
+            failed.len()
+        ))
+    }
 }

@@ -195,6 +195,14 @@ where
     Ok(())
 }
 
+/// Lists the files a figure wrote, or says why it was skipped (stderr).
+pub fn report(result: Result<Vec<std::path::PathBuf>, String>) {
+    match result {
+        Ok(files) => files.iter().for_each(|f| eprintln!("wrote {}", f.display())),
+        Err(e) => eprintln!("figure skipped: {e}"),
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;

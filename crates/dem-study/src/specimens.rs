@@ -2,7 +2,8 @@
 //! `<cache>/specimens/seed<k>.json`) and shared by that seed's runs; planning a submission
 //! or running a shard that needs no run of a seed never packs it.
 
-use super::spec::PoreScale;
+use crate::recipe::SpecimenRecipe;
+use crate::spec::PoreScale;
 use crate::specimen_material::SpecimenMaterial;
 use dem_pack::{Assembly, PackSpec};
 use std::path::{Path, PathBuf};
@@ -63,7 +64,8 @@ fn specimen(
         ..PackSpec::default()
     };
     eprintln!("  packing specimen seed {seed} ...");
-    let (a, added) = super::material::pack(material, &spec)?;
+    let recipe = SpecimenRecipe::intact(material.copied().unwrap_or_else(SpecimenMaterial::table2), spec);
+    let (a, added) = recipe.pack()?;
     let r = &a.report;
     eprintln!(
         "  packed {} particles, {} bonds, porosity {:.4} in {:.1} s",
@@ -79,7 +81,7 @@ fn specimen(
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::study::spec::SpecimenSpec;
+    use crate::spec::SpecimenSpec;
 
     #[test]
     fn the_study_material_reaches_the_specimen_packed_with_its_genesis() {
@@ -94,7 +96,7 @@ mod tests {
             records: false,
         };
         let file = crate::project_root().join("studies/fig11.json");
-        let cal = super::super::material::resolve(Some("calibrated"), &file).unwrap().unwrap();
+        let cal = crate::material::resolve(Some("calibrated"), &file).unwrap().unwrap();
         let dir = std::env::temp_dir().join(format!("xtask-specimens-{}", std::process::id()));
         let _ = std::fs::remove_dir_all(&dir);
         for sub in ["table2", "cal"] {

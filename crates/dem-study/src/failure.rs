@@ -2,13 +2,13 @@
 //! crack list is analysed by `dem_tests::modes` (rules in `docs/modes.md`); Figs 5 and 7 draw
 //! the crack maps and rose diagrams annotated with the mode, Fig 8 maps the modes over 1/Ar and p.
 
-use super::modulus::mean_sd;
-use super::runner::write_atomic;
-use super::strength::{RecordedFailure, StrengthRun, StrengthStudy};
-use super::StudyOptions;
-use crate::crackmap::{CrackMap, RoseDiagram};
-use crate::plot::{self, Figure, Kind, Series};
-use dem_tests::modes::{analyse_microcracks, FailureAnalysis, FailureMode, ModeConfig};
+use crate::run_file::write_text;
+use crate::stats::mean_sd;
+use crate::strength_run::{RecordedFailure, StrengthRun, StrengthStudy};
+use crate::StudyOptions;
+use dem_plot::crackmap::{CrackMap, RoseDiagram};
+use dem_plot::plot::{self, Figure, Kind, Series};
+use dem_tests::modes::{FailureAnalysis, FailureMode, ModeConfig};
 use serde::Serialize;
 use std::collections::BTreeMap;
 use std::path::Path;
@@ -54,12 +54,6 @@ pub struct ModeRow {
     pub mode_label: String,
 }
 
-/// The failure analysis of a run's crack list.
-pub(super) fn analyse(r: &StrengthRun) -> Result<FailureAnalysis, String> {
-    analyse_microcracks(&r.microcracks, &r.specimen, &r.pores, r.mean_radius, &ModeConfig::default())
-        .map_err(|e| e.to_string())
-}
-
 /// A run's failure measures and mode, with the whole analysis when the run has its crack
 /// list (a committed record keeps only the measures and the mode).
 struct Analysed {
@@ -71,7 +65,7 @@ fn analysed_one(r: &StrengthRun) -> Result<Analysed, String> {
     if let (true, Some(f)) = (r.microcracks.is_empty(), &r.failure) {
         return Ok(Analysed { failure: f.clone(), full: None });
     }
-    let a = analyse(r)?;
+    let a = r.failure_analysis()?;
     Ok(Analysed { failure: RecordedFailure { features: a.features.clone(), mode: a.mode }, full: Some(a) })
 }
 
@@ -171,25 +165,17 @@ fn write_outputs(
 ) -> Result<(), String> {
     let mut csv = String::from(CSV_HEADER);
     rows.iter().for_each(|r| csv.push_str(&csv_line(r)));
-    write_atomic(&dir.join(format!("{}.csv", study.name)), &csv)?;
+    write_text(&dir.join(format!("{}.csv", study.name)), &csv)?;
     let summary = serde_json::json!({
         "study": study.name, "scale": opts.scale, "version": env!("CARGO_PKG_VERSION"),
-        "material": super::strength::opts_material(study, opts),
+        "material": crate::strength_run::opts_material(study, opts),
         "seeds": rows.iter().map(|r| r.seed).collect::<std::collections::BTreeSet<_>>(),
         "rule": "docs/modes.md", "settings": ModeConfig::default(),
         "points": rows, "table5": table5(rows), "extra": extra,
     });
-    super::write_summary(dir, summary)?;
+    crate::provenance::write_summary(dir, summary)?;
     print!("{csv}");
     Ok(())
-}
-
-/// Lists the files a figure wrote, or says why it was skipped (stderr).
-pub(crate) fn report(result: Result<Vec<std::path::PathBuf>, String>) {
-    match result {
-        Ok(files) => files.iter().for_each(|f| eprintln!("wrote {}", f.display())),
-        Err(e) => eprintln!("figure skipped: {e}"),
-    }
 }
 
 /// Figs 5 and 7: a crack map and a rose diagram per run, titled with the setting and the mode.
@@ -236,13 +222,13 @@ pub fn crack_maps(
             cracks: &r.microcracks,
             analysis: a,
         };
-        report(plot::write_render(&map, &maps.join(&stem)));
+        dem_plot::report(plot::write_render(&map, &maps.join(&stem)));
         let rose = RoseDiagram {
             title: format!("{title}: {}", a.mode.label()),
             cracks: &r.microcracks,
             bins: a.config.rose_bins,
         };
-        report(plot::write_render(&rose, &maps.join(format!("{stem}_rose"))));
+        dem_plot::report(plot::write_render(&rose, &maps.join(format!("{stem}_rose"))));
     }
     if without_cracks > 0 {
         eprintln!(
@@ -343,7 +329,7 @@ pub fn mode_map(
         y_range: (-0.05 * pmax, pmax * 1.15),
         series,
     };
-    report(plot::write(&fig, &dir.join(&study.name)));
+    dem_plot::report(plot::write(&fig, &dir.join(&study.name)));
     write_outputs(study, opts, &rows, serde_json::json!({ "boundaries": boundaries }), dir)
 }
 

@@ -5,7 +5,6 @@
 
 use crate::specimen_material::SpecimenMaterial;
 use dem_core::Material;
-use dem_pack::{Assembly, PackSpec};
 use serde::Serialize;
 use std::path::Path;
 
@@ -31,7 +30,7 @@ pub fn resolve(name: Option<&str>, file: &Path) -> Result<Option<SpecimenMateria
 /// The fingerprint of a pore study's run cache over `settings` and its material; Table 2
 /// (`None`) leaves it that of `settings` alone, as before studies had a material.
 pub fn cache_fingerprint<T: Serialize>(material: Option<&SpecimenMaterial>, settings: &T) -> String {
-    cache_fingerprint_at(material, settings, super::runner::RESULTS_REVISION)
+    cache_fingerprint_at(material, settings, crate::fingerprint::RESULTS_REVISION)
 }
 
 /// [`cache_fingerprint`] under results revision `revision` (for older committed records).
@@ -41,20 +40,9 @@ pub fn cache_fingerprint_at<T: Serialize>(
     revision: u32,
 ) -> String {
     match material {
-        None => super::runner::fingerprint_at(settings, revision),
-        Some(m) => super::runner::fingerprint_at(&(settings, m), revision),
+        None => crate::fingerprint::fingerprint_at(settings, revision),
+        Some(m) => crate::fingerprint::fingerprint_at(&(settings, m), revision),
     }
-}
-
-/// The material name that applies at `scale`: the scale's own, else the study's.
-pub fn of_scale<'a>(study: Option<&'a str>, scale: &'a super::spec::PoreScale) -> Option<&'a str> {
-    scale.material.as_deref().or(study)
-}
-
-/// Packs a pore-study specimen of `spec` in the study's material (Table 2 when `None`);
-/// returns it and the bonds a genesis material's larger bond gap added.
-pub fn pack(material: Option<&SpecimenMaterial>, spec: &PackSpec) -> Result<(Assembly, usize), String> {
-    material.copied().unwrap_or_else(SpecimenMaterial::table2).pack(spec)
 }
 
 #[cfg(test)]
@@ -74,7 +62,7 @@ mod tests {
         assert_eq!(beside, Some(cal));
         assert_eq!(cal.pack_material(), Material::table2());
         let settings = ("settings", 1);
-        assert_eq!(cache_fingerprint(None, &settings), super::super::runner::fingerprint(&settings));
+        assert_eq!(cache_fingerprint(None, &settings), crate::fingerprint::fingerprint(&settings));
         assert_ne!(cache_fingerprint(Some(&cal), &settings), cache_fingerprint(None, &settings));
         // The cached runs of the studies with a material are keyed by this form: a change
         // to it would orphan them.
@@ -86,7 +74,7 @@ mod tests {
         let form = Form { material: cal.material, genesis: cal.genesis };
         assert_eq!(
             cache_fingerprint(Some(&cal), &settings),
-            super::super::runner::fingerprint(&(settings, form))
+            crate::fingerprint::fingerprint(&(settings, form))
         );
     }
 

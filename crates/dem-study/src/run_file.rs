@@ -24,3 +24,10 @@ pub fn write<T: Serialize>(path: &Path, run: &T) -> Result<(), String> {
     let json = serde_json::to_string_pretty(run).map_err(|e| e.to_string())?;
     write_atomic(path, seal(RUN_FORMAT, RUN_VERSION, &json).as_bytes()).map_err(|e| e.to_string())
 }
+
+/// Writes `text` to `path` atomically (a flushed temporary file named after the process,
+/// then a rename), so concurrent shards never write into each other's temporary files; the
+/// error names the path.
+pub fn write_text(path: &Path, text: &str) -> Result<(), String> {
+    dem_core::files::write_atomic_shared(path, text.as_bytes()).map_err(|e| e.to_string())
+}

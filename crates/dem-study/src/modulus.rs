@@ -3,62 +3,22 @@
 //! from it and loaded elastically; E/E0 against the pore density 3p + q beside the
 //! homogenisation schemes.
 
-use super::cost::{pore_area, run_cost};
-use super::material;
-use super::runner::{run_jobs, write_atomic, Job};
-use super::spec::{ModulusStudy, PoreScale};
-use super::specimens::LazySpecimen;
-use super::StudyOptions;
-use crate::plot::{self, Figure, Kind, Series};
-use dem_defects::{
-    carve, equal_content_semi_minor, place, BoundaryPolicy, OverlapPolicy, Placement, PoreSpec,
-};
+use crate::material;
+use crate::pores::{placed, pore_settings, setting_cost, PoreRunKey};
+use crate::recipe::carve_pores;
+use crate::run_file::write_text;
+use crate::runner::shard_outcome;
+use crate::runner::{run_jobs, Job};
+use crate::spec::{ModulusStudy, PoreScale};
+use crate::specimens::LazySpecimen;
+use crate::stats::mean_sd;
+use crate::StudyOptions;
 use dem_pack::Assembly;
+use dem_plot::plot::{self, Figure, Kind, Series};
 use dem_tests::ucs::{run_ucs, ModulusWindow, StopRule, UcsConfig};
 use serde::{Deserialize, Serialize};
 use std::collections::BTreeMap;
 use std::path::Path;
-
-/// What identifies a run of a pore study: the specimen seed and the pore setting carved into
-/// it, with the nominal pore measures. Shared by the modulus and the strength runs.
-#[derive(Debug, Clone, Serialize, Deserialize)]
-pub struct PoreRunKey {
-    /// Seed of the specimen (and of the pore draw with the setting).
-    pub seed: u64,
-    /// Aspect ratio, 0 for the intact specimen.
-    pub aspect_ratio: f64,
-    /// Pore count actually placed.
-    pub count: usize,
-    /// Paper's Table 4 count this setting stands for.
-    pub paper_count: usize,
-    /// Semi-minor axis (m).
-    pub semi_minor: f64,
-    /// Nominal pore content p (eq 9).
-    pub p: f64,
-    /// Eccentricity q (eq 13).
-    pub q: f64,
-}
-
-impl PoreRunKey {
-    /// The key of seed `seed` and setting `(aspect ratio, count, paper count, semi-minor axis)`
-    /// with the pore measures of its carve report.
-    pub(super) fn new(
-        seed: u64,
-        setting: (f64, usize, usize, f64),
-        report: &dem_defects::CarveReport,
-    ) -> Self {
-        let (aspect_ratio, count, paper_count, semi_minor) = setting;
-        PoreRunKey {
-            seed,
-            aspect_ratio,
-            count,
-            paper_count,
-            semi_minor,
-            p: report.content,
-            q: report.eccentricity,
-        }
-    }
-}
 
 /// One elastic run.
 #[derive(Debug, Clone, Serialize, Deserialize)]
@@ -91,7 +51,7 @@ pub fn run(study: &ModulusStudy, opts: &StudyOptions, source: &Path, dir: &Path)
     };
     // Every run is a UCS run: the UCS set-up revision is part of the cache's fingerprint.
     let test = study.test.at(scale);
-    let material = material::resolve(material::of_scale(study.material.as_deref(), scale), source)?;
+    let material = material::resolve(scale.material_or(study.material.as_deref()), source)?;
     let settings = (scale, &study.aspect_ratios, &study.pores, &test, dem_tests::ucs::SETUP_REVISION);
     let fp = material::cache_fingerprint(material.as_ref(), &settings);
     let cache = dir.join(format!("cache-{}-{fp}", opts.scale));
@@ -159,127 +119,12 @@ pub fn run(study: &ModulusStudy, opts: &StudyOptions, source: &Path, dir: &Path)
     }
 }
 
-/// Expected cost of a run of a pore study at `scale` loaded to `strain` (relative; the
-/// strength runs use the same estimate): solid area without the setting's pores, loaded over
-/// the specimen height times the strain.
-pub(super) fn setting_cost(scale: &PoreScale, strain: f64, setting: Option<&PoreSetting>) -> f64 {
-    let sp = scale.specimen;
-    let pores = setting.map_or(0.0, |s| pore_area(s.count, s.aspect_ratio, s.semi_minor));
-    run_cost(sp.width * sp.height - pores, sp.height * strain, sp.resolution)
-}
-
-/// What a shard reports: success, or the failed runs (the shard is then not complete, and
-/// `--resubmit-missing` reruns it).
-pub(super) fn shard_outcome(failed: &[String], total: usize) -> Result<(), String> {
-    if failed.is_empty() {
-        Ok(())
-    } else {
-        Err(format!(
-            "{} of {total} runs of this shard failed: {failed:?} (see runs/*.failed.txt)",
-            failed.len()
-        ))
-    }
-}
-
-/// One pore setting of a study: Table 4's (N, b2) mapped to an aspect ratio by eq 10 and to
-/// the scale's pore count.
-#[derive(Debug, Clone)]
-pub(super) struct PoreSetting {
-    /// Job id.
-    pub id: String,
-    /// Aspect ratio b/a.
-    pub aspect_ratio: f64,
-    /// Table 4 count N.
-    pub paper_count: usize,
-    /// Count placed at this scale (`N * count_scale`, at least 1).
-    pub count: usize,
-    /// Semi-minor axis at this aspect ratio (m), equal content with b2 at Ar = 0.5.
-    pub semi_minor: f64,
-    /// Seed of the pore draw.
-    pub pore_seed: u64,
-}
-
-/// The pore settings of a scale for one specimen seed, in a fixed order.
-pub(super) fn pore_settings(
-    aspect_ratios: &[f64],
-    scale: &PoreScale,
-    seed: u64,
-) -> Result<Vec<PoreSetting>, String> {
-    let mut out = Vec::new();
-    for (ai, &ar) in aspect_ratios.iter().enumerate() {
-        for &n in &scale.counts {
-            for &b2 in &scale.b2_um {
-                out.push(PoreSetting {
-                    id: format!("s{seed}-ar{ar}-n{n}-b{b2}"),
-                    aspect_ratio: ar,
-                    paper_count: n,
-                    count: ((n as f64 * scale.count_scale).round() as usize).max(1),
-                    semi_minor: equal_content_semi_minor(b2 * 1e-6, 0.5, ar).map_err(|e| e.to_string())?,
-                    pore_seed: seed * 1_000_003 + ai as u64 * 10_007 + n as u64 * 101 + b2 as u64,
-                });
-            }
-        }
-    }
-    Ok(out)
-}
-
-/// Places `count` pores of aspect ratio `ar` and semi-minor axis `b` in the specimen, by the
-/// study's overlap and boundary policy.
-pub(super) fn place_for(
-    asm: &Assembly,
-    count: usize,
-    ar: f64,
-    b: f64,
-    pore_seed: u64,
-    policy: &super::spec::PorePolicy,
-    r_min: f64,
-) -> Result<Vec<dem_defects::Ellipse>, String> {
-    let spec = PoreSpec::new(count, ar, b).map_err(|e| e.to_string())?;
-    let region = dem_defects::Rect::try_new(asm.specimen.min, asm.specimen.max).map_err(|e| e.to_string())?;
-    let overlap = match policy.overlap.as_str() {
-        "allow" => OverlapPolicy::Allow,
-        _ => OverlapPolicy::Reject { min_gap: policy.min_gap_radii * r_min },
-    };
-    let boundary = match policy.boundary.as_str() {
-        "fully_inside" => BoundaryPolicy::FullyInside,
-        _ => BoundaryPolicy::CentreInside,
-    };
-    let placement = Placement::new(region).with_overlap(overlap).with_boundary(boundary);
-    place(&spec, &placement, pore_seed).map_err(|e| e.to_string())
-}
-
-/// The pores of `setting` placed in the packed specimen, before any run starts: a grid that
-/// cannot be placed stops the study with an error naming the study file and the setting.
-pub(super) fn placed(
-    asm: &Assembly,
-    setting: &PoreSetting,
-    policy: &super::spec::PorePolicy,
-    source: &Path,
-) -> Result<Vec<dem_defects::Ellipse>, String> {
-    let r_min = asm.world.particles().min_radius();
-    let s = setting;
-    place_for(asm, s.count, s.aspect_ratio, s.semi_minor, s.pore_seed, policy, r_min).map_err(|e| {
-        format!(
-            "{}: the pore grid cannot be placed: setting {} ({} pores of Ar = {}, b = {:.1} um, policy \
-             overlap {:?} with gap {} radii, boundary {:?}) in the packed specimen: {e}",
-            source.display(),
-            s.id,
-            s.count,
-            s.aspect_ratio,
-            s.semi_minor * 1e6,
-            policy.overlap,
-            policy.min_gap_radii,
-            policy.boundary
-        )
-    })
-}
-
 /// Carves `pores` from a copy of the specimen and measures its modulus.
 #[allow(clippy::too_many_arguments)]
 fn measure(
     asm: &Assembly,
     pores: &[dem_defects::Ellipse],
-    test: super::spec::ElasticTest,
+    test: crate::spec::ElasticTest,
     seed: u64,
     aspect_ratio: f64,
     count: usize,
@@ -287,8 +132,7 @@ fn measure(
     semi_minor: f64,
 ) -> Result<ModulusRun, String> {
     let mut a = asm.clone();
-    let area = a.specimen.area();
-    let report = carve(&mut a.world, pores, area).map_err(|e| e.to_string())?;
+    let report = carve_pores(&mut a, pores)?;
     let cfg = UcsConfig {
         platen_speed: test.platen_speed,
         ramp_steps: test.ramp_steps,
@@ -312,14 +156,6 @@ fn measure(
 }
 
 /// Mean and sample standard deviation.
-pub(crate) fn mean_sd(v: &[f64]) -> (f64, f64) {
-    let n = v.len() as f64;
-    let m = v.iter().sum::<f64>() / n;
-    let sd =
-        if v.len() > 1 { (v.iter().map(|x| (x - m).powi(2)).sum::<f64>() / (n - 1.0)).sqrt() } else { 0.0 };
-    (m, sd)
-}
-
 fn summarise(
     study: &ModulusStudy,
     opts: &StudyOptions,
@@ -374,8 +210,8 @@ fn summarise(
         "modulus": "platen-strain secant-free fit over the strain window of the elastic test",
         "rows": rows,
     });
-    super::write_summary(dir, summary)?;
-    write_atomic(&dir.join(format!("{}.csv", study.name)), &csv)?;
+    crate::provenance::write_summary(dir, summary)?;
+    write_text(&dir.join(format!("{}.csv", study.name)), &csv)?;
 
     let dmax = rows.iter().filter_map(|r| r["density"].as_f64()).fold(0.05, f64::max) * 1.1;
     let mut series = Vec::new();

@@ -5,10 +5,9 @@
 mod sbatch;
 mod script;
 
-use super::runner::{Plan, PlannedJob};
-use super::{shard, StudyOptions};
+use crate::runner::{Plan, PlannedJob};
 use crate::CmdResult;
-use clap::Args;
+use crate::{shard, StudyOptions};
 use script::{shell_quote, ScriptSpec};
 use serde_json::json;
 use std::path::{Path, PathBuf};
@@ -16,31 +15,24 @@ use std::path::{Path, PathBuf};
 /// Array size when `--array-size` is not given (fewer if the study has fewer runs).
 const DEFAULT_ARRAY_SIZE: usize = 16;
 
-/// Slurm options of `cargo xtask study`.
-#[derive(Args, Debug, Default)]
-pub struct SlurmArgs {
+/// Slurm options of a study submission (`cargo xtask study --slurm ...`).
+#[derive(Debug, Clone, Default)]
+pub struct SlurmOptions {
     /// Write a Slurm job-array script and a merge script (and the sbatch commands) instead of
     /// running the study here.
-    #[arg(long)]
     pub slurm: bool,
     /// Array tasks, i.e. shards (default: the number of runs, at most 16).
-    #[arg(long, requires = "slurm")]
     pub array_size: Option<usize>,
     /// Slurm partition of the jobs.
-    #[arg(long, requires = "slurm")]
     pub partition: Option<String>,
     /// Time limit per array task, `[D-]HH:MM:SS`.
-    #[arg(long, requires = "slurm")]
     pub time: Option<String>,
     /// CPUs per array task (each shard runs that many runs in parallel).
-    #[arg(long, requires = "slurm", default_value_t = 1)]
     pub cpus_per_task: usize,
     /// Submit the array and the merge job with sbatch and print their job ids.
-    #[arg(long, requires = "slurm")]
     pub submit: bool,
     /// List the shards whose runs are not all done; with --submit, resubmit only those array
     /// tasks and a new merge job.
-    #[arg(long, requires = "slurm")]
     pub resubmit_missing: bool,
 }
 
@@ -54,9 +46,9 @@ fn valid_time(t: &str) -> bool {
     days.is_none_or(digits) && rest.split(':').count() <= 3 && rest.split(':').all(digits)
 }
 
-impl SlurmArgs {
+impl SlurmOptions {
     /// Checks the options, naming the bad one.
-    fn validate(&self) -> CmdResult {
+    pub fn validate(&self) -> CmdResult {
         if let Some(t) = &self.time {
             if !valid_time(t) {
                 return Err(format!(
@@ -93,7 +85,7 @@ fn plan(name: &str, opts: &StudyOptions, out: &Path) -> Result<(PathBuf, Vec<Pla
     }
     let plan = Plan::default();
     let o = StudyOptions { plan: Some(plan.clone()), ..opts.clone() };
-    super::run_named(name, &o, out)?;
+    crate::catalogue::run_named(name, &o, out)?;
     let mut lists = std::mem::take(&mut *plan.lock().map_err(|_| "plan lock poisoned")?);
     match lists.len() {
         1 => Ok(lists.remove(0)),
@@ -109,7 +101,7 @@ fn label(name: &str) -> Result<String, String> {
     if !Path::new(name).is_file() {
         return Ok(name.to_string());
     }
-    let v: serde_json::Value = super::spec::load(Path::new(name))?;
+    let v: serde_json::Value = crate::spec::load(Path::new(name))?;
     v["name"]
         .as_str()
         .map(str::to_string)
@@ -147,7 +139,12 @@ fn release_binary() -> Result<PathBuf, String> {
 
 /// Array size of a campaign: `--array-size`, or that of the scripts written before (for
 /// `--resubmit-missing`, which must keep it), or the default.
-fn array_size(args: &SlurmArgs, recorded: Option<usize>, runs: usize, study: &str) -> Result<usize, String> {
+fn array_size(
+    args: &SlurmOptions,
+    recorded: Option<usize>,
+    runs: usize,
+    study: &str,
+) -> Result<usize, String> {
     let n = match (args.array_size, recorded) {
         (Some(n), Some(r)) if args.resubmit_missing && n != r => {
             return Err(format!(
@@ -185,7 +182,7 @@ fn array_ranges(idx: &[usize]) -> String {
 }
 
 /// Writes the scripts and, with `--submit`, submits them.
-pub fn run(name: &str, args: &SlurmArgs, opts: &StudyOptions, out: &Path) -> CmdResult {
+pub fn run(name: &str, args: &SlurmOptions, opts: &StudyOptions, out: &Path) -> CmdResult {
     args.validate()?;
     let sbatch = if args.submit { Some(sbatch::require_sbatch()?) } else { None };
     let (_, jobs) = plan(name, opts, out)?;
@@ -239,7 +236,7 @@ pub fn run(name: &str, args: &SlurmArgs, opts: &StudyOptions, out: &Path) -> Cmd
         "study": label, "scale": opts.scale, "seeds": opts.seeds, "array_size": n, "runs": jobs.len(),
         "shards": shards.iter().enumerate().map(|(i, s)| json!({"index": i, "cost": s.0, "runs": s.1, "missing": s.2})).collect::<Vec<_>>(),
     });
-    super::runner::write_atomic(
+    crate::run_file::write_text(
         &shards_file,
         &serde_json::to_string_pretty(&table).map_err(|e| e.to_string())?,
     )?;
@@ -316,7 +313,7 @@ pub fn run(name: &str, args: &SlurmArgs, opts: &StudyOptions, out: &Path) -> Cmd
         if need_array { indices.clone().unwrap_or_else(|| format!("0-{}", n - 1)) } else { String::new() };
     let record = json!({"array_job": array_job, "array": array, "array_size": n, "merge_job": merge_job});
     history.push(record.clone());
-    super::runner::write_atomic(
+    crate::run_file::write_text(
         &history_file,
         &serde_json::to_string_pretty(&history).map_err(|e| e.to_string())?,
     )?;
@@ -333,7 +330,7 @@ pub fn run(name: &str, args: &SlurmArgs, opts: &StudyOptions, out: &Path) -> Cmd
 /// Writes an executable script atomically.
 fn write_script(path: &Path, text: &str) -> CmdResult {
     use std::os::unix::fs::PermissionsExt;
-    super::runner::write_atomic(path, text)?;
+    crate::run_file::write_text(path, text)?;
     std::fs::set_permissions(path, std::fs::Permissions::from_mode(0o755))
         .map_err(|e| format!("{}: {e}", path.display()))
 }
@@ -350,30 +347,31 @@ mod tests {
         for t in ["", "2h", "1:2:3:4", "-1", "01:xx:00"] {
             assert!(!valid_time(t), "{t}");
         }
-        let bad = SlurmArgs { slurm: true, time: Some("2h".into()), ..SlurmArgs::default() };
+        let bad = SlurmOptions { slurm: true, time: Some("2h".into()), ..SlurmOptions::default() };
         assert!(bad.validate().unwrap_err().contains("--time"));
-        let bad = SlurmArgs { slurm: true, cpus_per_task: 0, ..SlurmArgs::default() };
+        let bad = SlurmOptions { slurm: true, cpus_per_task: 0, ..SlurmOptions::default() };
         assert!(bad.validate().unwrap_err().contains("--cpus-per-task"));
-        let bad = SlurmArgs {
+        let bad = SlurmOptions {
             slurm: true,
             cpus_per_task: 1,
             partition: Some("a b".into()),
-            ..SlurmArgs::default()
+            ..SlurmOptions::default()
         };
         assert!(bad.validate().unwrap_err().contains("--partition"));
     }
 
     #[test]
     fn array_size_defaults_caps_and_keeps_the_recorded_one() {
-        let args = SlurmArgs { slurm: true, cpus_per_task: 1, ..SlurmArgs::default() };
+        let args = SlurmOptions { slurm: true, cpus_per_task: 1, ..SlurmOptions::default() };
         assert_eq!(array_size(&args, None, 5, "s"), Ok(5));
         assert_eq!(array_size(&args, None, 500, "s"), Ok(DEFAULT_ARRAY_SIZE));
-        let big = SlurmArgs { array_size: Some(9), ..args };
+        let big = SlurmOptions { array_size: Some(9), ..args };
         assert!(array_size(&big, None, 5, "s").unwrap_err().contains("exceeds the 5 runs"));
-        let re = SlurmArgs { slurm: true, cpus_per_task: 1, resubmit_missing: true, ..SlurmArgs::default() };
+        let re =
+            SlurmOptions { slurm: true, cpus_per_task: 1, resubmit_missing: true, ..SlurmOptions::default() };
         assert_eq!(array_size(&re, Some(3), 10, "s"), Ok(3));
         assert!(array_size(&re, None, 10, "s").unwrap_err().contains("no earlier"));
-        let re4 = SlurmArgs { array_size: Some(4), ..re };
+        let re4 = SlurmOptions { array_size: Some(4), ..re };
         assert!(array_size(&re4, Some(3), 10, "s").unwrap_err().contains("keeps 3"));
     }
 

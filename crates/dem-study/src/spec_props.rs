@@ -136,7 +136,7 @@ proptest! {
         }
         let file = scratch_file(orig.file_stem().unwrap().to_str().unwrap());
         std::fs::write(&file, serde_json::to_string_pretty(&v).unwrap()).unwrap();
-        if let Err(e) = super::load_file(&file) {
+        if let Err(e) = crate::catalogue::load_file(&file) {
             let name = file.display().to_string();
             prop_assert!(e.contains(&name), "the error names the file: {}", e);
             prop_assert!(e.contains("field") || e.contains("not valid JSON") || e.contains("invalid type"),
@@ -154,12 +154,12 @@ proptest! {
         prop_assume!(text[..n].trim() != text.trim());
         let file = scratch_file(&format!("{}-cut", orig.file_stem().unwrap().to_str().unwrap()));
         std::fs::write(&file, &text.as_bytes()[..n]).unwrap();
-        let e = super::load_file(&file).err();
+        let e = crate::catalogue::load_file(&file).err();
         prop_assert!(e.as_ref().is_some_and(|e| e.contains(&file.display().to_string())), "{:?}", e);
     }
 
     #[test]
     fn json_path_takes_any_text_and_position(text in "[ -~\\n]{0,80}", line in 0usize..6, col in 0usize..90) {
-        let _ = super::json_path::path_at(&text, line, col);
+        let _ = crate::json_path::path_at(&text, line, col);
     }
 }

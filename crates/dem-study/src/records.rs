@@ -19,7 +19,7 @@ pub const DEFAULT_DIR: &str = "studies/results";
 /// One record file: the compact run and what produced it.
 #[derive(Debug, Clone, Serialize, Deserialize)]
 pub struct Record<T> {
-    /// [`super::runner::RESULTS_REVISION`] of the code that computed the run.
+    /// [`crate::fingerprint::RESULTS_REVISION`] of the code that computed the run.
     pub results_revision: u32,
     /// Package version and git commit of the code that computed the run.
     pub code_version: CodeVersion,
@@ -39,7 +39,7 @@ pub struct CodeVersion {
 impl CodeVersion {
     /// The version of this build and checkout.
     pub fn current() -> CodeVersion {
-        let p = super::provenance();
+        let p = crate::provenance::provenance();
         let text = |k: &str| p.get(k).and_then(|v| v.as_str()).unwrap_or("unknown").to_string();
         CodeVersion { package: text("package"), git_commit: text("git_commit") }
     }
@@ -68,7 +68,7 @@ impl<T: Serialize + DeserializeOwned> Records<T> {
         accept: &[u32],
         compact: fn(&T) -> T,
     ) -> Records<T> {
-        let current = super::runner::RESULTS_REVISION;
+        let current = crate::fingerprint::RESULTS_REVISION;
         let dir_of = |rev: u32| root.join(format!("{name}-{}", fingerprint_at(rev)));
         Records {
             dir: dir_of(current),
@@ -114,7 +114,7 @@ impl<T: Serialize + DeserializeOwned> Records<T> {
         }
         std::fs::create_dir_all(&self.dir).map_err(|e| format!("{}: {e}", self.dir.display()))?;
         let record = Record {
-            results_revision: super::runner::RESULTS_REVISION,
+            results_revision: crate::fingerprint::RESULTS_REVISION,
             code_version: CodeVersion::current(),
             run: (self.compact)(run),
         };
@@ -132,7 +132,7 @@ pub fn read_record<T: DeserializeOwned>(path: &Path) -> Option<Record<T>> {
 /// Writes a record sealed (length and checksum in a header line) through a flushed
 /// temporary file and a rename, as run files are.
 fn write_record<T: Serialize>(path: &Path, record: &Record<T>) -> Result<(), String> {
-    let json = serde_json::to_string_pretty(record).map_err(|e| e.to_string())?;
+    let json = serde_json::to_string(record).map_err(|e| e.to_string())?;
     let sealed = dem_core::files::seal(RECORD_FORMAT, RECORD_VERSION, &json);
     dem_core::files::write_atomic_shared(path, sealed.as_bytes()).map_err(|e| e.to_string())
 }
@@ -190,7 +190,7 @@ mod tests {
         std::fs::write(&path, text.replace('7', "6")).unwrap();
         assert_eq!(records.read("a"), None);
         // An older revision's record stands in only when accepted.
-        let current = super::super::runner::RESULTS_REVISION;
+        let current = crate::fingerprint::RESULTS_REVISION;
         let old_dir = root.join(format!("runs-full-fp{}", current - 1));
         std::fs::create_dir_all(&old_dir).unwrap();
         let old = Record {

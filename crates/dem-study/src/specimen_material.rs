@@ -3,11 +3,28 @@
 //! place that reads `--material` / `"material"` and packs such a specimen, for the lab, the
 //! calibration, Table 1 and the pore studies alike.
 
-use crate::study::table1::MaterialSet;
 use dem_core::Material;
 use dem_pack::{pack, Assembly, PackSpec};
+use serde::Deserialize;
 use serde::Serialize;
 use std::path::Path;
+
+/// A named material set: a study file's `materials` entry, a shipped
+/// `studies/materials/*.json` file or a calibration's `set.json`.
+#[derive(Debug, Clone, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct MaterialSet {
+    /// Short name (file-name safe).
+    pub name: String,
+    /// What it is.
+    pub note: String,
+    /// The micro-parameters.
+    pub material: Material,
+    /// Pack with this material instead, then give the specimens `material` (keeping their
+    /// strains, bonding the further pairs a larger gap reaches): how a calibration measured it.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub genesis: Option<Material>,
+}
 
 /// The calibrated material set (`studies/materials/calibrated.json`).
 pub const CALIBRATED: &str = "studies/materials/calibrated.json";

@@ -37,12 +37,12 @@ pub struct PoreScale {
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub platen_speed: Option<f64>,
     /// Material of this scale, in place of the study's `material` (as that field is read,
-    /// see [`super::material::resolve`]); absent: the study's. A coarser resolution needs its
+    /// see [`crate::material::resolve`]); absent: the study's. A coarser resolution needs its
     /// own calibrated set to meet Table 1.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub material: Option<String>,
     /// Whether each finished run of this scale also writes a compact record into the
-    /// repository (`studies/results/`, see [`super::records`]), so that a fresh clone
+    /// repository (`studies/results/`, see [`crate::records`]), so that a fresh clone
     /// regenerates the figures without computing a run; absent: false.
     #[serde(default, skip_serializing_if = "std::ops::Not::not")]
     pub records: bool,
@@ -93,7 +93,7 @@ pub struct ModulusStudy {
     /// Elastic test.
     pub test: ElasticTest,
     /// The material (`table2`, `calibrated` or a file, see
-    /// [`super::material::resolve`]); absent: Table 2.
+    /// [`crate::material::resolve`]); absent: Table 2.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub material: Option<String>,
 }
@@ -103,7 +103,7 @@ pub struct ModulusStudy {
 pub fn load<T: serde::de::DeserializeOwned>(path: &Path) -> Result<T, String> {
     let text = std::fs::read_to_string(path).map_err(|e| format!("{}: {e}", path.display()))?;
     serde_json::from_str(&text).map_err(|e| {
-        let field = super::json_path::path_at(&text, e.line(), e.column());
+        let field = crate::json_path::path_at(&text, e.line(), e.column());
         if field.is_empty() {
             format!("{}: {e}", path.display())
         } else {
@@ -159,6 +159,11 @@ impl SpecimenSpec {
 }
 
 impl PoreScale {
+    /// The material name that applies at this scale: its own, else the study's `study`.
+    pub fn material_or<'a>(&'a self, study: Option<&'a str>) -> Option<&'a str> {
+        self.material.as_deref().or(study)
+    }
+
     /// Checks the specimen, seeds and the pore grid; each setting's nominal pore content
     /// `p = N pi b^2 / (Ar A)` must stay below 1 (the pores must fit in the specimen).
     pub fn validate(&self, at: &str, aspect_ratios: &[f64], fully_inside: bool, p: &mut Problems) {
@@ -290,11 +295,11 @@ impl ModulusStudy {
         validate_scales(&self.scales, &self.aspect_ratios, &self.pores, &mut p);
         self.pores.validate(&mut p);
         self.test.validate(&mut p);
-        if let Err(e) = super::material::resolve(self.material.as_deref(), file) {
+        if let Err(e) = crate::material::resolve(self.material.as_deref(), file) {
             p.0.push(e);
         }
         for (name, scale) in &self.scales {
-            if let Err(e) = super::material::resolve(scale.material.as_deref(), file) {
+            if let Err(e) = crate::material::resolve(scale.material.as_deref(), file) {
                 p.0.push(format!("scales.{name}: {e}"));
             }
         }

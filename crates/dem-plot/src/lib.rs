@@ -1,0 +1,11 @@
+//! # dem-plot
+//!
+//! The figures of ceramdem's studies and lab runs: scatter series with error bars and theory
+//! curves ([`plot`]), crack maps and rose diagrams of a failed specimen ([`crackmap`]), each
+//! written as SVG and PNG with plotters. Drawing only: the numbers come from the caller.
+
+pub mod crackmap;
+pub mod plot;
+
+pub use crackmap::{CrackMap, RoseDiagram};
+pub use plot::{report, write, write_render, y_top, Figure, Kind, Render, Series};

@@ -1,0 +1,134 @@
+//! The studies by name: the shipped study files in `studies/`, how a study file is told
+//! apart (Table 1, strength, modulus) and checked, and the dispatch to its driver.
+
+use crate::{modulus, spec, strength, strength_run, table1, table4, CmdResult, StudyOptions};
+use std::path::Path;
+
+/// The studies available now, with one line each.
+pub const STUDIES: &[(&str, &str)] = &[
+    ("table1", "Table 1: E, nu, UCS, bending strength, K_IC from UCS/3PB/SENB per material set (studies/table1.json)"),
+    ("table4", "Table 4: pore content p2 over pore number N and semi-minor axis b2 (Ar = 0.5)"),
+    ("fig5", "Fig 5: crack maps at failure over pore content, Ar = 0.5, with the failure mode (studies/fig5.json, runs of fig11)"),
+    ("fig5-shear", "Fig 5 with shear-capable bonds (studies/materials/calibrated-shear.json, cohesion 1.28 x tensile strength; studies/fig5-shear.json)"),
+    ("fig7", "Fig 7: crack maps for Ar = 1, 0.5, 0.2 at N = 30, p = 0.0212, with the failure mode (studies/fig7.json)"),
+    ("fig8", "Fig 8: failure-mode map over 1/Ar and p, regions A/B/C with the seed spread (studies/fig8.json)"),
+    ("fig8-shear", "Fig 8 with shear-capable bonds (studies/materials/calibrated-shear.json; studies/fig8-shear.json)"),
+    ("modes-low-p", "Failure modes of intact and low-porosity (p < 0.01) 2 x 4 mm specimens, shear-capable bonds (studies/modes-low-p.json)"),
+    ("fig9", "Fig 9: stress-strain and crack-count curves per aspect ratio (studies/fig9.json, runs of fig11)"),
+    ("fig11", "Fig 11: compressive strength against pore content for Ar = 1, 0.5, 0.2 (studies/fig11.json)"),
+    ("fig12", "Fig 12: crack-initiation stress against pore content (studies/fig12.json, runs of fig11)"),
+    ("fig13", "Fig 13: E/E0 against pore density 3p+q beside Mori-Tanaka and self-consistent (studies/fig13.json)"),
+];
+
+/// Runs one study by name (or every study for `all`).
+pub fn run_named(name: &str, opts: &StudyOptions, out: &Path) -> CmdResult {
+    let opts = opts.clone();
+    match name {
+        "all" => {
+            for (study, _) in STUDIES {
+                eprintln!("== study {study}");
+                run_named(study, &opts, out)?;
+            }
+            Ok(())
+        }
+        "list" => {
+            for (name, what) in STUDIES {
+                println!("{name:<10} {what}");
+            }
+            Ok(())
+        }
+        "table4" => table4::run(&out.join("table4")),
+        "table1" | "fig5" | "fig5-shear" | "fig7" | "fig8" | "fig8-shear" | "modes-low-p" | "fig9"
+        | "fig11" | "fig12" | "fig13" => {
+            run_file(&crate::project_root().join(format!("studies/{name}.json")), &opts, out)
+        }
+        other if Path::new(other).is_file() => run_file(Path::new(other), &opts, out),
+        other => Err(format!(
+            "unknown study '{other}'; available: {}",
+            STUDIES.iter().map(|s| s.0).collect::<Vec<_>>().join(", ")
+        )),
+    }
+}
+
+/// A study file, parsed and checked.
+pub enum StudyFile {
+    /// Table 1.
+    Table1(table1::Table1Study),
+    /// Figs 9, 11, 12.
+    Strength(strength_run::StrengthStudy),
+    /// Fig 13.
+    Modulus(spec::ModulusStudy),
+}
+
+/// Reads and checks the study file `file` completely: its kind is told by its fields
+/// (`materials`: a Table 1 study; `plot`: a strength study; otherwise a modulus study).
+pub fn load_file(file: &Path) -> Result<StudyFile, String> {
+    let text = std::fs::read_to_string(file).map_err(|e| format!("{}: {e}", file.display()))?;
+    let value: serde_json::Value =
+        serde_json::from_str(&text).map_err(|e| format!("{}: not valid JSON: {e}", file.display()))?;
+    let has = |k: &str| value.get(k).is_some();
+    Ok(if has("materials") {
+        let study: table1::Table1Study = spec::load(file)?;
+        study.validate(file)?;
+        StudyFile::Table1(study)
+    } else if has("plot") {
+        let study: strength_run::StrengthStudy = spec::load(file)?;
+        study.validate(file)?;
+        StudyFile::Strength(study)
+    } else {
+        let study: spec::ModulusStudy = spec::load(file)?;
+        study.validate(file)?;
+        StudyFile::Modulus(study)
+    })
+}
+
+/// Runs the study defined by `file`, checked completely before anything is packed or run.
+pub fn run_file(file: &Path, opts: &StudyOptions, out: &Path) -> CmdResult {
+    let study = load_file(file)?;
+    if opts.sets.is_some() && !matches!(study, StudyFile::Table1(_)) {
+        return Err(format!("--sets: {} is not a Table 1 study (it has no material sets)", file.display()));
+    }
+    if opts.tests.is_some() && !matches!(study, StudyFile::Table1(_)) {
+        return Err(format!("--tests: {} is not a Table 1 study (it has no lab tests)", file.display()));
+    }
+    match study {
+        StudyFile::Table1(mut study) => {
+            if let Some(names) = &opts.sets {
+                let known: Vec<String> = study.materials.iter().map(|m| m.name.clone()).collect();
+                if let Some(bad) = names.iter().find(|n| !known.contains(n)) {
+                    return Err(format!(
+                        "--sets: no material set '{bad}' in {} (has: {})",
+                        file.display(),
+                        known.join(", ")
+                    ));
+                }
+                study.materials.retain(|m| names.contains(&m.name));
+            }
+            table1::run(&study, opts, &out.join(&study.name))
+        }
+        StudyFile::Strength(study) => strength::run(&study, opts, file, out, &out.join(&study.name)),
+        StudyFile::Modulus(study) => modulus::run(&study, opts, file, &out.join(&study.name)),
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    #[test]
+    fn every_shipped_study_file_is_valid() {
+        let dir = crate::project_root().join("studies");
+        let mut n = 0;
+        for entry in std::fs::read_dir(&dir).unwrap() {
+            let path = entry.unwrap().path();
+            if path.extension().is_some_and(|e| e == "json") {
+                if let Err(e) = crate::catalogue::load_file(&path) {
+                    panic!("{e}");
+                }
+                // Listed, so that `cargo xtask study list` and `all` know it.
+                let stem = path.file_stem().and_then(|s| s.to_str()).unwrap();
+                assert!(crate::catalogue::STUDIES.iter().any(|s| s.0 == stem), "{stem} is not in STUDIES");
+                n += 1;
+            }
+        }
+        assert!(n >= 5, "found {n} study files");
+    }
+}

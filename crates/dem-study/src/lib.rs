@@ -1,0 +1,66 @@
+//! # dem-study
+//!
+//! The paper's studies as a library: typed study files ([`spec`], [`catalogue`]), the one
+//! specimen recipe (material + genesis + seed -> pack -> place pores -> carve:
+//! [`recipe`], with [`specimen_material`], [`specimens`] and [`pores`]), the run cache with fingerprints and
+//! committed records ([`runner`], [`records`], [`fingerprint`]), shards and Slurm arrays, and
+//! one driver per study kind ([`strength`], [`failure`], [`modulus`], [`table1`],
+//! [`table4`]). `cargo xtask study` is a thin command line over it; another program can run
+//! a study with [`catalogue::run_named`] and a [`StudyOptions`].
+
+pub mod calibration;
+pub mod catalogue;
+pub mod cost;
+pub mod failure;
+pub mod fingerprint;
+mod json_path;
+pub mod lab;
+pub mod material;
+pub mod modulus;
+pub mod options;
+pub mod pores;
+pub mod provenance;
+pub mod recipe;
+pub mod records;
+pub mod run_file;
+pub mod runner;
+#[cfg(test)]
+mod runner_tests;
+pub mod shard;
+pub mod slurm;
+pub mod spec;
+#[cfg(test)]
+mod spec_props;
+pub mod specimen_material;
+pub mod specimens;
+pub mod stats;
+pub mod strength;
+pub mod strength_run;
+pub mod table1;
+pub mod table4;
+
+pub use options::{StudyOptions, VtkRequest};
+pub use recipe::{PoreRecipe, Specimen, SpecimenRecipe};
+pub use specimen_material::SpecimenMaterial;
+
+use std::path::PathBuf;
+
+/// The workspace checkout this crate was built in: where `studies/` and the committed
+/// records live.
+pub fn project_root() -> PathBuf {
+    PathBuf::from(env!("CARGO_MANIFEST_DIR"))
+        .parent()
+        .and_then(|p| p.parent())
+        .expect("dem-study lives in crates/ of the workspace")
+        .to_path_buf()
+}
+
+/// When this process started: the first call fixes it (the command line calls it first
+/// thing), later calls return the same instant.
+pub fn started() -> std::time::Instant {
+    static START: std::sync::OnceLock<std::time::Instant> = std::sync::OnceLock::new();
+    *START.get_or_init(std::time::Instant::now)
+}
+
+/// Error type of the study entry points: a message for the user.
+pub type CmdResult = Result<(), String>;
