@@ -1,0 +1,56 @@
+"""ceramdem: bonded-particle DEM of brittle SiC ceramics, from Python.
+
+Pack a bonded specimen, carve random elliptical pores, run uniaxial compression or
+bending tests and read the curves as numpy arrays; all quantities in SI units (m, Pa, s).
+The engine is the Rust workspace of the same name; see README.md of this package.
+"""
+
+from ._native import (
+    BendResult,
+    BendSample,
+    BendTest,
+    BondParams,
+    CarveReport,
+    ContactParams,
+    Material,
+    Pore,
+    SimulationError,
+    Specimen,
+    UcsResult,
+    UcsSample,
+    UcsTest,
+    World,
+    equal_content_b,
+    pack,
+    place_pores,
+    senb,
+    table4,
+    three_point_bend,
+    ucs,
+)
+
+__version__ = "0.1.0"
+
+__all__ = [
+    "BendResult",
+    "BendSample",
+    "BendTest",
+    "BondParams",
+    "CarveReport",
+    "ContactParams",
+    "Material",
+    "Pore",
+    "SimulationError",
+    "Specimen",
+    "UcsResult",
+    "UcsSample",
+    "UcsTest",
+    "World",
+    "equal_content_b",
+    "pack",
+    "place_pores",
+    "senb",
+    "table4",
+    "three_point_bend",
+    "ucs",
+]
