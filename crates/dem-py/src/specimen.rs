@@ -397,6 +397,8 @@ pub fn place_pores(
     };
     let spec = match (b2, semi_minor, content) {
         (Some(b2), None, None) => {
+            // Checked as a pore set first, so that a bad value is named as one.
+            PoreSpec::new(count, aspect_ratio, b2).or_raise()?;
             PoreSpec::new(count, aspect_ratio, equal_content_semi_minor(b2, 0.5, aspect_ratio).or_raise()?)
         }
         (None, Some(b), None) => PoreSpec::new(count, aspect_ratio, b),
