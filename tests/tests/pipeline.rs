@@ -96,7 +96,7 @@ fn carving_a_packed_specimen_removes_the_pore_area_times_the_solid_fraction() {
     // Nothing refers to a deleted particle and no centre is left inside a pore.
     let n = a.world.particles().len();
     assert!(a.world.bonds().iter().all(|b| (b.j as usize) < n));
-    assert!(a.world.pairs().iter().all(|c| (c.j as usize) < n));
+    assert!(a.world.pairs().iter().all(|c| (c.j() as usize) < n));
     for x in a.world.particles().pos() {
         assert!(pores.iter().all(|e| !e.contains(*x)));
     }

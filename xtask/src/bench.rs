@@ -171,51 +171,14 @@ fn step(a: StepArgs) -> CmdResult {
     Ok(())
 }
 
-/// Lattice spacing of the scaling specimen (m): Table 2's mean disk diameter scale.
-const SPACING: f64 = 11.25e-6;
-
-/// SplitMix64: a tiny deterministic generator for the lattice jitter (no dependency).
-struct SplitMix(u64);
-
-impl SplitMix {
-    /// Uniform in `[lo, hi)`.
-    fn uniform(&mut self, lo: f64, hi: f64) -> f64 {
-        self.0 = self.0.wrapping_add(0x9e37_79b9_7f4a_7c15);
-        let mut z = self.0;
-        z = (z ^ (z >> 30)).wrapping_mul(0xbf58_476d_1ce4_e5b9);
-        z = (z ^ (z >> 27)).wrapping_mul(0x94d0_49bb_1331_11eb);
-        z ^= z >> 31;
-        lo + (hi - lo) * ((z >> 11) as f64 / (1u64 << 53) as f64)
-    }
-}
-
-/// A bonded hexagonal lattice of `side x side` disks at spacing [`SPACING`] `s`: radii
-/// uniform in `[0.475 s, 0.5 s)`, centres jittered by up to `0.01 s`, Table 2 material with a
-/// bond gap of `0.15 s` (every nearest neighbour bonded, about 3 bonds per disk), random
-/// velocities up to 0.1 m/s. The same specimen as the `throughput` example of dem-core, with
-/// another random generator.
+/// The bonded lattice of the scaling benchmark: `side x side` disks of
+/// [`dem_core::bonded_lattice`] (Table 2 material, every neighbour bonded), set in motion with
+/// random velocities up to 0.1 m/s, as the criterion benchmark and the throughput example do.
 fn lattice_specimen(side: usize) -> Result<dem_core::World, String> {
-    use dem_core::{DVec2, Material, World, WorldConfig};
-    let s = SPACING;
-    let mut m = Material::table2();
-    m.bond_gap = 0.15 * s;
-    let mut world = World::new(m, WorldConfig::default()).map_err(|e| e.to_string())?;
-    let mut rng = SplitMix(1);
-    let h = s * 3f64.sqrt() / 2.0;
-    for row in 0..side {
-        for col in 0..side {
-            let x = col as f64 * s + if row % 2 == 1 { 0.5 * s } else { 0.0 };
-            let y = row as f64 * h;
-            let jitter = DVec2::new(rng.uniform(-0.01, 0.01), rng.uniform(-0.01, 0.01)) * s;
-            let r = 0.5 * s * rng.uniform(0.95, 1.0);
-            world.add_particle(DVec2::new(x, y) + jitter, r).map_err(|e| e.to_string())?;
-        }
-    }
-    world.install_bonds();
-    for k in 0..world.particles().len() {
-        let v = DVec2::new(rng.uniform(-1.0, 1.0), rng.uniform(-1.0, 1.0)) * 0.1;
-        world.set_velocity(k, v).map_err(|e| e.to_string())?;
-    }
+    let spec = dem_core::LatticeSpec { nx: side, ny: side, ..dem_core::LatticeSpec::default() };
+    let mut world =
+        dem_core::bonded_lattice(&spec, dem_core::WorldConfig::default()).map_err(|e| e.to_string())?;
+    dem_core::shake(&mut world, 0.1, 2).map_err(|e| e.to_string())?;
     Ok(world)
 }
 

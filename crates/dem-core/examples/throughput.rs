@@ -1,17 +1,17 @@
 //! Quick throughput probe on a bonded lattice block: `cargo run --release --example
 //! throughput -p dem-core -- [side] [steps]` prints particle-steps per second and stage times.
 
-#[path = "../tests/common/mod.rs"]
-mod common;
-
-use dem_core::{Stepper, WorldConfig};
+use dem_core::{bonded_lattice, shake, LatticeSpec, Stepper, WorldConfig};
 
 fn main() -> Result<(), dem_core::CoreError> {
     let mut args = std::env::args().skip(1);
     let side: usize = args.next().and_then(|a| a.parse().ok()).unwrap_or(200);
     let steps: u64 = args.next().and_then(|a| a.parse().ok()).unwrap_or(500);
-    let mut w = common::lattice_world(side, side, 11.25e-6, 1, WorldConfig::default());
-    common::shake(&mut w, 0.1, 2);
+    let mut w = bonded_lattice(
+        &LatticeSpec { nx: side, ny: side, ..LatticeSpec::default() },
+        WorldConfig::default(),
+    )?;
+    shake(&mut w, 0.1, 2)?;
     let mut st = Stepper::new();
     st.step(&mut w)?;
     let t = std::time::Instant::now();

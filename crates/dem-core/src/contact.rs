@@ -1,6 +1,6 @@
 //! Linear contact law (paper eq 4, PFC's `linear` model): compressive normal spring,
 //! incremental shear spring capped by Coulomb slip, optional normal and shear dashpots.
-//! Pure functions; the persistent shear force lives in the pair list ([`crate::pairs`]).
+//! Pure functions; the persistent shear force lives in the pair list ([`crate::Pair`]).
 
 use crate::kinematics::{PairForce, PairFrame};
 use crate::params::ContactParams;

@@ -1,4 +1,4 @@
-//! Four-lane AVX2 helpers shared by the vectorised loops (`pair_avx`, `integrate_avx`):
+//! Four-lane AVX2 helpers shared by the vectorised loops (`interactions::avx`, `integration::avx`):
 //! building a vector from four scalars or four 2D vectors, and reading its lanes back. They
 //! move values only, so the loops' arithmetic stays lane-for-lane the scalar arithmetic.
 

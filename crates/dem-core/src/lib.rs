@@ -39,55 +39,57 @@
 //!
 //! # Where things are
 //!
-//! | module | what it holds |
+//! The types are at the crate root, one path each; the public modules hold the laws and
+//! tools that are functions.
+//!
+//! | where | what it holds |
 //! |---|---|
-//! | [`world`] | [`World`]: the whole serialisable state; building it (particles, bonds, walls), checkpoints |
-//! | [`stepper`] | [`Stepper`]: one step (rebuild, interactions, gather, walls, integrate), stage timings |
-//! | [`params`] | [`Material`], [`ContactParams`], [`BondParams`], [`DampingParams`] with `validate()` |
+//! | [`World`], [`WorldConfig`], [`Clock`], [`Energies`] | the whole serialisable state; building it (particles, bonds, walls), checkpoints |
+//! | [`Stepper`], [`StageTimes`] | one step (rebuild, interactions, gather, walls, integrate), stage timings |
+//! | [`Material`], [`ContactParams`], [`BondParams`], [`DampingParams`] | micro-parameters with `validate()` |
+//! | [`Particles`], [`Fixity`], [`Pair`], [`Wall`], [`WallContact`] | struct-of-arrays disks, the pair list with contact history, rigid segment walls |
+//! | [`TimeStep`], [`Fire`], [`CoreError`] | the time-step rule (PFC's stiffness estimate), the FIRE minimiser, errors (field, value, range; step, particle) |
 //! | [`contact`] | the linear contact law (eq 4) and the deformability stiffness `kn = A E* / L` |
 //! | [`bond`] | the linear parallel bond (eqs 5-8), its failure, [`BreakEvent`] microcracks |
 //! | [`kinematics`] | contact frames and relative motion, shared by both laws |
-//! | [`integrate`] | central-difference motion with local and viscous damping (eqs 1-2) |
-//! | [`timestep`] | the critical time step (PFC's stiffness estimate) and [`TimeStep`] |
-//! | [`wall`] | rigid segment [`Wall`]s with prescribed velocity, force and work readouts |
-//! | [`particles`] | the struct-of-arrays [`Particles`] and [`Fixity`] flags |
-//! | [`pairs`], [`grid`] | the persistent pair list with contact history, the cell hash |
+//! | [`bonded_lattice`], [`LatticeSpec`], [`shake`] | a bonded block on a jittered triangular lattice (benchmarks, examples, tests) |
+//! | [`grid`] | the cell hash |
 //! | [`measure`], [`particle_stress`] | average stress of a region, fabric, coordination, unbalanced force |
-//! | [`fire`] | the FIRE minimiser, an alternative to damping for equilibria |
 //! | [`vtk`], [`files`] | ParaView snapshots; atomic, checksummed files |
-//! | [`error`] | [`CoreError`]: invalid input (field, value, allowed range) and faults (step, particle) |
+//!
+//! Inside, the step pipeline has one module per stage: the pair loop (`interactions`, its
+//! scalar and AVX2 loops side by side) and the integration (`integration`, likewise).
 #![warn(missing_docs)]
 
 pub mod bond;
 pub mod contact;
-pub mod error;
+mod error;
 pub mod files;
-pub mod fire;
+mod fire;
 pub mod grid;
-pub mod integrate;
-#[cfg(target_arch = "x86_64")]
-mod integrate_avx;
+pub(crate) mod integration;
+pub(crate) mod interactions;
 pub mod kinematics;
 #[cfg(target_arch = "x86_64")]
 mod lanes;
+mod lattice;
 pub mod measure;
-#[cfg(target_arch = "x86_64")]
-mod pair_avx;
-pub mod pairs;
+mod pairs;
 pub(crate) mod par;
-pub mod params;
+mod params;
 pub mod particle_stress;
-pub mod particles;
-pub mod stepper;
-pub mod timestep;
+mod particles;
+mod stepper;
+mod timestep;
 pub mod vtk;
-pub mod wall;
-pub mod world;
+mod wall;
+mod world;
 
 pub use bond::{Bond, BondSection, BreakEvent, BreakMode};
 pub use error::{CoreError, Result};
 pub use fire::Fire;
 pub use glam::DVec2;
+pub use lattice::{bonded_lattice, shake, LatticeSpec};
 pub use measure::{Fabric, Rect, Tensor2};
 pub use pairs::Pair;
 pub use params::{BondParams, ContactParams, DampingParams, Material};

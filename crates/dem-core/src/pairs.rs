@@ -6,34 +6,74 @@
 use crate::bond::Bond;
 use serde::{Deserialize, Serialize};
 
-/// Marker of a pair without an intact bond.
-pub const NO_BOND: u32 = u32::MAX;
+/// Marker of a pair without an intact bond (inside the packed [`Pair`]).
+pub(crate) const NO_BOND: u32 = u32::MAX;
 
 /// A potential ball-ball contact (within the skin, or bonded) and its shear history.
 ///
 /// Packed to 4-byte alignment: 20 bytes instead of 24, for a list that holds about three
-/// pairs per particle and is streamed through at every step (`docs/performance.md`). Fields
-/// are read and written by value; a reference to `shear` is not allowed (it may be
-/// unaligned), so macros that borrow their arguments take a copy in braces:
+/// pairs per particle and is streamed through at every step (`docs/performance.md`). The
+/// fields are read through accessors, which return copies, so nothing borrows a possibly
+/// unaligned field:
 ///
 /// ```
-/// use dem_core::pairs::{Pair, NO_BOND};
+/// use dem_core::Pair;
 ///
-/// let pair = Pair { i: 0, j: 1, shear: 2.5e-3, bond: NO_BOND };
-/// assert_eq!({ pair.shear }, 2.5e-3);
+/// let pair = Pair::new(0, 1, 2.5e-3, None);
+/// assert_eq!((pair.i(), pair.j(), pair.shear(), pair.bond()), (0, 1, 2.5e-3, None));
 /// assert_eq!(std::mem::size_of::<Pair>(), 20);
 /// ```
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 #[repr(C, packed(4))]
 pub struct Pair {
     /// Lower particle index.
-    pub i: u32,
+    pub(crate) i: u32,
     /// Higher particle index.
-    pub j: u32,
+    pub(crate) j: u32,
     /// Linear shear force on `j` along the current tangent (N); 0 when apart.
-    pub shear: f64,
+    pub(crate) shear: f64,
     /// Index of the pair's intact bond in the world's bond list, or [`NO_BOND`].
-    pub bond: u32,
+    pub(crate) bond: u32,
+}
+
+impl Pair {
+    /// The pair of particles `i < j` with contact shear force `shear` (N) and intact bond
+    /// `bond` (an index into the world's bond list), if any.
+    pub const fn new(i: u32, j: u32, shear: f64, bond: Option<u32>) -> Pair {
+        Pair {
+            i,
+            j,
+            shear,
+            bond: match bond {
+                Some(b) => b,
+                None => NO_BOND,
+            },
+        }
+    }
+
+    /// Lower particle index.
+    pub const fn i(&self) -> u32 {
+        self.i
+    }
+
+    /// Higher particle index.
+    pub const fn j(&self) -> u32 {
+        self.j
+    }
+
+    /// Linear shear force on `j` along the current tangent (N); 0 when apart.
+    pub const fn shear(&self) -> f64 {
+        self.shear
+    }
+
+    /// Index of the pair's intact bond in the world's bond list, if it has one.
+    pub const fn bond(&self) -> Option<u32> {
+        if self.bond == NO_BOND {
+            None
+        } else {
+            Some(self.bond)
+        }
+    }
 }
 
 /// Union of two sorted, duplicate-free key lists, sorted and duplicate-free (the reference

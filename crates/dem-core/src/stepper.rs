@@ -13,21 +13,20 @@
 //! count.
 //!
 //! On x86-64 CPUs with AVX2 the pair loop (with undamped contacts, the lab tests' setting)
-//! and the integration run four pairs or particles at a time (`pair_avx`,
-//! `integrate_avx`), bit-identical to the scalar loops below; [`Stepper::scalar`] keeps
-//! the scalar loops.
+//! and the integration run four pairs or particles at a time (`interactions::avx`,
+//! `integration::avx`), bit-identical to their scalar twins beside them;
+//! [`Stepper::scalar`] keeps the scalar loops.
 
-use crate::bond::{update_bond, Bond, BondLaw, BreakEvent};
-use crate::contact::{ball_ball_stiffness_with, ball_wall_stiffness, linear_contact, ContactInput};
-use crate::error::{CoreError, Result};
-use crate::fire::{Fire, FireMix};
-use crate::integrate::advance;
+use crate::bond::{Bond, BondLaw, BreakEvent};
+use crate::contact::{ball_wall_stiffness, linear_contact, ContactInput};
+use crate::error::Result;
+use crate::fire::Fire;
+use crate::integration::integrate;
+use crate::interactions::{JSlot, PairInput};
 use crate::kinematics::PairFrame;
 use crate::pairs::{Pair, NO_BOND};
 use crate::par::ordered_sum;
 use crate::par::CHUNK;
-use crate::params::DampingParams;
-use crate::particles::Fixity;
 use crate::world::World;
 use glam::DVec2;
 use rayon::prelude::*;
@@ -48,41 +47,13 @@ pub struct StageTimes {
     pub integrate: Duration,
 }
 
-/// The part of a pair's force that acts on its higher particle `j` when `j` lies in a later
-/// chunk than `i`: force and moment.
-#[derive(Debug, Default, Clone, Copy)]
-pub(crate) struct JSlot {
-    pub(crate) force: DVec2,
-    pub(crate) moment: f64,
-}
-
 /// Above this many pairs the stepper frees its scratch before a neighbour rebuild (peak
 /// memory); below it keeps the buffers for reuse (about 350k disks of a bonded packing).
 const RELEASE_SCRATCH_PAIRS: usize = 1 << 20;
 
-/// Pairs per block of the interaction loop (frames first, then the laws).
-const BLOCK: usize = 16;
-
-/// Placeholder of the frame buffer.
-const FRAME_ZERO: PairFrame = PairFrame {
-    normal: DVec2::ZERO,
-    tangent: DVec2::ZERO,
-    distance: 0.0,
-    overlap: 0.0,
-    arm_i: 0.0,
-    arm_j: 0.0,
-};
-
 /// One particle chunk's share of the interaction stage: the index of its first bond, its
 /// bonds, its pairs and their slots.
 type ChunkWork<'a> = (u32, &'a mut [Bond], &'a mut [Pair], &'a mut [JSlot]);
-
-/// Whether particle `j` lies in the chunk of particles `base..base + len` (its force and
-/// moment are then added directly), rather than in a later one (through a slot).
-#[inline]
-pub(crate) fn in_chunk(j: usize, base: usize, len: usize) -> bool {
-    j.wrapping_sub(base) < len
-}
 
 /// Scratch state for stepping a [`World`]. Holds nothing that the world's future depends
 /// on: any fresh stepper continues a world bit-identically.
@@ -134,20 +105,6 @@ pub struct Stepper {
     scalar_only: bool,
 }
 
-/// Per-chunk integration outcome.
-#[derive(Default, Clone, Copy)]
-struct ChunkReport {
-    max_travel: f64,
-    damping_work: f64,
-    fault: Option<(usize, Fault)>,
-}
-
-#[derive(Clone, Copy)]
-enum Fault {
-    NonFinite(&'static str),
-    Runaway(f64, f64),
-}
-
 impl Stepper {
     /// A stepper with empty scratch buffers; they are sized at the first step.
     pub fn new() -> Stepper {
@@ -192,7 +149,7 @@ impl Stepper {
         self.step_inner(world, None)
     }
 
-    /// One FIRE relaxation step (see [`crate::fire`]): forces as in [`Stepper::step`], then the
+    /// One FIRE relaxation step (see [`crate::Fire`]): forces as in [`Stepper::step`], then the
     /// translational velocities are mixed by `fire` before the usual update; rotation keeps the
     /// configured damping. For reaching equilibrium, not for dynamics.
     pub fn step_fire(&mut self, world: &mut World, fire: &mut Fire) -> Result<()> {
@@ -320,7 +277,6 @@ impl Stepper {
             (&p.pos[..], &p.vel[..n], &p.omega[..n], &p.radius[..n], &p.mass[..n]);
         let cp = world.material.contact;
         let law = BondLaw::new(world.material.bond);
-        let inv_kratio = 1.0 / cp.kratio;
         let damped = cp.damp_normal != 0.0 || cp.damp_shear != 0.0;
         #[cfg(target_arch = "x86_64")]
         let use_avx = !damped && self.simd();
@@ -356,22 +312,13 @@ impl Stepper {
                     *m = 0.0;
                 }
                 let mut events = Vec::new();
+                let inp = PairInput { pos, vel, omega, radius, mass, contact: cp, law, thickness: t, dt };
                 #[cfg(target_arch = "x86_64")]
                 if use_avx {
-                    let inp = crate::pair_avx::PairInput {
-                        pos,
-                        vel,
-                        omega,
-                        radius,
-                        contact: cp,
-                        law,
-                        thickness: t,
-                        dt,
-                    };
                     // SAFETY: `use_avx` is set only when the CPU reports AVX2 at run time.
                     #[allow(unsafe_code)]
                     unsafe {
-                        crate::pair_avx::chunk_pairs(
+                        crate::interactions::avx::chunk_pairs(
                             &inp,
                             base,
                             bond_base,
@@ -385,94 +332,17 @@ impl Stepper {
                     };
                     return events;
                 }
-                let mut frames = [FRAME_ZERO; BLOCK];
-                let mut inv_sums = [0.0; BLOCK];
-                let mut next_slot = 0;
-                for pairs in pairs.chunks_mut(BLOCK) {
-                    // First the frames of a block of pairs: they do not depend on each other, so
-                    // their square roots and divisions overlap instead of forming one chain per pair.
-                    for (k, c) in pairs.iter().enumerate() {
-                        let (i, j) = (c.i as usize, c.j as usize);
-                        let (ri, rj) = (radius[i], radius[j]);
-                        frames[k] = PairFrame::ball_ball(pos[i], pos[j], ri, rj);
-                        inv_sums[k] = 1.0 / (ri + rj);
-                    }
-                    for (k, c) in pairs.iter_mut().enumerate() {
-                        let (i, j) = (c.i as usize, c.j as usize);
-                        let (ri, rj) = (radius[i], radius[j]);
-                        let (xi, xj) = (pos[i], pos[j]);
-                        let reach = ri + rj;
-                        let local_j = in_chunk(j, base, force.len());
-                        if c.bond == NO_BOND && xi.distance_squared(xj) >= reach * reach {
-                            // No force: the sides would add zeros.
-                            c.shear = 0.0;
-                            if !local_j {
-                                out[next_slot] = JSlot::default();
-                                next_slot += 1;
-                            }
-                            continue;
-                        }
-                        let frame = frames[k];
-                        let vrel = frame.relative_velocity(vel[i], vel[j], omega[i], omega[j]);
-                        let (r_small, inv_sum) = (ri.min(rj), inv_sums[k]);
-                        let mut pf = crate::kinematics::PairForce::default();
-                        if frame.overlap > 0.0 {
-                            let k = ball_ball_stiffness_with(cp.emod, inv_kratio, r_small, inv_sum, t);
-                            let (dn, ds) =
-                                if damped { dashpots(&cp, k.kn, k.ks, mass[i], mass[j]) } else { (0.0, 0.0) };
-                            let inp = ContactInput {
-                                stiffness: k,
-                                friction: cp.friction,
-                                relative_velocity: vrel,
-                                dt,
-                                dashpot_normal: dn,
-                                dashpot_shear: ds,
-                            };
-                            let out = linear_contact(&frame, c.shear, &inp);
-                            c.shear = out.shear;
-                            pf = out.force;
-                        } else {
-                            c.shear = 0.0;
-                        }
-                        if c.bond != NO_BOND {
-                            let b = &mut bonds[(c.bond - bond_base) as usize];
-                            let s = law.section(r_small, inv_sum, t);
-                            let state = (b.normal, b.shear, b.moment);
-                            let u = update_bond(&law, &s, &frame, state, vrel, omega[j] - omega[i], dt);
-                            b.normal = u.normal;
-                            b.shear = u.shear;
-                            b.moment = u.moment;
-                            pf.force_j += u.force.force_j;
-                            pf.moment_i += u.force.moment_i;
-                            pf.moment_j += u.force.moment_j;
-                            if let Some(mode) = u.broke {
-                                b.broken = true;
-                                let midpoint = xi + frame.arm_i * frame.normal;
-                                events.push(BreakEvent::new(
-                                    c.bond,
-                                    b,
-                                    midpoint,
-                                    frame.tangent,
-                                    s.radius,
-                                    mode,
-                                ));
-                                c.bond = NO_BOND;
-                            }
-                        }
-                        // Read-modify-write: summing in registers with a branch at each new
-                        // particle was slower (mispredictions).
-                        let li = i - base;
-                        force[li] -= pf.force_j;
-                        moment[li] += pf.moment_i;
-                        if local_j {
-                            force[j - base] += pf.force_j;
-                            moment[j - base] += pf.moment_j;
-                        } else {
-                            out[next_slot] = JSlot { force: pf.force_j, moment: pf.moment_j };
-                            next_slot += 1;
-                        }
-                    }
-                }
+                crate::interactions::scalar::chunk_pairs(
+                    &inp,
+                    base,
+                    bond_base,
+                    bonds,
+                    pairs,
+                    out,
+                    force,
+                    moment,
+                    &mut events,
+                );
                 events
             })
             .collect();
@@ -507,16 +377,6 @@ impl Stepper {
             },
         );
     }
-}
-
-/// Dashpot coefficients `c = 2 beta sqrt(m_eff k)` of a ball-ball contact.
-#[inline]
-fn dashpots(cp: &crate::params::ContactParams, kn: f64, ks: f64, mi: f64, mj: f64) -> (f64, f64) {
-    if cp.damp_normal == 0.0 && cp.damp_shear == 0.0 {
-        return (0.0, 0.0);
-    }
-    let m = mi * mj / (mi + mj);
-    (2.0 * cp.damp_normal * (m * kn).sqrt(), 2.0 * cp.damp_shear * (m * ks).sqrt())
 }
 
 /// Ball-wall contacts, serially in wall and candidate order (deterministic), added to the
@@ -563,177 +423,4 @@ fn wall_forces(world: &mut World) {
         }
         wall.force = total;
     }
-}
-
-/// What went wrong with a particle that failed the fault check after its update.
-fn classify_fault(f: DVec2, m: f64, pos: DVec2, v: DVec2, w: f64, travel2: f64, limit: f64) -> Fault {
-    if !(f.is_finite() && m.is_finite()) {
-        Fault::NonFinite("force")
-    } else if !(pos.is_finite() && v.is_finite() && w.is_finite()) {
-        Fault::NonFinite("position or velocity")
-    } else {
-        Fault::Runaway(travel2.sqrt(), limit)
-    }
-}
-
-/// Integrates every particle (parallel over fixed chunks), checks for faults, then moves the
-/// walls and advances the clock. With `simd` (AVX2 present), whole groups of four particles
-/// go through `integrate_avx`, bit-identical to the loop here.
-#[cfg_attr(not(target_arch = "x86_64"), allow(unused_variables))]
-fn integrate(world: &mut World, fire: Option<FireMix>, simd: bool) -> Result<()> {
-    let dt = world.clock.dt;
-    let damping = world.config.damping;
-    // Under FIRE the translational damping is FIRE's mixing.
-    let translational = if fire.is_some() { DampingParams::NONE } else { damping };
-    let runaway = world.config.runaway_fraction;
-    // The smallest radius at the last rebuild is skin / skin_fraction.
-    let wall_limit = runaway * world.verlet.skin / world.config.skin_fraction;
-    if let Some((wall, d)) = world
-        .walls
-        .iter()
-        .map(|w| (w.velocity * dt).length())
-        .enumerate()
-        .find(|&(_, d)| d > wall_limit || d.is_nan())
-    {
-        return Err(CoreError::WallRunaway {
-            step: world.clock.step,
-            wall,
-            displacement: d,
-            limit: wall_limit,
-            fraction: runaway,
-        });
-    }
-    let p = &mut world.particles;
-    let (force, moment, mass, inertia, radius, fixity) =
-        (&p.force[..], &p.moment[..], &p.mass[..], &p.inertia[..], &p.radius[..], &p.fixity[..]);
-    let reports: Vec<ChunkReport> = p
-        .pos
-        .par_chunks_mut(CHUNK)
-        .zip(p.vel.par_chunks_mut(CHUNK))
-        .zip(p.angle.par_chunks_mut(CHUNK).zip(p.omega.par_chunks_mut(CHUNK)))
-        .enumerate()
-        .map(|(chunk, ((pos, vel), (angle, omega)))| {
-            let mut r = ChunkReport::default();
-            let mut max_travel2: f64 = 0.0;
-            let base = chunk * CHUNK;
-            // Chunk slices of one length: no bounds checks in the loop.
-            let len = pos.len();
-            let (vel, angle, omega) = (&mut vel[..len], &mut angle[..len], &mut omega[..len]);
-            let range = base..base + len;
-            let (force, moment, fixity) =
-                (&force[range.clone()], &moment[range.clone()], &fixity[range.clone()]);
-            let (mass, inertia, radius) =
-                (&mass[range.clone()], &inertia[range.clone()], &radius[range.clone()]);
-            let mut first = 0;
-            #[cfg(target_arch = "x86_64")]
-            if simd {
-                use crate::integrate_avx::{
-                    integrate_groups, IntegrateInput, IntegrateState, IntegrateTally,
-                };
-                let inp = IntegrateInput {
-                    force,
-                    moment,
-                    mass,
-                    inertia,
-                    radius,
-                    fixity,
-                    dt,
-                    translational,
-                    rotational: damping,
-                    runaway,
-                    fire,
-                };
-                let mut st = IntegrateState {
-                    pos: &mut pos[..],
-                    vel: &mut vel[..],
-                    angle: &mut angle[..],
-                    omega: &mut omega[..],
-                };
-                let mut tally = IntegrateTally { damping_work: 0.0, max_travel2: 0.0, first_fault: None };
-                // SAFETY: `simd` is set only when the CPU reports AVX2 at run time.
-                #[allow(unsafe_code)]
-                {
-                    first = unsafe { integrate_groups(&inp, &mut st, &mut tally) };
-                }
-                r.damping_work = tally.damping_work;
-                max_travel2 = tally.max_travel2;
-                if let Some(k) = tally.first_fault {
-                    let (v, w) = (vel[k], omega[k]);
-                    let travel2 = (v * dt).length_squared();
-                    let fault =
-                        classify_fault(force[k], moment[k], pos[k], v, w, travel2, runaway * radius[k]);
-                    r.fault = Some((base + k, fault));
-                }
-            }
-            for k in first..len {
-                let q = base + k;
-                let (f, m, fx) = (force[k], moment[k], fixity[k]);
-                let v0 = match fire {
-                    None => vel[k],
-                    Some(mix) => {
-                        let mixed = mix.keep * vel[k] + mix.push * f;
-                        DVec2::new(
-                            if fx.contains(Fixity::X) { vel[k].x } else { mixed.x },
-                            if fx.contains(Fixity::Y) { vel[k].y } else { mixed.y },
-                        )
-                    }
-                };
-                let w0 = omega[k];
-                // Divided here rather than stored as 1/m and 1/I: saves 16 B per particle.
-                let dt_m = dt / mass[k];
-                let (vx, fdx) = advance(&translational, f.x, v0.x, mass[k], dt_m, fx.contains(Fixity::X));
-                let (vy, fdy) = advance(&translational, f.y, v0.y, mass[k], dt_m, fx.contains(Fixity::Y));
-                let dt_i = dt / inertia[k];
-                let (w, md) = advance(&damping, m, w0, inertia[k], dt_i, fx.contains(Fixity::ROTATION));
-                let v = DVec2::new(vx, vy);
-                let step = v * dt;
-                pos[k] += step;
-                vel[k] = v;
-                angle[k] += w * dt;
-                omega[k] = w;
-                // Work of the damping forces over the step, with mid-step velocities.
-                r.damping_work -=
-                    (fdx * 0.5 * (v0.x + vx) + fdy * 0.5 * (v0.y + vy) + md * 0.5 * (w0 + w)) * dt;
-                let travel2 = step.length_squared();
-                max_travel2 = max_travel2.max(travel2);
-                // One sum catches any NaN or infinity among these (inf - inf is NaN too).
-                let probe = f.x + f.y + m + pos[k].x + pos[k].y + vx + vy + w;
-                let limit = runaway * radius[k];
-                if r.fault.is_none() && (!probe.is_finite() || travel2 > limit * limit) {
-                    r.fault = Some((q, classify_fault(f, m, pos[k], v, w, travel2, limit)));
-                }
-            }
-            r.max_travel = max_travel2.sqrt();
-            r
-        })
-        .collect();
-    let step = world.clock.step;
-    let mut max_travel: f64 = 0.0;
-    for r in &reports {
-        if let Some((particle, fault)) = r.fault {
-            return Err(match fault {
-                Fault::NonFinite(quantity) => CoreError::NonFinite { step, particle, quantity },
-                Fault::Runaway(displacement, limit) => {
-                    CoreError::Runaway { step, particle, displacement, limit, fraction: runaway }
-                }
-            });
-        }
-        max_travel = max_travel.max(r.max_travel);
-        world.damping_dissipated += r.damping_work;
-    }
-    let mut wall_travel: f64 = 0.0;
-    for wall in &mut world.walls {
-        let d = wall.velocity * dt;
-        wall.p0 += d;
-        wall.p1 += d;
-        wall.displacement += d;
-        // Work on the particles = -(force on wall) . displacement.
-        wall.work -= wall.force.dot(d);
-        wall_travel = wall_travel.max(d.length());
-    }
-    world.verlet.particle_travel += max_travel;
-    world.verlet.wall_travel += wall_travel;
-    world.clock.step += 1;
-    world.clock.time += dt;
-    Ok(())
 }

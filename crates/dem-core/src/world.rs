@@ -840,7 +840,7 @@ impl World {
     }
 
     /// PFC's critical time-step estimate for the current neighbour list, bonds and walls
-    /// (see [`crate::timestep`]). Each particle counts at least one ball-ball contact with
+    /// (see [`crate::TimeStep`]). Each particle counts at least one ball-ball contact with
     /// a twin, so free particles get a sensible value too.
     pub fn critical_timestep(&self) -> f64 {
         let p = &self.particles;

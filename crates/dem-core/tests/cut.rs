@@ -59,9 +59,9 @@ fn a_cut_inside_the_block_stops_at_its_endpoints_and_keeps_the_pair_links_valid(
     let bonds = world.bonds();
     let mut linked = 0;
     for pair in world.pairs() {
-        if pair.bond != dem_core::pairs::NO_BOND {
-            let b = &bonds[pair.bond as usize];
-            assert_eq!((b.i, b.j), (pair.i, pair.j));
+        if let Some(bond) = pair.bond() {
+            let b = &bonds[bond as usize];
+            assert_eq!((b.i, b.j), (pair.i(), pair.j()));
             linked += 1;
         }
     }

@@ -88,8 +88,8 @@ fn state_digest(w: &World) -> u64 {
         eat(u64::from(b.broken));
     }
     for c in w.pairs() {
-        eat(u64::from(c.i) << 32 | u64::from(c.j));
-        eat(c.shear.to_bits());
+        eat(u64::from(c.i()) << 32 | u64::from(c.j()));
+        eat(c.shear().to_bits());
     }
     for wall in w.walls() {
         for x in [wall.force.x, wall.force.y, wall.displacement.y, wall.work] {

@@ -69,7 +69,7 @@ fn stiffness_ratio_and_radius_multiplier_rescale_each_bond_component() {
         assert_eq!(y.moment, x.moment * (0.5 * 0.5 * 0.5));
     }
     for (x, y) in a.pairs().iter().zip(b.pairs()) {
-        assert_eq!({ y.shear }, { x.shear } * 0.5);
+        assert_eq!(y.shear(), x.shear() * 0.5);
     }
     let mut bad = m;
     bad.bond.kratio = -1.0;

@@ -5,7 +5,6 @@
 
 mod common;
 
-use dem_core::pairs::NO_BOND;
 use dem_core::{DVec2, Stepper, World, WorldConfig};
 
 const S: f64 = 11.25e-6;
@@ -16,13 +15,18 @@ fn assert_links_right(world: &World, after: &str) -> usize {
     let bonds = world.bonds();
     let mut linked = 0;
     for pair in world.pairs() {
-        let own =
-            bonds.binary_search_by(|b| (b.i, b.j).cmp(&(pair.i, pair.j))).ok().filter(|&k| !bonds[k].broken);
-        let link = (pair.bond != NO_BOND).then_some(pair.bond as usize);
+        let own = bonds
+            .binary_search_by(|b| (b.i, b.j).cmp(&(pair.i(), pair.j())))
+            .ok()
+            .filter(|&k| !bonds[k].broken);
+        let link = pair.bond().map(|b| b as usize);
         assert_eq!(
-            link, own,
+            link,
+            own,
             "after {after}: pair ({}, {}) links {:?}, its intact bond is {own:?}",
-            pair.i, pair.j, link
+            pair.i(),
+            pair.j(),
+            link
         );
         linked += usize::from(link.is_some());
     }

@@ -73,7 +73,7 @@ fn carving_removes_the_pores_and_everything_attached() {
         assert!((b.i as usize) < n1 && (b.j as usize) < n1 && b.i < b.j);
     }
     for p in world.pairs() {
-        assert!((p.i as usize) < n1 && (p.j as usize) < n1);
+        assert!((p.i() as usize) < n1 && (p.j() as usize) < n1);
     }
     // No particle centre remains inside any pore.
     for &x in world.particles().pos() {

@@ -337,7 +337,7 @@ fn bondable_neighbours(world: &World, gap: f64) -> Vec<u32> {
     let p = world.particles();
     let mut n = vec![0u32; p.len()];
     for c in world.pairs() {
-        let (i, j) = (c.i as usize, c.j as usize);
+        let (i, j) = (c.i() as usize, c.j() as usize);
         if p.pos()[i].distance(p.pos()[j]) - p.radius()[i] - p.radius()[j] <= gap {
             n[i] += 1;
             n[j] += 1;
@@ -382,7 +382,7 @@ fn eliminate_floaters(
         }
         let mut gaps: Vec<Vec<f64>> = vec![Vec::new(); floaters.len()];
         for c in world.pairs() {
-            let (i, j) = (c.i as usize, c.j as usize);
+            let (i, j) = (c.i() as usize, c.j() as usize);
             if slot[i] == NONE && slot[j] == NONE {
                 continue;
             }

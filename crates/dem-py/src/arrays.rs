@@ -1,5 +1,6 @@
 //! numpy conversions: vectors as float64 arrays of shape (n, 2), scalars as 1-D arrays, and
-//! the reading of (n, 2) and (n,) inputs with their shapes checked.
+//! the reading of (n, 2) and (n,) inputs with their shapes checked, and serialisable values
+//! as Python objects.
 
 use crate::errors::invalid;
 use dem_core::DVec2;
@@ -59,4 +60,11 @@ pub(crate) fn read_f64s(a: &PyArrayLike1<'_, f64, AllowTypeChange>) -> Vec<f64> 
 /// A point or vector given as `(x, y)`.
 pub(crate) fn dvec(p: (f64, f64)) -> DVec2 {
     DVec2::new(p.0, p.1)
+}
+
+/// Converts a serialisable value to Python objects through JSON.
+pub(crate) fn to_python<'py>(py: Python<'py>, v: &impl serde::Serialize) -> PyResult<Bound<'py, PyAny>> {
+    let text =
+        serde_json::to_string(v).map_err(|e| pyo3::exceptions::PyValueError::new_err(e.to_string()))?;
+    py.import("json")?.call_method1("loads", (text,))
 }

@@ -3,11 +3,13 @@
 //! released, a progress callback per sample and Ctrl-C checked between chunks; results with
 //! numpy curves and the derived properties in SI units.
 
+use crate::arrays::to_python;
 use crate::arrays::{f64s, i64s, strs, vec2s};
 use crate::errors::{invalid, OrRaise};
-use crate::specimen::{to_python, PySpecimen};
+use crate::specimen::PySpecimen;
+use crate::stepping::{crack_modes, STEP_CHUNK};
 use crate::world::PyWorld;
-use dem_core::{BreakEvent, BreakMode, DampingParams, Rect, Stepper};
+use dem_core::{BreakEvent, DampingParams, Rect, Stepper};
 use dem_defects::Ellipse;
 use dem_tests::bending::{BendConfig, BendResult, BendRun, NotchShape};
 use dem_tests::loading::AdaptiveLoading;
@@ -16,21 +18,7 @@ use dem_tests::ucs::{ModulusWindow, StopRule, UcsConfig, UcsResult, UcsRun};
 use dem_tests::LabRun;
 use numpy::{PyArray1, PyArray2};
 use pyo3::prelude::*;
-use std::time::{Duration, Instant};
-
-/// Longest stretch of stepping between two checks for signals (Ctrl-C).
-pub(crate) const STEP_CHUNK: Duration = Duration::from_millis(20);
-
-/// The failure modes of microcracks as str.
-pub(crate) fn crack_modes(cracks: &[BreakEvent]) -> Vec<&'static str> {
-    cracks
-        .iter()
-        .map(|c| match c.mode {
-            BreakMode::Tensile => "tensile",
-            BreakMode::Shear => "shear",
-        })
-        .collect()
-}
+use std::time::Instant;
 
 /// Steps `run` until it is done or `max_steps` more steps were taken, releasing the GIL for
 /// chunks of at most [`STEP_CHUNK`], calling `progress(sample)` after each chunk that

@@ -10,6 +10,7 @@ mod errors;
 mod lab;
 mod material;
 mod specimen;
+mod stepping;
 mod world;
 
 use pyo3::prelude::*;

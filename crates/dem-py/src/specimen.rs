@@ -2,6 +2,7 @@
 //! material set's micro-parameters), pores are placed at random by count and size or by
 //! target content under explicit policies, and carved into the specimen.
 
+use crate::arrays::to_python;
 use crate::errors::{invalid, must_exist, OrRaise};
 use crate::material::PyMaterial;
 use crate::world::PyWorld;
@@ -14,12 +15,6 @@ use dem_pack::{pack as pack_rs, Assembly, PackSpec};
 use pyo3::exceptions::PyValueError;
 use pyo3::prelude::*;
 use std::path::PathBuf;
-
-/// Converts a serialisable value to Python objects through JSON.
-pub(crate) fn to_python<'py>(py: Python<'py>, v: &impl serde::Serialize) -> PyResult<Bound<'py, PyAny>> {
-    let text = serde_json::to_string(v).map_err(|e| PyValueError::new_err(e.to_string()))?;
-    py.import("json")?.call_method1("loads", (text,))
-}
 
 /// A packed, bonded specimen: its world, the specimen rectangle, the genesis report and the
 /// pores carved so far. Lengths in m, stresses in Pa.

@@ -2,11 +2,11 @@
 //! with its state as numpy arrays (float64, shape (n, 2) for vectors, SI units), JSON
 //! checkpoints and VTK snapshots for ParaView.
 
+use crate::arrays::to_python;
 use crate::arrays::{bools, dvec, f64s, i64s, read_f64s, read_vec2s, strs, vec2s};
 use crate::errors::{invalid, must_exist, OrRaise};
-use crate::lab::{crack_modes, STEP_CHUNK};
 use crate::material::PyMaterial;
-use crate::specimen::to_python;
+use crate::stepping::{crack_modes, STEP_CHUNK};
 use dem_core::vtk::{write_snapshot, Encoding};
 use dem_core::{DampingParams, Fixity, Material, Stepper, TimeStep, Wall, World, WorldConfig};
 use numpy::{AllowTypeChange, PyArray1, PyArray2, PyArrayLike1, PyArrayLike2, PyArrayMethods};

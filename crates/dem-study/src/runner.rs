@@ -1,6 +1,6 @@
 //! Runs a study's jobs in parallel, each finished run written atomically and sealed to
-//! `<dir>/runs/<id>.json` ([`crate::run_file()`]); a rerun loads finished runs instead of recomputing them, so a
-//! killed study resumes where it stopped. Callers put a [`fingerprint`] of the settings into
+//! `<dir>/runs/<id>.json` ([`crate::run_file`]); a rerun loads finished runs instead of recomputing them, so a
+//! killed study resumes where it stopped. Callers put a [`crate::fingerprint::fingerprint`] of the settings into
 //! `dir`, so changed settings start a fresh cache. A job that fails or panics is recorded as failed
 //! (`<id>.failed.txt`) without stopping the others. Shards split the jobs by expected cost
 //! ([`crate::shard`]); each shard writes only its own run files.

@@ -191,7 +191,7 @@ pub struct RecordedFailure {
 }
 
 /// Points of the stress-strain curve a committed record keeps.
-const RECORD_CURVE_POINTS: usize = 120;
+pub const RECORD_CURVE_POINTS: usize = 120;
 
 impl StrengthRun {
     /// The failure analysis of this run's crack list (`docs/modes.md`).

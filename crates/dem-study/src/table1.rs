@@ -242,7 +242,7 @@ pub fn one(
 
 /// The SENB test with a sharp notch (`NotchShape::Crack`: bonds cut along mid-span, zero
 /// width) beside the paper's slot; its toughness is `KIC_sharp_MPa_sqrt_m`.
-pub(crate) const SHARP_SENB: &str = "senb-crack";
+pub const SHARP_SENB: &str = "senb-crack";
 
 /// The tests of each material set and seed.
 const TESTS: [&str; 4] = ["ucs", "3pb", "senb", SHARP_SENB];

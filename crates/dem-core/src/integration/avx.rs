@@ -1,8 +1,8 @@
 //! The integration stage in four-lane AVX2 arithmetic (x86-64 CPUs with AVX2; damped steps
 //! and FIRE steps). Four particles at a time take exactly the scalar loop's IEEE operations in
-//! its order (`integrate::advance`, eqs 1-2 with local and viscous damping), with the branches
+//! its order (`super::advance`, eqs 1-2 with local and viscous damping), with the branches
 //! as lane selects; the sums that run over particles (damping work) stay sequential, so the
-//! results are bit-identical to the scalar loop of `stepper::integrate`.
+//! results are bit-identical to the scalar loop of [`super::integrate`].
 
 use crate::fire::FireMix;
 use crate::lanes::{lanes, lanes4, xy4};
@@ -43,7 +43,7 @@ pub(crate) struct IntegrateTally {
     pub first_fault: Option<usize>,
 }
 
-/// `integrate::advance` in four lanes: the new velocity and the damping force.
+/// `super::advance` in four lanes: the new velocity and the damping force.
 #[inline]
 #[target_feature(enable = "avx2")]
 fn advance4(

@@ -1,28 +1,17 @@
 //! The interaction stage's pair loop in four-lane AVX2 arithmetic (x86-64 CPUs with AVX2,
 //! undamped contacts). Each lane performs the scalar loop's IEEE operations in the scalar
 //! loop's order (no FMA), and its branches become lane selects, so the results are
-//! bit-identical to the scalar loop of `Stepper::interactions`; `tests/determinism.rs` checks
+//! bit-identical to the scalar loop ([`super::scalar`]); `tests/determinism.rs` checks
 //! both against each other and against a pinned digest.
 
-use crate::bond::{Bond, BondLaw, BreakEvent, BreakMode, THIRD};
+use super::{in_chunk, JSlot};
+use crate::bond::{Bond, BreakEvent, BreakMode, THIRD};
 use crate::lanes::{lanes, lanes4, xy4};
 use crate::pairs::{Pair, NO_BOND};
-use crate::params::ContactParams;
-use crate::stepper::{in_chunk, JSlot};
 use glam::DVec2;
 use std::arch::x86_64::*;
 
-/// What the pair loop reads: particle state (read-only in this stage) and the laws.
-pub(crate) struct PairInput<'a> {
-    pub pos: &'a [DVec2],
-    pub vel: &'a [DVec2],
-    pub omega: &'a [f64],
-    pub radius: &'a [f64],
-    pub contact: ContactParams,
-    pub law: BondLaw,
-    pub thickness: f64,
-    pub dt: f64,
-}
+use super::PairInput;
 
 /// Force state `(normal, shear, moment)` of a pair's bond, read without a branch: a pair
 /// without a bond reads the chunk's last bond, and the caller masks such lanes to zero.
@@ -46,7 +35,7 @@ fn four(cs: &[Pair]) -> [&Pair; 4] {
 }
 
 /// The pairs of one particle chunk (particles `base..`, whose forces and moments are `force`
-/// and `moment`, already holding `m g` and 0), as the scalar loop of `Stepper::interactions`
+/// and `moment`, already holding `m g` and 0), as the scalar loop ([`super::scalar::chunk_pairs`])
 /// does them: `i` side added to the particle, `j` side too if `j` lies in the chunk, else
 /// into the next slot of `out`; bonds updated, breaks pushed to `events` in pair order.
 #[target_feature(enable = "avx2")]
