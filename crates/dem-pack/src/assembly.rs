@@ -113,12 +113,20 @@ impl Assembly {
     /// versions). A missing, truncated, corrupted or inconsistent file gives an error naming
     /// the file and the problem.
     pub fn load(path: &Path) -> Result<Assembly> {
+        let text = read_text(path)
+            .map_err(|e| PackError::File { path: path.display().to_string(), reason: reason(e) })?;
+        Assembly::from_text(&text, path)
+    }
+
+    /// Reads an assembly from the text of a file as [`Assembly::load`] does (sealed, or plain
+    /// JSON of earlier versions), without touching the disk; `path` only names the source in
+    /// the errors.
+    pub fn from_text(text: &str, path: &Path) -> Result<Assembly> {
         let err = |e: String| PackError::File { path: path.display().to_string(), reason: e };
-        let text = read_text(path).map_err(|e| err(reason(e)))?;
-        let json = if is_sealed(&text) {
-            unseal(path, &text, ASSEMBLY_FORMAT, ASSEMBLY_VERSION).map_err(|e| err(reason(e)))?
+        let json = if is_sealed(text) {
+            unseal(path, text, ASSEMBLY_FORMAT, ASSEMBLY_VERSION).map_err(|e| err(reason(e)))?
         } else {
-            &text[..]
+            text
         };
         let a: Assembly = serde_json::from_str(json).map_err(|e| err(format!("unreadable assembly: {e}")))?;
         a.world.check().map_err(|e| err(format!("inconsistent world: {e}")))?;
