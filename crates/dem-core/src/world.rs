@@ -21,6 +21,11 @@ use rayon::prelude::*;
 /// scratch rule).
 const SINGLE_PASS_PAIRS: usize = 1 << 20;
 
+/// Largest step or event counter that a loaded state may hold (`clock.step`,
+/// `verlet.topology`, `verlet.mass_epoch`, `broken_tensile`, `broken_shear`): far above any
+/// run, and far enough below `u64::MAX` that stepping never overflows one.
+const MAX_COUNTER: u64 = 1 << 62;
+
 /// Merges one chunk of particles' near pairs with the old list and the bonds, emitting the
 /// new pairs in order (`World::new_pairs`).
 type MergeChunk<'a> = dyn Fn(std::ops::Range<usize>, &[(u32, u32)], &mut dyn FnMut(Pair)) + Sync + 'a;
@@ -1011,14 +1016,16 @@ impl World {
     }
 
     /// Checks a state deserialised by other means than [`World::from_json`] (e.g. inside a
-    /// larger checkpoint): material, configuration, array lengths, indices, radii and masses.
+    /// larger checkpoint): material, configuration, array lengths, indices, radii, masses, walls
+    /// and counters.
     pub fn check(&self) -> Result<()> {
         self.material.validate()?;
         self.config.validate()?;
         self.check_consistency()
     }
 
-    /// Checks array lengths, indices, sort orders and pair-bond links of a deserialised state.
+    /// Checks array lengths, indices, sort orders, pair-bond links, walls and counters of a
+    /// deserialised state.
     fn check_consistency(&self) -> Result<()> {
         let p = &self.particles;
         let n = p.pos.len();
@@ -1096,6 +1103,27 @@ impl World {
             positive("particle.mass", p.mass[k])?;
         }
         non_negative("clock.dt", self.clock.dt)?;
+        // The walls as `add_wall` takes them: a loaded wall of zero length or with a negative
+        // friction would act on no particle, or push them the wrong way, without an error.
+        for wall in &self.walls {
+            wall.validate()?;
+        }
+        let counters = [
+            ("clock.step", self.clock.step),
+            ("verlet.topology", self.verlet.topology),
+            ("verlet.mass_epoch", self.verlet.mass_epoch),
+            ("broken_tensile", self.broken_tensile),
+            ("broken_shear", self.broken_shear),
+        ];
+        for (field, count) in counters {
+            if count > MAX_COUNTER {
+                return Err(CoreError::InvalidParameter {
+                    field,
+                    value: count as f64,
+                    allowed: "an integer <= 2^62 (so that stepping cannot overflow it)",
+                });
+            }
+        }
         Ok(())
     }
 }
