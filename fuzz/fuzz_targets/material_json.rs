@@ -5,20 +5,8 @@
 #![no_main]
 
 use dem_core::{Material, World, WorldConfig};
+use dem_study::specimen_material::MaterialSet;
 use libfuzzer_sys::fuzz_target;
-use serde::Deserialize;
-
-/// The material-set file form (mirrors the set read by the xtask binary, which has no
-/// library target to call).
-#[derive(Deserialize)]
-#[allow(dead_code)]
-struct MaterialSet {
-    name: String,
-    note: String,
-    material: Material,
-    #[serde(default)]
-    genesis: Option<Material>,
-}
 
 fn check(m: &Material) {
     if m.validate().is_ok() {

@@ -57,8 +57,13 @@ pub struct TargetsFile {
 impl TargetsFile {
     /// Reads and checks a targets file; errors name the file.
     pub fn load(path: &Path) -> Result<TargetsFile, String> {
-        let text = std::fs::read_to_string(path).map_err(|e| format!("{}: {e}", path.display()))?;
-        let f: TargetsFile = serde_json::from_str(&text).map_err(|e| format!("{}: {e}", path.display()))?;
+        TargetsFile::parse(&crate::spec::read_input(path)?, path)
+    }
+
+    /// Parses and checks the text of a targets file as [`TargetsFile::load`] does; `path`
+    /// names it in errors.
+    pub fn parse(text: &str, path: &Path) -> Result<TargetsFile, String> {
+        let f: TargetsFile = serde_json::from_str(text).map_err(|e| format!("{}: {e}", path.display()))?;
         let (start, _) = f.start_material().map_err(|e| format!("{}: {e}", path.display()))?;
         for v in &f.free {
             v.validate(&start).map_err(|e| format!("{}: {e}", path.display()))?;

@@ -63,20 +63,25 @@ pub enum StudyFile {
 /// Reads and checks the study file `file` completely: its kind is told by its fields
 /// (`materials`: a Table 1 study; `plot`: a strength study; otherwise a modulus study).
 pub fn load_file(file: &Path) -> Result<StudyFile, String> {
-    let text = std::fs::read_to_string(file).map_err(|e| format!("{}: {e}", file.display()))?;
+    parse_study(&spec::read_input(file)?, file)
+}
+
+/// Parses and checks the text of a study file as [`load_file`] does; `file` names it in
+/// errors, and material files it names are found relative to its folder.
+pub fn parse_study(text: &str, file: &Path) -> Result<StudyFile, String> {
     let value: serde_json::Value =
-        serde_json::from_str(&text).map_err(|e| format!("{}: not valid JSON: {e}", file.display()))?;
+        serde_json::from_str(text).map_err(|e| format!("{}: not valid JSON: {e}", file.display()))?;
     let has = |k: &str| value.get(k).is_some();
     Ok(if has("materials") {
-        let study: table1::Table1Study = spec::load(file)?;
+        let study: table1::Table1Study = spec::parse(text, file)?;
         study.validate(file)?;
         StudyFile::Table1(study)
     } else if has("plot") {
-        let study: strength_run::StrengthStudy = spec::load(file)?;
+        let study: strength_run::StrengthStudy = spec::parse(text, file)?;
         study.validate(file)?;
         StudyFile::Strength(study)
     } else {
-        let study: spec::ModulusStudy = spec::load(file)?;
+        let study: spec::ModulusStudy = spec::parse(text, file)?;
         study.validate(file)?;
         StudyFile::Modulus(study)
     })
@@ -130,5 +135,25 @@ mod tests {
             }
         }
         assert!(n >= 5, "found {n} study files");
+    }
+
+    #[test]
+    fn a_material_path_to_a_device_or_a_huge_file_is_refused_before_reading() {
+        // A study naming /dev/zero as its material made the loader read without end.
+        let file = crate::project_root().join("studies/fig11.json");
+        let text = std::fs::read_to_string(&file).unwrap();
+        let mut value: serde_json::Value = serde_json::from_str(&text).unwrap();
+        value["material"] = serde_json::Value::String("/dev/zero".into());
+        let e = super::parse_study(&value.to_string(), &file).err().expect("refused");
+        assert!(
+            e.contains("field `material`") && e.contains("/dev/zero") && e.contains("not a regular file"),
+            "{e}"
+        );
+        let big = std::env::temp_dir().join(format!("dem-study-big-{}.json", std::process::id()));
+        let f = std::fs::File::create(&big).unwrap();
+        f.set_len(crate::spec::MAX_INPUT_BYTES + 1).unwrap();
+        let e = super::load_file(&big).err().expect("refused");
+        assert!(e.contains("at most") && e.contains(&big.display().to_string()), "{e}");
+        std::fs::remove_file(&big).ok();
     }
 }

@@ -57,7 +57,7 @@ impl SpecimenMaterial {
             "table2" => return Ok(SpecimenMaterial::table2()),
             "calibrated" => {
                 let path = crate::project_root().join(CALIBRATED);
-                (std::fs::read_to_string(&path), path.display().to_string())
+                (crate::spec::read_input(&path), path.display().to_string())
             }
             path => {
                 let root = crate::project_root().join(path);
@@ -66,10 +66,10 @@ impl SpecimenMaterial {
                 } else {
                     path.to_string()
                 };
-                (std::fs::read_to_string(&path), path)
+                (crate::spec::read_input(Path::new(&path)), path)
             }
         };
-        let text = text.map_err(|e| format!("{path}: {e}"))?;
+        let text = text?;
         let set = |s: MaterialSet| SpecimenMaterial { material: s.material, genesis: s.genesis };
         let this = if name == "calibrated" {
             serde_json::from_str::<MaterialSet>(&text).map(set).map_err(|e| format!("{path}: {e}"))?
