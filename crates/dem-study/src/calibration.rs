@@ -57,7 +57,7 @@ pub struct TargetsFile {
 impl TargetsFile {
     /// Reads and checks a targets file; errors name the file.
     pub fn load(path: &Path) -> Result<TargetsFile, String> {
-        TargetsFile::parse(&crate::spec::read_input(path)?, path)
+        TargetsFile::parse(&crate::input::read_input(path)?, path)
     }
 
     /// Parses and checks the text of a targets file as [`TargetsFile::load`] does; `path`

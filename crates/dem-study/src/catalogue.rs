@@ -63,7 +63,7 @@ pub enum StudyFile {
 /// Reads and checks the study file `file` completely: its kind is told by its fields
 /// (`materials`: a Table 1 study; `plot`: a strength study; otherwise a modulus study).
 pub fn load_file(file: &Path) -> Result<StudyFile, String> {
-    parse_study(&spec::read_input(file)?, file)
+    parse_study(&crate::input::read_input(file)?, file)
 }
 
 /// Parses and checks the text of a study file as [`load_file`] does; `file` names it in
@@ -151,7 +151,7 @@ mod tests {
         );
         let big = std::env::temp_dir().join(format!("dem-study-big-{}.json", std::process::id()));
         let f = std::fs::File::create(&big).unwrap();
-        f.set_len(crate::spec::MAX_INPUT_BYTES + 1).unwrap();
+        f.set_len(crate::input::MAX_INPUT_BYTES + 1).unwrap();
         let e = super::load_file(&big).err().expect("refused");
         assert!(e.contains("at most") && e.contains(&big.display().to_string()), "{e}");
         std::fs::remove_file(&big).ok();

@@ -13,6 +13,7 @@ pub mod catalogue;
 pub mod cost;
 pub mod failure;
 pub mod fingerprint;
+pub mod input;
 mod json_path;
 pub mod lab;
 pub mod material;

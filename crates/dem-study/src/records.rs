@@ -206,4 +206,26 @@ mod tests {
         assert_eq!(accepting.older_used.load(Ordering::SeqCst), 1);
         let _ = std::fs::remove_dir_all(&root);
     }
+
+    #[test]
+    fn the_committed_full_scale_records_give_fig7_without_computing_a_run() {
+        // Merge mode computes nothing: a run missing from the records (or recorded under
+        // other settings, so under another fingerprint) fails the study instead.
+        let out = std::env::temp_dir().join(format!("dem-study-fig7-records-{}", std::process::id()));
+        let _ = std::fs::remove_dir_all(&out);
+        let opts = crate::StudyOptions { merge: true, ..crate::StudyOptions::local("full", None, 1) };
+        crate::catalogue::run_named("fig7", &opts, &out).expect("fig7 --scale full from the records");
+        let text = std::fs::read_to_string(out.join("fig7/summary.json")).unwrap();
+        let summary: serde_json::Value = serde_json::from_str(&text).unwrap();
+        let points = summary["points"].as_array().unwrap();
+        // Five seeds of the intact specimen and of N = 30, b2 = 30 um at three aspect ratios.
+        assert_eq!(points.len(), 20, "{text}");
+        assert_eq!(summary["seeds"], serde_json::json!([1, 2, 3, 4, 5]));
+        for p in points {
+            let ucs = p["ucs_mpa"].as_f64().unwrap();
+            assert!(ucs > 500.0 && ucs < 3000.0, "{p}");
+            assert!(["A", "B", "C"].contains(&p["mode"].as_str().unwrap()), "{p}");
+        }
+        let _ = std::fs::remove_dir_all(&out);
+    }
 }

@@ -101,7 +101,7 @@ pub struct ModulusStudy {
 /// Reads and parses a study file. Errors name the file and, for a value of the wrong type or
 /// range (e.g. a negative count) or an unknown field, the field's path.
 pub fn load<T: serde::de::DeserializeOwned>(path: &Path) -> Result<T, String> {
-    parse(&read_input(path)?, path)
+    parse(&crate::input::read_input(path)?, path)
 }
 
 /// Parses the text of the input file `path` (named in errors) as [`load`] does.
@@ -114,27 +114,6 @@ pub fn parse<T: serde::de::DeserializeOwned>(text: &str, path: &Path) -> Result<
             format!("{}: field `{field}`: {e}", path.display())
         }
     })
-}
-
-/// Largest input file read (study, material and targets files are a few kB).
-pub const MAX_INPUT_BYTES: u64 = 16 << 20;
-
-/// Reads an input file (study, material set, calibration targets): a regular file of at
-/// most [`MAX_INPUT_BYTES`], so that a path to a device or a huge file is refused before
-/// anything is read; the error names the path.
-pub fn read_input(path: &Path) -> Result<String, String> {
-    let meta = std::fs::metadata(path).map_err(|e| format!("{}: {e}", path.display()))?;
-    if !meta.is_file() {
-        return Err(format!("{}: not a regular file", path.display()));
-    }
-    if meta.len() > MAX_INPUT_BYTES {
-        return Err(format!(
-            "{}: {} bytes; an input file may have at most {MAX_INPUT_BYTES} bytes",
-            path.display(),
-            meta.len()
-        ));
-    }
-    std::fs::read_to_string(path).map_err(|e| format!("{}: {e}", path.display()))
 }
 
 /// Collects the problems of a study file: each names the field, the value and what is allowed.

@@ -57,7 +57,7 @@ impl SpecimenMaterial {
             "table2" => return Ok(SpecimenMaterial::table2()),
             "calibrated" => {
                 let path = crate::project_root().join(CALIBRATED);
-                (crate::spec::read_input(&path), path.display().to_string())
+                (crate::input::read_input(&path), path.display().to_string())
             }
             path => {
                 let root = crate::project_root().join(path);
@@ -66,7 +66,7 @@ impl SpecimenMaterial {
                 } else {
                     path.to_string()
                 };
-                (crate::spec::read_input(Path::new(&path)), path)
+                (crate::input::read_input(Path::new(&path)), path)
             }
         };
         let text = text?;
