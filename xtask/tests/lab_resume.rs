@@ -139,7 +139,7 @@ fn a_ucs_killed_with_sigkill_resumes_to_the_uninterrupted_result() {
         .and_then(|s| s.split_whitespace().next())
         .and_then(|s| s.parse().ok())
         .unwrap_or_else(|| panic!("no 'resuming ... at step N' in: {log}"));
-    assert!(step >= 1000 && step.is_multiple_of(1000), "resumed at step {step}");
+    assert!(step >= 1000 && step % 1000 == 0, "resumed at step {step}");
     assert!(!log.contains("packing"), "a resumed run does not repack: {log}");
     assert!(!ckpt.exists(), "the checkpoint of a finished run is removed");
 
