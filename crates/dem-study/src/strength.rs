@@ -285,6 +285,8 @@ fn summarise(
             _ => Some(r.ucs / 1e6),
         }
     };
+    // The key of the per-setting value in the summary rows.
+    let quantity = if study.plot == "crack_initiation" { "crack_initiation_MPa" } else { "ucs_MPa" };
     let label = if study.plot == "crack_initiation" {
         "crack-initiation stress (MPa)"
     } else {
@@ -310,18 +312,15 @@ fn summarise(
             }
             let (m, sd) = mean_sd(&v);
             let p = g.iter().map(|r| r.key.p).sum::<f64>() / g.len() as f64;
+            let q = g.iter().map(|r| r.key.q).sum::<f64>() / g.len() as f64;
             pmax = pmax.max(p);
             pts.push((p, m, sd));
-            csv.push_str(&format!(
-                "{ar},{n},{},{b},{p:.5},{:.5},{m:.2},{sd:.2},{}\n",
-                g[0].key.count,
-                g[0].key.q,
-                v.len()
-            ));
-            rows.push(
-                serde_json::json!({"aspect_ratio": ar, "paper_N": n, "N": g[0].key.count, "b_um": b, "p": p,
-                "value_MPa": {"mean": m, "sd": sd, "seeds": v.len()}}),
-            );
+            csv.push_str(&format!("{ar},{n},{},{b},{p:.5},{q:.5},{m:.2},{sd:.2},{}\n", g[0].key.count, v.len()));
+            // The per-setting row of every study (docs/studies.md, "Summary rows").
+            rows.push(serde_json::json!({
+                "aspect_ratio": ar, "paper_N": n, "N": g[0].key.count, "b_um": g[0].key.semi_minor * 1e6,
+                "p": p, "q": q, quantity: {"mean": m, "sd": sd, "seeds": v.len()},
+            }));
         }
         pts.sort_by(|a, b| a.0.total_cmp(&b.0));
         series.push(Series {
