@@ -315,7 +315,11 @@ fn summarise(
             let q = g.iter().map(|r| r.key.q).sum::<f64>() / g.len() as f64;
             pmax = pmax.max(p);
             pts.push((p, m, sd));
-            csv.push_str(&format!("{ar},{n},{},{b},{p:.5},{q:.5},{m:.2},{sd:.2},{}\n", g[0].key.count, v.len()));
+            csv.push_str(&format!(
+                "{ar},{n},{},{b},{p:.5},{q:.5},{m:.2},{sd:.2},{}\n",
+                g[0].key.count,
+                v.len()
+            ));
             // The per-setting row of every study (docs/studies.md, "Summary rows").
             rows.push(serde_json::json!({
                 "aspect_ratio": ar, "paper_N": n, "N": g[0].key.count, "b_um": g[0].key.semi_minor * 1e6,
