@@ -188,6 +188,7 @@ fn crates_depend_only_on_the_layers_below_them() {
         ("dem-pack", 1),
         ("dem-defects", 1),
         ("homog", 1),
+        ("dem-static", 1),
         ("dem-tests", 2),
         ("dem-plot", 3),
         ("dem-study", 4),

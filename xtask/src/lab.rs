@@ -30,12 +30,15 @@ pub enum TestArg {
     ThreePoint,
     /// Single-edge-notched beam, notch 0.375 mm.
     Senb,
+    /// The UCS specimen's elastic response by a static solve (no time stepping): one JSON
+    /// line with E and nu (contacts following the load) and the initial-tangent values.
+    Elastic,
 }
 
 impl From<TestArg> for Test {
     fn from(a: TestArg) -> Test {
         match a {
-            TestArg::Ucs => Test::Ucs,
+            TestArg::Ucs | TestArg::Elastic => Test::Ucs,
             TestArg::ThreePoint => Test::ThreePoint,
             TestArg::Senb => Test::Senb,
         }
@@ -117,6 +120,12 @@ pub struct LabArgs {
     /// Support span of the bending tests (m); default 3 mm.
     #[arg(long)]
     span: Option<f64>,
+    /// `elastic` only: axial strain of the last load step.
+    #[arg(long, default_value_t = 1e-3)]
+    strain: f64,
+    /// `elastic` only: load steps up to `--strain` (E and nu are fitted over all of them).
+    #[arg(long, default_value_t = 4)]
+    load_steps: usize,
     /// Output directory.
     #[arg(long, default_value = "results/lab")]
     out: PathBuf,
@@ -166,6 +175,9 @@ pub(crate) fn throttle() -> impl FnMut() -> bool {
 /// Runs the command.
 pub fn run(a: LabArgs) -> CmdResult {
     let test: Test = a.test.into();
+    if a.test != TestArg::Elastic && (a.strain != 1e-3 || a.load_steps != 4) {
+        return Err("--strain and --load-steps apply to `lab elastic` only".into());
+    }
     let out = if a.out.is_absolute() { a.out.clone() } else { crate::project_root().join(&a.out) };
     std::fs::create_dir_all(&out).map_err(|e| format!("{}: {e}", out.display()))?;
     for (name, v) in [
@@ -223,6 +235,9 @@ pub fn run(a: LabArgs) -> CmdResult {
         ucs_revision: (test == Test::Ucs).then_some(dem_tests::ucs::SETUP_REVISION),
         span: a.span,
     };
+    if a.test == TestArg::Elastic {
+        return run_elastic(&settings, a.strain, a.load_steps, a.platen_friction.unwrap_or(0.0));
+    }
     let opts = SessionOptions {
         dir: out.clone(),
         vtk_every: a.vtk_every,
@@ -405,4 +420,54 @@ fn remove_checkpoint(path: &Path) -> CmdResult {
         Err(e) if e.kind() == std::io::ErrorKind::NotFound => Ok(()),
         Err(e) => Err(format!("{}: {e}", path.display())),
     }
+}
+
+/// Width of a specimen's particles' extent times the thickness (m^2 per m of height).
+fn specimen_width(a: &dem_pack::Assembly) -> f64 {
+    let (lo, hi) = dem_tests::specimen::extent(&a.world);
+    (hi.x - lo.x) * a.world.config().thickness
+}
+
+/// `cargo xtask lab elastic`: the specimen of `settings`, solved statically twice (contacts
+/// following the load, and the initial tangent), one JSON line on stdout.
+fn run_elastic(settings: &LabSettings, strain: f64, load_steps: usize, platen_friction: f64) -> CmdResult {
+    use dem_static::ContactMode;
+    use dem_tests::elastic::{run_static_ucs, StaticUcsConfig};
+    let (specimen, meta) = prepare(settings)?;
+    let config = StaticUcsConfig {
+        strain,
+        load_steps,
+        window: (0.0, 1.0),
+        platen_friction,
+        contacts: ContactMode::ActiveSet,
+    };
+    let active = run_static_ucs(&specimen, &config).map_err(|e| e.to_string())?;
+    let tangent =
+        run_static_ucs(&specimen, &StaticUcsConfig { contacts: ContactMode::InitialTangent, ..config })
+            .map_err(|e| e.to_string())?;
+    let line = serde_json::json!({
+        "particles": active.particles,
+        "bonds": active.bonds,
+        "dofs": active.dofs,
+        "floating_held": active.floating_held,
+        "hold_force_N": [active.hold_force.0, active.hold_force.1],
+        "platen_force_N": active.curve.last().map(|p| p.axial_stress * specimen_width(&specimen)),
+        "E_GPa": active.youngs_modulus * 1e-9,
+        "E_gauge_GPa": active.youngs_modulus_gauge * 1e-9,
+        "nu": active.poisson_ratio,
+        "E_tangent_GPa": tangent.youngs_modulus * 1e-9,
+        "nu_tangent": tangent.poisson_ratio,
+        "load_steps": load_steps,
+        "strain": strain,
+        "seated_strain": active.seated_strain,
+        "active_set_iterations": active.active_set_iterations,
+        "solve_seconds": active.solve_seconds,
+        "tangent_solve_seconds": tangent.solve_seconds,
+        "prepare_seconds": meta.prepare_seconds,
+        "pores": meta.pores.as_ref().map(|p| serde_json::json!({"p": p.content, "q": p.eccentricity})),
+        "seed": settings.seed,
+        "resolution": settings.resolution,
+    });
+    println!("{line}");
+    Ok(())
 }

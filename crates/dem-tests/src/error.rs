@@ -36,6 +36,9 @@ pub enum LabError {
     /// The engine stopped with an error.
     #[error("engine: {0}")]
     Engine(#[from] dem_core::CoreError),
+    /// A static solve failed (a floating particle, an unheld body, a mechanism).
+    #[error("static solve: {0}")]
+    Static(#[from] dem_static::StaticError),
 }
 
 /// Result alias of the crate.

@@ -1,0 +1,870 @@
+//! The static solve: load steps from the world's state, each a sparse Cholesky solve of the
+//! tangent stiffness with the contact states updated by an active-set loop (open contacts
+//! drop out, closing gaps join, sliding contacts carry `mu Fn` and no shear stiffness).
+
+use crate::checks::{check_constraints, find_floating, RowView};
+use crate::error::{Result, StaticError};
+use crate::network::{links, Body, Link};
+use dem_core::{DVec2, Fixity, World};
+use faer::linalg::solvers::Solve;
+use faer::sparse::linalg::solvers::{Llt, SymbolicLlt};
+use faer::sparse::{Argsort, Pair, SparseColMat, SymbolicSparseColMat};
+use faer::{Mat, Side};
+use serde::{Deserialize, Serialize};
+use std::time::Instant;
+
+/// How the contacts follow the load.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+pub enum ContactMode {
+    /// The initial tangent: every ball-ball contact touching (to 1e-9 of a radius) or in
+    /// compression at the start sticks (a frictionless one slides) for the whole solve, and
+    /// the gaps between disks stay open. Ball-wall contacts, the boundary conditions, follow
+    /// the load as in [`ContactMode::ActiveSet`].
+    InitialTangent,
+    /// Contacts follow the load: starting from the same states as the initial tangent, an
+    /// active-set loop per load step opens contacts whose normal force would turn tensile,
+    /// closes gaps that would overlap, and lets a contact slide when its shear force would
+    /// exceed `mu Fn`.
+    ActiveSet,
+}
+
+/// Settings of a static solve.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+pub struct StaticOptions {
+    /// How the contacts follow the load.
+    pub contacts: ContactMode,
+    /// Surface gap below which a ball-ball or ball-wall pair is a contact candidate, as a
+    /// multiple of the mean particle radius (default 0.1: far more than a gap closes at
+    /// the strains of an elastic test).
+    pub contact_range: f64,
+    /// Largest number of active-set iterations in one load step.
+    pub max_iterations: usize,
+    /// A sliding contact's force has converged when it changes by less than this fraction
+    /// of the largest contact normal force.
+    pub tolerance: f64,
+    /// What to do with particles that nothing holds at the start (rattlers).
+    pub floating: FloatingPolicy,
+}
+
+/// What a static solve does with a particle that no bond or contact holds at the start.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+pub enum FloatingPolicy {
+    /// Stop with [`StaticError::FloatingParticles`], naming them.
+    Error,
+    /// Hold its free degrees of freedom in place (a rattler carries no load, so the
+    /// response is that of the rest); [`StaticRun::floating_held`] lists them.
+    Hold,
+}
+
+impl Default for StaticOptions {
+    fn default() -> Self {
+        StaticOptions {
+            contacts: ContactMode::ActiveSet,
+            contact_range: 0.1,
+            max_iterations: 60,
+            tolerance: 1e-9,
+            floating: FloatingPolicy::Error,
+        }
+    }
+}
+
+impl StaticOptions {
+    /// Checks every field.
+    pub fn validate(&self) -> Result<()> {
+        let bad = |field, value, allowed| Err(StaticError::InvalidParameter { field, value, allowed });
+        if !(self.contact_range > 0.0 && self.contact_range <= 1.0) {
+            return bad("contact_range", self.contact_range, "in (0, 1] mean radii");
+        }
+        if self.max_iterations == 0 {
+            return bad("max_iterations", 0.0, ">= 1");
+        }
+        if !(self.tolerance > 0.0 && self.tolerance < 1.0) {
+            return bad("tolerance", self.tolerance, "in (0, 1)");
+        }
+        Ok(())
+    }
+}
+
+/// An external force and moment on one particle (N, N m).
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+pub struct PointLoad {
+    /// Particle index.
+    pub particle: usize,
+    /// Force (N).
+    pub force: DVec2,
+    /// Moment (N m).
+    pub moment: f64,
+}
+
+/// A prescribed displacement and rotation of a particle whose degrees of freedom are held.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+pub struct ParticleDisplacement {
+    /// Particle index.
+    pub particle: usize,
+    /// Displacement (m); a component applies only if that degree of freedom is held.
+    pub displacement: DVec2,
+    /// Rotation (rad); applies only if the rotation is held.
+    pub rotation: f64,
+}
+
+/// The total load of a step, measured from the world's state: wall displacements (one per
+/// wall, or empty for none), prescribed displacements of held particles, and point loads.
+#[derive(Debug, Clone, Default, PartialEq, Serialize, Deserialize)]
+pub struct Load {
+    /// Displacement of each wall (m); empty: every wall stays.
+    pub wall_displacement: Vec<DVec2>,
+    /// Displacements of held particles (held degrees of freedom not listed stay at 0).
+    pub particle_displacement: Vec<ParticleDisplacement>,
+    /// External forces on particles.
+    pub point_loads: Vec<PointLoad>,
+}
+
+impl Load {
+    /// This load scaled by `f` (a fraction of a load ramp).
+    pub fn scaled(&self, f: f64) -> Load {
+        Load {
+            wall_displacement: self.wall_displacement.iter().map(|&d| d * f).collect(),
+            particle_displacement: self
+                .particle_displacement
+                .iter()
+                .map(|p| ParticleDisplacement {
+                    displacement: p.displacement * f,
+                    rotation: p.rotation * f,
+                    ..*p
+                })
+                .collect(),
+            point_loads: self
+                .point_loads
+                .iter()
+                .map(|p| PointLoad { particle: p.particle, force: p.force * f, moment: p.moment * f })
+                .collect(),
+        }
+    }
+}
+
+/// The state of a contact.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+pub enum ContactState {
+    /// Apart (or opened): no force.
+    Open,
+    /// In contact, shear spring active.
+    Stick,
+    /// In contact and sliding: shear force `mu Fn`, no shear stiffness.
+    Slip,
+}
+
+/// What one load step did.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+pub struct StepReport {
+    /// Load step number (1-based).
+    pub step: usize,
+    /// Linear solves (active-set iterations) of this step.
+    pub iterations: usize,
+    /// Contacts open, sticking and sliding at the end of the step.
+    pub contacts: (usize, usize, usize),
+    /// Wall-clock seconds of the step.
+    pub seconds: f64,
+}
+
+/// Force and moment of one bond after a solve, in dem-core's convention ([`dem_core::Bond`]).
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+pub struct BondForce {
+    /// Index in the world's bond list.
+    pub bond: usize,
+    /// Normal force `Fn_bar` (N), tension positive.
+    pub normal: f64,
+    /// Shear force on `j` along the tangent (N).
+    pub shear: f64,
+    /// Bending moment on `j` (N m).
+    pub moment: f64,
+}
+
+/// Force of one contact after a solve.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+pub struct ContactForce {
+    /// First body: a particle index, or `None` for a wall (see `wall`).
+    pub i: Option<usize>,
+    /// Wall index for a ball-wall contact.
+    pub wall: Option<usize>,
+    /// Particle `j`.
+    pub j: usize,
+    /// Normal force (N), compression positive.
+    pub normal: f64,
+    /// Shear force on `j` along the tangent (N).
+    pub shear: f64,
+    /// Its state.
+    pub state: ContactState,
+}
+
+/// Per contact: its state and forces now, and the shear state at the start of the step.
+#[derive(Debug, Clone, Copy, PartialEq)]
+struct ContactTrack {
+    state: ContactState,
+    normal: f64,
+    shear: f64,
+    shear_at_start: f64,
+    shear_deformation_at_start: f64,
+}
+
+/// A static solve in progress on a world: the network at the world's geometry, the free
+/// degrees of freedom, the symbolic factorisation (shared by every solve) and the state
+/// reached by the load steps so far. The world itself is not changed.
+pub struct StaticRun<'w> {
+    world: &'w World,
+    options: StaticOptions,
+    links: Vec<Link>,
+    /// Local-to-global degrees of freedom per link (`3 k + c`, `None`: prescribed).
+    link_dofs: Vec<[Option<usize>; 6]>,
+    /// Free number of each global degree of freedom (`None`: held).
+    free: Vec<Option<usize>>,
+    held: Vec<bool>,
+    free_count: usize,
+    pattern: SymbolicSparseColMat<usize>,
+    argsort: Argsort<usize>,
+    symbolic: Option<SymbolicLlt<usize>>,
+    /// Displacement and rotation of every particle: `[ux, uy, th]` per particle.
+    u: Vec<f64>,
+    walls: Vec<DVec2>,
+    contacts: Vec<Option<ContactTrack>>,
+    steps: Vec<StepReport>,
+    floating: Vec<usize>,
+}
+
+/// The springs of a link in one iteration: stiffness and constant of the normal, shear and
+/// rotation rows (generalized stress `s = c + k e`).
+#[derive(Debug, Clone, Copy, Default)]
+struct Springs {
+    k: [f64; 3],
+    c: [f64; 3],
+}
+
+impl<'w> StaticRun<'w> {
+    /// Prepares a static solve of `world` with `held` degrees of freedom in addition to the
+    /// particles' own fixities (held degrees of freedom keep zero displacement unless a
+    /// [`Load`] prescribes one).
+    pub fn new(world: &'w World, options: StaticOptions, held: &[(usize, Fixity)]) -> Result<StaticRun<'w>> {
+        options.validate()?;
+        let p = world.particles();
+        let n = p.len();
+        if n == 0 {
+            return Err(StaticError::InvalidParameter { field: "particles", value: 0.0, allowed: ">= 1" });
+        }
+        let mut held_dof = vec![false; 3 * n];
+        for (k, f) in p.fixity().iter().enumerate() {
+            mark(&mut held_dof, k, *f);
+        }
+        for &(k, f) in held {
+            if k >= n {
+                return Err(StaticError::IndexOutOfRange { what: "particle", index: k, len: n });
+            }
+            mark(&mut held_dof, k, f);
+        }
+        let range = options.contact_range * p.mean_radius();
+        let links = links(world, range);
+        let contacts: Vec<Option<ContactTrack>> = links
+            .iter()
+            .map(|l| {
+                l.contact.map(|c| {
+                    let touching = c.overlap > -1e-9 * world.particles().radius()[l.j];
+                    // Touching (to rounding) counts as in contact; the active set opens a
+                    // contact that the load pulls apart.
+                    let in_contact = touching;
+                    let state = match (in_contact, c.friction > 0.0) {
+                        (false, _) => ContactState::Open,
+                        (true, true) => ContactState::Stick,
+                        (true, false) => ContactState::Slip,
+                    };
+                    let normal = if in_contact { c.normal * c.overlap } else { 0.0 };
+                    let shear = if in_contact { c.initial_shear } else { 0.0 };
+                    ContactTrack {
+                        state,
+                        normal,
+                        shear,
+                        shear_at_start: shear,
+                        shear_deformation_at_start: 0.0,
+                    }
+                })
+            })
+            .collect();
+        // Floating particles (rattlers) under the initial springs: held in place, or left to
+        // the check before the first solve, which names them.
+        let mut floating: Vec<usize> = Vec::new();
+        if options.floating == FloatingPolicy::Hold {
+            let springs: Vec<Springs> =
+                links.iter().zip(&contacts).map(|(l, t)| link_springs(l, *t)).collect();
+            let dofs: Vec<[Option<usize>; 6]> = links.iter().map(|l| dofs_of(l, &held_dof)).collect();
+            let rows = links.iter().zip(&dofs).zip(&springs).flat_map(|((link, dofs), s)| {
+                let r = &link.rows;
+                [(&r.normal, s.k[0]), (&r.shear, s.k[1]), (&r.rotation, s.k[2])]
+                    .into_iter()
+                    .map(move |(coefficients, stiffness)| RowView { dofs, coefficients, stiffness })
+            });
+            let (loose, spinning) = find_floating(rows, &held_dof, p.radius());
+            for &k in &loose {
+                mark(&mut held_dof, k, Fixity::ALL);
+            }
+            for &k in &spinning {
+                mark(&mut held_dof, k, Fixity::ROTATION);
+            }
+            floating = loose.iter().chain(&spinning).copied().collect();
+            floating.sort_unstable();
+        }
+        let mut free = vec![None; 3 * n];
+        let mut free_count = 0;
+        for (d, h) in held_dof.iter().enumerate() {
+            if !h {
+                free[d] = Some(free_count);
+                free_count += 1;
+            }
+        }
+        let link_dofs: Vec<[Option<usize>; 6]> = links.iter().map(|l| dofs_of(l, &held_dof)).collect();
+        // The pattern: every free-free entry of every link (upper triangle), whatever its state.
+        let mut index = Vec::new();
+        for d in &link_dofs {
+            for a in 0..6 {
+                for b in a..6 {
+                    if let (Some(x), Some(y)) = (d[a], d[b]) {
+                        let (x, y) = (free[x].expect("free"), free[y].expect("free"));
+                        index.push(Pair { row: x.min(y), col: x.max(y) });
+                    }
+                }
+            }
+        }
+        for f in 0..free_count {
+            index.push(Pair { row: f, col: f });
+        }
+        let (pattern, argsort) = SymbolicSparseColMat::try_new_from_indices(free_count, free_count, &index)
+            .map_err(|e| StaticError::Solver(format!("{e:?}")))?;
+        Ok(StaticRun {
+            world,
+            options,
+            links,
+            link_dofs,
+            free,
+            held: held_dof,
+            free_count,
+            pattern,
+            argsort,
+            symbolic: None,
+            u: vec![0.0; 3 * n],
+            walls: vec![DVec2::ZERO; world.walls().len()],
+            contacts,
+            steps: Vec::new(),
+            floating,
+        })
+    }
+
+    /// Floating particles held in place by [`FloatingPolicy::Hold`], in index order.
+    pub fn floating_held(&self) -> &[usize] {
+        &self.floating
+    }
+
+    /// Free degrees of freedom.
+    pub fn free_dofs(&self) -> usize {
+        self.free_count
+    }
+
+    /// Links (bonds and contact candidates) of the network.
+    pub fn link_count(&self) -> usize {
+        self.links.len()
+    }
+
+    /// The load steps solved so far.
+    pub fn steps(&self) -> &[StepReport] {
+        &self.steps
+    }
+
+    /// Displacement of particle `k` from the world's position (m).
+    pub fn displacement(&self, k: usize) -> DVec2 {
+        DVec2::new(self.u[3 * k], self.u[3 * k + 1])
+    }
+
+    /// Rotation of particle `k` (rad, counter-clockwise).
+    pub fn rotation(&self, k: usize) -> f64 {
+        self.u[3 * k + 2]
+    }
+
+    /// The generalized deformation `e = B u` of link `l`.
+    fn deformation(&self, l: usize) -> [f64; 3] {
+        let link = &self.links[l];
+        let mut q = [0.0; 6];
+        match link.i {
+            Body::Particle(i) => q[..3].copy_from_slice(&self.u[3 * i..3 * i + 3]),
+            Body::Wall(w) => {
+                q[0] = self.walls[w].x;
+                q[1] = self.walls[w].y;
+            }
+        }
+        q[3..].copy_from_slice(&self.u[3 * link.j..3 * link.j + 3]);
+        let r = &link.rows;
+        let dot = |row: &[f64; 6]| row.iter().zip(&q).map(|(a, b)| a * b).sum::<f64>();
+        [dot(&r.normal), dot(&r.shear), dot(&r.rotation)]
+    }
+
+    /// Springs of link `l` for the contact states now.
+    fn springs(&self, l: usize) -> Springs {
+        link_springs(&self.links[l], self.contacts[l])
+    }
+
+    /// Generalized stresses `[s_n, s_s, s_r]` of link `l` at the current displacements.
+    fn stresses(&self, l: usize) -> [f64; 3] {
+        let e = self.deformation(l);
+        let s = self.springs(l);
+        [s.c[0] + s.k[0] * e[0], s.c[1] + s.k[1] * e[1], s.c[2] + s.k[2] * e[2]]
+    }
+
+    /// Solves one load step to the total `load` (measured from the world's state).
+    pub fn solve(&mut self, load: &Load) -> Result<StepReport> {
+        let start = Instant::now();
+        let step = self.steps.len() + 1;
+        let n = self.world.particles().len();
+        let nw = self.world.walls().len();
+        // Shear state at the start of the step, before the new displacements are prescribed.
+        for l in 0..self.links.len() {
+            if self.contacts[l].is_some() {
+                let e_s = self.deformation(l)[1];
+                let t = self.contacts[l].as_mut().expect("a contact");
+                t.shear_at_start = t.shear;
+                t.shear_deformation_at_start = e_s;
+            }
+        }
+        if !load.wall_displacement.is_empty() && load.wall_displacement.len() != nw {
+            return Err(StaticError::IndexOutOfRange {
+                what: "wall displacement list of length",
+                index: load.wall_displacement.len(),
+                len: nw,
+            });
+        }
+        for (w, d) in load.wall_displacement.iter().enumerate() {
+            if !(d.x.is_finite() && d.y.is_finite()) {
+                return Err(StaticError::InvalidParameter {
+                    field: "wall_displacement",
+                    value: if d.x.is_finite() { d.y } else { d.x },
+                    allowed: "finite",
+                });
+            }
+            self.walls[w] = *d;
+        }
+        for pd in &load.particle_displacement {
+            let k = pd.particle;
+            if k >= n {
+                return Err(StaticError::IndexOutOfRange { what: "particle", index: k, len: n });
+            }
+            let values = [pd.displacement.x, pd.displacement.y, pd.rotation];
+            for (c, v) in values.into_iter().enumerate() {
+                if !v.is_finite() {
+                    return Err(StaticError::InvalidParameter {
+                        field: "particle_displacement",
+                        value: v,
+                        allowed: "finite",
+                    });
+                }
+                if self.held[3 * k + c] {
+                    self.u[3 * k + c] = v;
+                } else if v != 0.0 {
+                    return Err(StaticError::NotHeld { particle: k, dof: ["x", "y", "rotation"][c] });
+                }
+            }
+        }
+        let mut external = vec![0.0; 3 * n];
+        for pl in &load.point_loads {
+            if pl.particle >= n {
+                return Err(StaticError::IndexOutOfRange { what: "particle", index: pl.particle, len: n });
+            }
+            if !(pl.force.is_finite() && pl.moment.is_finite()) {
+                return Err(StaticError::InvalidParameter {
+                    field: "point_load",
+                    value: f64::NAN,
+                    allowed: "finite",
+                });
+            }
+            let k = pl.particle;
+            external[3 * k] += pl.force.x;
+            external[3 * k + 1] += pl.force.y;
+            external[3 * k + 2] += pl.moment;
+        }
+        // Predictor: a gap that the prescribed motion alone closes (to rounding) joins now,
+        // so that a platen moved onto the specimen holds it from the first solve on.
+        for l in 0..self.links.len() {
+            let follows =
+                self.options.contacts == ContactMode::ActiveSet || matches!(self.links[l].i, Body::Wall(_));
+            if follows {
+                let (Some(c), Some(t)) = (self.links[l].contact, self.contacts[l]) else { continue };
+                if t.state == ContactState::Open {
+                    let gap_closed = c.overlap - self.deformation(l)[0];
+                    if gap_closed > -1e-9 * self.world.particles().radius()[self.links[l].j] {
+                        let state = if c.friction > 0.0 { ContactState::Stick } else { ContactState::Slip };
+                        let e_s = self.deformation(l)[1];
+                        self.contacts[l] = Some(ContactTrack {
+                            state,
+                            normal: c.normal * gap_closed.max(0.0),
+                            shear: 0.0,
+                            shear_at_start: 0.0,
+                            shear_deformation_at_start: e_s,
+                        });
+                    }
+                }
+            }
+        }
+        let mut iterations = 0;
+        loop {
+            iterations += 1;
+            self.solve_linear(&external, step)?;
+            let (changing, settled) = self.update_contacts();
+            if changing == 0 && settled {
+                break;
+            }
+            if iterations >= self.options.max_iterations {
+                return Err(StaticError::ActiveSetNotConverged { step, iterations, changing });
+            }
+        }
+        let mut counts = (0, 0, 0);
+        for t in self.contacts.iter().flatten() {
+            match t.state {
+                ContactState::Open => counts.0 += 1,
+                ContactState::Stick => counts.1 += 1,
+                ContactState::Slip => counts.2 += 1,
+            }
+        }
+        let report =
+            StepReport { step, iterations, contacts: counts, seconds: start.elapsed().as_secs_f64() };
+        self.steps.push(report);
+        Ok(report)
+    }
+
+    /// Solves `K u = f` for the current contact states; writes the free displacements.
+    fn solve_linear(&mut self, external: &[f64], step: usize) -> Result<()> {
+        let springs: Vec<Springs> = (0..self.links.len()).map(|l| self.springs(l)).collect();
+        {
+            let rows = self.links.iter().zip(&self.link_dofs).zip(&springs).flat_map(|((link, dofs), s)| {
+                let r = &link.rows;
+                [(&r.normal, s.k[0]), (&r.shear, s.k[1]), (&r.rotation, s.k[2])]
+                    .into_iter()
+                    .map(move |(coefficients, stiffness)| RowView { dofs, coefficients, stiffness })
+            });
+            let p = self.world.particles();
+            check_constraints(rows, &self.held, p.pos(), p.radius())?;
+        }
+        let mut values = Vec::with_capacity(self.argsort_len());
+        let mut rhs = vec![0.0; self.free_count];
+        for (d, f) in self.free.iter().zip(external) {
+            if let Some(x) = d {
+                rhs[*x] += f;
+            }
+        }
+        let mut prescribed = [0.0; 6];
+        for (l, (link, dofs)) in self.links.iter().zip(&self.link_dofs).enumerate() {
+            let s = springs[l];
+            let r = &link.rows;
+            let rows = [&r.normal, &r.shear, &r.rotation];
+            // Prescribed displacements of this link's degrees of freedom.
+            match link.i {
+                Body::Particle(i) => prescribed[..3].copy_from_slice(&self.u[3 * i..3 * i + 3]),
+                Body::Wall(w) => prescribed[..3].copy_from_slice(&[self.walls[w].x, self.walls[w].y, 0.0]),
+            }
+            prescribed[3..].copy_from_slice(&self.u[3 * link.j..3 * link.j + 3]);
+            for (m, row) in rows.iter().enumerate() {
+                let e_known: f64 =
+                    (0..6).filter(|&a| dofs[a].is_none()).map(|a| row[a] * prescribed[a]).sum();
+                let g = s.c[m] + s.k[m] * e_known;
+                for a in 0..6 {
+                    if let Some(x) = dofs[a] {
+                        rhs[self.free[x].expect("free")] -= row[a] * g;
+                    }
+                }
+            }
+            for a in 0..6 {
+                for b in a..6 {
+                    if dofs[a].is_some() && dofs[b].is_some() {
+                        values.push(
+                            s.k[0] * rows[0][a] * rows[0][b]
+                                + s.k[1] * rows[1][a] * rows[1][b]
+                                + s.k[2] * rows[2][a] * rows[2][b],
+                        );
+                    }
+                }
+            }
+        }
+        values.extend(std::iter::repeat_n(0.0, self.free_count));
+        let matrix = SparseColMat::new_from_argsort(self.pattern.clone(), &self.argsort, &values)
+            .map_err(|e| StaticError::Solver(format!("{e:?}")))?;
+        if self.symbolic.is_none() {
+            self.symbolic = Some(
+                SymbolicLlt::try_new(matrix.symbolic(), Side::Upper)
+                    .map_err(|e| StaticError::Solver(format!("{e:?}")))?,
+            );
+        }
+        let symbolic = self.symbolic.clone().expect("just made");
+        let llt =
+            Llt::try_new_with_symbolic(symbolic, matrix.as_ref(), Side::Upper).map_err(|e| match e {
+                faer::sparse::linalg::LltError::Numeric(
+                    faer::linalg::cholesky::llt::factor::LltError::NonPositivePivot { index },
+                ) => StaticError::Singular { pivot: index, dofs: self.free_count, step },
+                other => StaticError::Solver(format!("{other:?}")),
+            })?;
+        let mut x = Mat::<f64>::from_fn(self.free_count, 1, |i, _| rhs[i]);
+        llt.solve_in_place(x.as_mut());
+        for (d, f) in self.free.iter().enumerate() {
+            if let Some(k) = f {
+                let v = x[(*k, 0)];
+                if !v.is_finite() {
+                    return Err(StaticError::NotFinite { step });
+                }
+                self.u[d] = v;
+            }
+        }
+        Ok(())
+    }
+
+    fn argsort_len(&self) -> usize {
+        self.link_dofs.len() * 21 + self.free_count
+    }
+
+    /// Updates the contact states from the current displacements (active-set mode); returns
+    /// how many states changed and whether the sliding forces have settled.
+    fn update_contacts(&mut self) -> (usize, bool) {
+        let mode = self.options.contacts;
+        let mut changing = 0;
+        let mut largest_change: f64 = 0.0;
+        let mut largest_normal: f64 = 0.0;
+        for l in 0..self.links.len() {
+            let Some(c) = self.links[l].contact else { continue };
+            let e = self.deformation(l);
+            let t = self.contacts[l].expect("a tracked contact");
+            let normal = c.normal * (c.overlap - e[0]);
+            let stick_shear = t.shear_at_start - c.shear * (e[1] - t.shear_deformation_at_start);
+            // The platens' contacts are boundary conditions: they follow the load in both modes.
+            let follows = mode == ContactMode::ActiveSet || matches!(self.links[l].i, Body::Wall(_));
+            let state = match mode {
+                _ if !follows => t.state,
+                _ if normal <= 0.0 => ContactState::Open,
+                _ if c.friction > 0.0 && stick_shear.abs() <= c.friction * normal => ContactState::Stick,
+                _ => ContactState::Slip,
+            };
+            let (normal, shear) = match state {
+                ContactState::Open => (0.0, 0.0),
+                ContactState::Stick => (normal, stick_shear),
+                ContactState::Slip => (normal, (c.friction * normal).copysign(stick_shear)),
+            };
+            if state != t.state {
+                changing += 1;
+            } else if state == ContactState::Slip {
+                largest_change = largest_change.max((shear - t.shear).abs());
+            }
+            largest_normal = largest_normal.max(normal.abs());
+            self.contacts[l] = Some(ContactTrack { state, normal, shear, ..t });
+        }
+        (changing, largest_change <= self.options.tolerance * largest_normal)
+    }
+
+    /// Force the particles exert on each wall (N), as [`dem_core::Wall::force`].
+    pub fn wall_forces(&self) -> Vec<DVec2> {
+        let mut out = vec![DVec2::ZERO; self.world.walls().len()];
+        for (l, link) in self.links.iter().enumerate() {
+            if let Body::Wall(w) = link.i {
+                let s = self.stresses(l);
+                let r = &link.rows;
+                let grad = DVec2::new(
+                    r.normal[0] * s[0] + r.shear[0] * s[1] + r.rotation[0] * s[2],
+                    r.normal[1] * s[0] + r.shear[1] * s[1] + r.rotation[1] * s[2],
+                );
+                out[w] -= grad;
+            }
+        }
+        out
+    }
+
+    /// Net force and moment on particle `k` from its bonds and contacts (N, N m): at
+    /// equilibrium minus the point load on a free particle, minus the support force on a
+    /// held one.
+    pub fn internal_force(&self, k: usize) -> (DVec2, f64) {
+        let (mut f, mut m) = (DVec2::ZERO, 0.0);
+        for (l, link) in self.links.iter().enumerate() {
+            let side = if link.j == k {
+                3
+            } else if link.i == Body::Particle(k) {
+                0
+            } else {
+                continue;
+            };
+            let s = self.stresses(l);
+            let r = &link.rows;
+            let rows = [&r.normal, &r.shear, &r.rotation];
+            let g = |a: usize| rows.iter().zip(&s).map(|(row, sm)| row[a] * sm).sum::<f64>();
+            // The force on the particle is minus the gradient of the strain energy.
+            f -= DVec2::new(g(side), g(side + 1));
+            m -= g(side + 2);
+        }
+        (f, m)
+    }
+
+    /// Forces of the intact bonds.
+    pub fn bond_forces(&self) -> Vec<BondForce> {
+        self.links
+            .iter()
+            .enumerate()
+            .filter_map(|(l, link)| {
+                let b = link.bond?;
+                let e = self.deformation(l);
+                let s = [
+                    b.initial[0] + b.normal * e[0],
+                    b.initial[1] + b.shear * e[1],
+                    b.initial[2] + b.bending * e[2],
+                ];
+                Some(BondForce { bond: b.index, normal: s[0], shear: -s[1], moment: -s[2] })
+            })
+            .collect()
+    }
+
+    /// Forces of the contact candidates (open ones with zero force).
+    pub fn contact_forces(&self) -> Vec<ContactForce> {
+        self.links
+            .iter()
+            .zip(&self.contacts)
+            .filter_map(|(link, t)| {
+                let t = (*t)?;
+                let (i, wall) = match link.i {
+                    Body::Particle(i) => (Some(i), None),
+                    Body::Wall(w) => (None, Some(w)),
+                };
+                Some(ContactForce { i, wall, j: link.j, normal: t.normal, shear: t.shear, state: t.state })
+            })
+            .collect()
+    }
+
+    /// Strain energy of the bonds and contacts (J), as [`dem_core::Energies`] counts it:
+    /// `Fn^2/(2 kn A) + Fs^2/(2 ks A) + Mb^2/(2 kn I)` per bond, `Fn^2/(2 kn) + Fs^2/(2 ks)`
+    /// per contact in touch.
+    pub fn strain_energy(&self) -> f64 {
+        let mut total = 0.0;
+        for b in self.bond_forces() {
+            let link =
+                self.links.iter().find(|l| l.bond.is_some_and(|x| x.index == b.bond)).expect("its link");
+            let s = link.bond.expect("a bond");
+            total += 0.5
+                * (b.normal * b.normal / s.normal
+                    + b.shear * b.shear / s.shear
+                    + b.moment * b.moment / s.bending);
+        }
+        for (link, t) in self.links.iter().zip(&self.contacts) {
+            if let (Some(c), Some(t)) = (link.contact, t) {
+                if t.state != ContactState::Open {
+                    total += 0.5 * (t.normal * t.normal / c.normal + t.shear * t.shear / c.shear);
+                }
+            }
+        }
+        total
+    }
+
+    /// The tangent stiffness of the current contact states over every degree of freedom of
+    /// every particle (`3 k + c`, held or not; walls excluded), both triangles, as
+    /// `(row, column, value)` with duplicates summed. For tests and inspection.
+    pub fn tangent_matrix(&self) -> Vec<(usize, usize, f64)> {
+        let mut entries = std::collections::BTreeMap::new();
+        for (l, link) in self.links.iter().enumerate() {
+            let s = self.springs(l);
+            let r = &link.rows;
+            let rows = [&r.normal, &r.shear, &r.rotation];
+            let mut dofs = [None; 6];
+            if let Body::Particle(i) = link.i {
+                for c in 0..3 {
+                    dofs[c] = Some(3 * i + c);
+                }
+            }
+            for c in 0..3 {
+                dofs[3 + c] = Some(3 * link.j + c);
+            }
+            for a in 0..6 {
+                for b in 0..6 {
+                    if let (Some(x), Some(y)) = (dofs[a], dofs[b]) {
+                        let v: f64 = (0..3).map(|m| s.k[m] * rows[m][a] * rows[m][b]).sum();
+                        *entries.entry((x, y)).or_insert(0.0) += v;
+                    }
+                }
+            }
+        }
+        entries.into_iter().map(|((a, b), v)| (a, b, v)).collect()
+    }
+}
+
+impl std::fmt::Debug for StaticRun<'_> {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.debug_struct("StaticRun")
+            .field("particles", &self.world.particles().len())
+            .field("links", &self.links.len())
+            .field("free_dofs", &self.free_count)
+            .field("options", &self.options)
+            .field("steps", &self.steps)
+            .finish_non_exhaustive()
+    }
+}
+
+/// Springs of `link` for the contact state `track`.
+fn link_springs(link: &Link, track: Option<ContactTrack>) -> Springs {
+    let mut s = Springs::default();
+    if let Some(b) = link.bond {
+        s.k = [b.normal, b.shear, b.bending];
+        s.c = b.initial;
+    }
+    if let (Some(c), Some(t)) = (link.contact, track) {
+        if t.state != ContactState::Open {
+            // Normal: Fn = kn (overlap0 - e_n), generalized stress -Fn.
+            s.k[0] += c.normal;
+            s.c[0] -= c.normal * c.overlap;
+            match t.state {
+                // Shear: Fs = Fs_start - ks (e_s - e_s_start), generalized stress -Fs.
+                ContactState::Stick => {
+                    s.k[1] += c.shear;
+                    s.c[1] += -t.shear_at_start - c.shear * t.shear_deformation_at_start;
+                }
+                ContactState::Slip => s.c[1] -= t.shear,
+                ContactState::Open => {}
+            }
+        }
+    }
+    s
+}
+
+/// Local-to-global degrees of freedom of `link` (`3 k + c`, `None` where held or a wall).
+fn dofs_of(link: &Link, held: &[bool]) -> [Option<usize>; 6] {
+    let mut d = [None; 6];
+    if let Body::Particle(i) = link.i {
+        for c in 0..3 {
+            d[c] = (!held[3 * i + c]).then_some(3 * i + c);
+        }
+    }
+    for c in 0..3 {
+        d[3 + c] = (!held[3 * link.j + c]).then_some(3 * link.j + c);
+    }
+    d
+}
+
+fn mark(held: &mut [bool], k: usize, f: Fixity) {
+    if f.contains(Fixity::X) {
+        held[3 * k] = true;
+    }
+    if f.contains(Fixity::Y) {
+        held[3 * k + 1] = true;
+    }
+    if f.contains(Fixity::ROTATION) {
+        held[3 * k + 2] = true;
+    }
+}
+
+/// Ramps `load` linearly over `steps` load steps from the world's state and returns the run.
+pub fn solve_ramped<'w>(
+    world: &'w World,
+    load: &Load,
+    steps: usize,
+    options: StaticOptions,
+    held: &[(usize, Fixity)],
+) -> Result<StaticRun<'w>> {
+    if steps == 0 {
+        return Err(StaticError::InvalidParameter { field: "load_steps", value: 0.0, allowed: ">= 1" });
+    }
+    let mut run = StaticRun::new(world, options, held)?;
+    for s in 1..=steps {
+        run.solve(&load.scaled(s as f64 / steps as f64))?;
+    }
+    Ok(run)
+}
