@@ -39,8 +39,10 @@
 //!
 //! # Where things are
 //!
-//! The types are at the crate root, one path each; the public modules hold the laws and
-//! tools that are functions.
+//! Each public type has one path. The state and its parts are at the crate root, with
+//! [`Rect`], the rectangle every crate uses; a public module holds a law or a tool: its
+//! functions and the types of their inputs and results (e.g. [`bond::BondSection`],
+//! [`contact::ContactStiffness`], [`measure::Tensor2`], [`vtk::Encoding`]).
 //!
 //! | where | what it holds |
 //! |---|---|
@@ -48,13 +50,15 @@
 //! | [`Stepper`], [`StageTimes`] | one step (rebuild, interactions, gather, walls, integrate), stage timings |
 //! | [`Material`], [`ContactParams`], [`BondParams`], [`DampingParams`] | micro-parameters with `validate()` |
 //! | [`Particles`], [`Fixity`], [`Pair`], [`Wall`], [`WallContact`] | struct-of-arrays disks, the pair list with contact history, rigid segment walls |
+//! | [`Bond`], [`BreakEvent`], [`BreakMode`] | a bond's force state; the microcrack of a broken bond |
+//! | [`Rect`] | an axis-aligned rectangle: a specimen's box, a measuring region |
 //! | [`TimeStep`], [`Fire`], [`CoreError`] | the time-step rule (PFC's stiffness estimate), the FIRE minimiser, errors (field, value, range; step, particle) |
 //! | [`contact`] | the linear contact law (eq 4) and the deformability stiffness `kn = A E* / L` |
-//! | [`bond`] | the linear parallel bond (eqs 5-8), its failure, [`BreakEvent`] microcracks |
+//! | [`bond`] | the linear parallel bond (eqs 5-8): its section, update and failure |
 //! | [`kinematics`] | contact frames and relative motion, shared by both laws |
 //! | [`bonded_lattice`], [`LatticeSpec`], [`shake`] | a bonded block on a jittered triangular lattice (benchmarks, examples, tests) |
 //! | [`grid`] | the cell hash |
-//! | [`measure`], [`particle_stress`] | average stress of a region, fabric, coordination, unbalanced force |
+//! | [`measure`], [`particle_stress`] | average stress of a region, fabric, coordination, unbalanced force; [`measure::Tensor2`] |
 //! | [`vtk`], [`files`] | ParaView snapshots; atomic, checksummed files |
 //!
 //! Inside, the step pipeline has one module per stage: the pair loop (`interactions`, its
@@ -62,6 +66,7 @@
 #![warn(missing_docs)]
 
 pub mod bond;
+mod bond_record;
 pub mod contact;
 mod error;
 pub mod files;
@@ -79,21 +84,22 @@ pub(crate) mod par;
 mod params;
 pub mod particle_stress;
 mod particles;
+mod rect;
 mod stepper;
 mod timestep;
 pub mod vtk;
 mod wall;
 mod world;
 
-pub use bond::{Bond, BondSection, BreakEvent, BreakMode};
+pub use bond_record::{Bond, BreakEvent, BreakMode};
 pub use error::{CoreError, Result};
 pub use fire::Fire;
 pub use glam::DVec2;
 pub use lattice::{bonded_lattice, shake, LatticeSpec};
-pub use measure::{Fabric, Rect, Tensor2};
 pub use pairs::Pair;
 pub use params::{BondParams, ContactParams, DampingParams, Material};
 pub use particles::{Fixity, Particles};
+pub use rect::Rect;
 pub use stepper::{StageTimes, Stepper};
 pub use timestep::TimeStep;
 pub use wall::{Wall, WallContact};

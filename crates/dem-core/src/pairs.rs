@@ -3,7 +3,7 @@
 //! the pair's bond. A rebuild merges the old list into the new one so that contacts keep
 //! their shear history.
 
-use crate::bond::Bond;
+use crate::bond_record::Bond;
 use serde::{Deserialize, Serialize};
 
 /// Marker of a pair without an intact bond (inside the packed [`Pair`]).

@@ -17,7 +17,8 @@
 //! `integration::avx`), bit-identical to their scalar twins beside them;
 //! [`Stepper::scalar`] keeps the scalar loops.
 
-use crate::bond::{Bond, BondLaw, BreakEvent};
+use crate::bond::BondLaw;
+use crate::bond_record::{Bond, BreakEvent};
 use crate::contact::{ball_wall_stiffness, linear_contact, ContactInput};
 use crate::error::Result;
 use crate::fire::Fire;

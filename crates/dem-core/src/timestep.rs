@@ -6,7 +6,8 @@
 //!
 //! The [`TimeStep`] rule turns that estimate into the step size at each neighbour rebuild.
 
-use crate::bond::{Bond, BondSection};
+use crate::bond::BondSection;
+use crate::bond_record::Bond;
 use crate::contact::{ball_ball_stiffness, ball_wall_stiffness};
 use crate::error::{CoreError, Result};
 use crate::pairs::Pair;

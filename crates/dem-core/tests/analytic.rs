@@ -3,7 +3,8 @@
 
 mod common;
 
-use dem_core::{BondSection, DVec2, DampingParams, Fixity, Material, Stepper, TimeStep, World, WorldConfig};
+use dem_core::bond::BondSection;
+use dem_core::{DVec2, DampingParams, Fixity, Material, Stepper, TimeStep, World, WorldConfig};
 
 fn undamped(timestep: TimeStep) -> WorldConfig {
     WorldConfig { damping: DampingParams::NONE, timestep, ..WorldConfig::default() }

@@ -1,7 +1,8 @@
 //! Property tests of the linear parallel bond (eqs 5-8): increments, objectivity, balance,
 //! and failure exactly at strength.
 
-use dem_core::bond::{bond_stress, failure, update_bond, BondLaw, BondSection, BreakMode};
+use dem_core::bond::{bond_stress, failure, update_bond, BondLaw, BondSection};
+use dem_core::BreakMode;
 
 /// Failure of a state, cross-checked against the stresses of eq 8 computed directly.
 fn fails(law: &BondLaw, s: &BondSection, normal: f64, shear: f64, moment: f64) -> Option<BreakMode> {

@@ -2,8 +2,8 @@
 //! measurement, the bedding compliance of the platen E, platen agreement, the post-peak
 //! stop rule, and bad settings.
 
-use dem_core::measure::{average_stress, Rect};
-use dem_core::DVec2;
+use dem_core::measure::average_stress;
+use dem_core::{DVec2, Rect};
 use dem_pack::{pack, Assembly, PackSpec};
 use dem_tests::ucs::{run_ucs, run_ucs_with_progress, ModulusWindow, StopRule, UcsConfig, UcsStop};
 use dem_tests::LabError;

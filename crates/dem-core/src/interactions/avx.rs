@@ -5,7 +5,8 @@
 //! both against each other and against a pinned digest.
 
 use super::{in_chunk, JSlot};
-use crate::bond::{Bond, BreakEvent, BreakMode, THIRD};
+use crate::bond::THIRD;
+use crate::bond_record::{Bond, BreakEvent, BreakMode};
 use crate::lanes::{lanes, lanes4, xy4};
 use crate::pairs::{Pair, NO_BOND};
 use glam::DVec2;

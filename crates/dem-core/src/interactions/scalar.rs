@@ -2,7 +2,8 @@
 //! square roots and divisions overlap), then the laws pair by pair in pair order.
 
 use super::{in_chunk, JSlot, PairInput, BLOCK, FRAME_ZERO};
-use crate::bond::{update_bond, Bond, BreakEvent};
+use crate::bond::update_bond;
+use crate::bond_record::{Bond, BreakEvent};
 use crate::contact::{ball_ball_stiffness_with, linear_contact, ContactInput};
 use crate::kinematics::PairFrame;
 use crate::pairs::{Pair, NO_BOND};

@@ -3,9 +3,9 @@
 //! for time series. Written without external crates; see `docs/io.md` for the arrays.
 
 mod base64;
-pub mod collection;
-pub mod polydata;
-pub mod snapshot;
+mod collection;
+mod polydata;
+mod snapshot;
 
 pub use collection::{PvdEntry, VtkSeries};
 pub use polydata::{DataArray, Encoding, PolyData, Values};

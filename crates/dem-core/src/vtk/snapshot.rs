@@ -3,7 +3,7 @@
 //! walls (segments). Array names and units are listed in `docs/io.md`.
 
 use super::polydata::{DataArray, Encoding, PolyData};
-use crate::bond::BreakMode;
+use crate::bond_record::BreakMode;
 use crate::error::{CoreError, Result};
 use crate::measure::bonds_per_particle;
 use crate::particle_stress::particle_stresses;
@@ -80,7 +80,7 @@ pub fn particles(world: &World, reference: Option<&[DVec2]>) -> Result<PolyData>
 /// `bond` (index in the world's bond list), `normal_force` (N, tension
 /// positive), `shear_force` (N), `moment` (N m).
 pub fn bonds(world: &World) -> PolyData {
-    let intact: Vec<(usize, &crate::bond::Bond)> =
+    let intact: Vec<(usize, &crate::bond_record::Bond)> =
         world.bonds().iter().enumerate().filter(|(_, b)| !b.broken).collect();
     PolyData {
         points: world.particles().pos().to_vec(),

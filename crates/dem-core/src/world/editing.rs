@@ -3,7 +3,7 @@
 //! neighbour list stale or relinks the pairs to the bonds, so the next step sees it.
 
 use super::{World, WorldConfig};
-use crate::bond::Bond;
+use crate::bond_record::Bond;
 use crate::error::{finite_vec, in_range, positive, CoreError, Result};
 use crate::grid::{neighbour_pairs, CellGrid};
 use crate::pairs::{self, Pair};

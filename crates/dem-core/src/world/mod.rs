@@ -14,7 +14,7 @@ mod rebuild;
 
 pub use energies::Energies;
 
-use crate::bond::{Bond, BreakEvent, BreakMode};
+use crate::bond_record::{Bond, BreakEvent, BreakMode};
 use crate::error::{in_range, positive, CoreError, Result};
 use crate::pairs::Pair;
 use crate::params::{DampingParams, Material};
