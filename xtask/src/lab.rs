@@ -11,6 +11,7 @@ use dem_plot::plot;
 use dem_study::lab::{prepare, session, LabMeta, LabSettings, Test};
 use dem_study::run_file::write_text;
 use dem_study::specimen_material::SpecimenMaterial;
+use dem_study::test_kind::TestKind;
 use dem_tests::bending::{BendConfig, BendRun, NotchShape};
 use dem_tests::loading::AdaptiveLoading;
 use dem_tests::modes::{analyse_microcracks, FailureMode, Microcrack, ModeConfig};
@@ -230,11 +231,7 @@ pub fn run(a: LabArgs) -> CmdResult {
         encoding: if a.vtk_ascii { Encoding::Ascii } else { Encoding::Base64 },
         checkpoint_every: a.checkpoint_every,
     };
-    let test_name = match test {
-        Test::Ucs => "ucs",
-        Test::ThreePoint => "3pb",
-        Test::Senb => "senb",
-    };
+    let test_name = TestKind::from(test).name();
     let (summary, full, meta, seconds) = match test {
         Test::Ucs => {
             let s = session(a.resume, &opts, &settings, || {

@@ -7,6 +7,7 @@ use crate::CmdResult;
 use clap::Args;
 use dem_study::fingerprint::RESULTS_REVISION;
 use dem_study::slurm::SlurmOptions;
+use dem_study::test_kind::TestKind;
 use dem_study::{catalogue, records, StudyOptions, VtkRequest};
 use std::path::PathBuf;
 
@@ -96,7 +97,7 @@ pub fn run(args: StudyArgs) -> CmdResult {
         shard: parse_shard(&args.shard)?,
         vtk: VtkRequest { every: args.vtk_every, events: args.vtk_events || args.vtk_every > 0 },
         sets: args.sets.as_ref().map(|s| s.split(',').map(|n| n.trim().to_string()).collect()),
-        tests: args.tests.as_ref().map(|s| s.split(',').map(|n| n.trim().to_string()).collect()),
+        tests: args.tests.as_deref().map(TestKind::parse_list).transpose()?,
         records: if args.records.is_absolute() {
             args.records.clone()
         } else {

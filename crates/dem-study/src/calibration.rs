@@ -9,6 +9,7 @@ use crate::runner::{run_jobs, Job};
 use crate::specimen_material::{MaterialSet, SpecimenMaterial};
 use crate::stats::mean_sd;
 use crate::table1::{one, setup_tag, test_cost, BendSpeed, Table1Run, Table1Scale, UcsSpeed};
+use crate::test_kind::TestKind;
 use crate::StudyOptions;
 use dem_core::Material;
 use dem_plot::plot::{self, Figure, Kind, Series};
@@ -113,11 +114,7 @@ pub fn measure(
         MaterialSet { name: "candidate".into(), note: String::new(), material: *material, genesis: None };
     let mut jobs: Vec<Job<Table1Run>> = Vec::new();
     for &test in tests {
-        let name = match test {
-            LabTest::Ucs => "ucs",
-            LabTest::ThreePointBending => "3pb",
-            LabTest::Senb => "senb",
-        };
+        let name = TestKind::from(test);
         for &seed in seeds {
             let fp = fingerprint(&(material, genesis, name, seed, scale.resolution, file.ucs, file.bending));
             let (set, f, ucs, bending, g) = (set.clone(), scale.resolution, file.ucs, file.bending, *genesis);

@@ -4,6 +4,7 @@
 
 use crate::recipe::{carve_pores, PoreRecipe, Specimen, SpecimenRecipe};
 use crate::specimen_material::SpecimenMaterial;
+use crate::test_kind::TestKind;
 use dem_core::Material;
 use dem_defects::{CarveReport, PoreSpec};
 use dem_pack::{Assembly, GenesisReport, PackSpec};
@@ -23,6 +24,17 @@ pub enum Test {
     ThreePoint,
     /// Single-edge-notched beam, notch 0.375 mm.
     Senb,
+}
+
+impl From<Test> for TestKind {
+    /// The study's name of the lab test (`ucs`, `3pb`, `senb`), as in `summary.json`.
+    fn from(t: Test) -> TestKind {
+        match t {
+            Test::Ucs => TestKind::Ucs,
+            Test::ThreePoint => TestKind::ThreePointBending,
+            Test::Senb => TestKind::Senb,
+        }
+    }
 }
 
 /// What defines a lab run; a checkpoint resumes only under the same settings.

@@ -2,6 +2,7 @@
 //! plan modes, ParaView snapshots, the committed records; set by the command line or by a
 //! program that drives the studies itself.
 
+use crate::test_kind::TestKind;
 use crate::{records, runner};
 use std::path::PathBuf;
 
@@ -41,7 +42,7 @@ pub struct StudyOptions {
     /// Table 1 studies: only these material sets.
     pub sets: Option<Vec<String>>,
     /// Table 1 studies: only these tests.
-    pub tests: Option<Vec<String>>,
+    pub tests: Option<Vec<TestKind>>,
     /// Root folder of the committed run records ([`records`]).
     pub records: PathBuf,
     /// Older results revisions whose records are accepted.

@@ -4,8 +4,8 @@
 
 use crate::cost::{pore_area, run_cost};
 use crate::recipe::PoreRecipe;
-use crate::spec::{PorePolicy, PoreScale};
-use dem_defects::{equal_content_semi_minor, BoundaryPolicy, OverlapPolicy, PoreSpec};
+use crate::spec::{boundary_name, PorePolicy, PoreScale};
+use dem_defects::{equal_content_semi_minor, PoreSpec};
 use dem_pack::Assembly;
 use serde::{Deserialize, Serialize};
 use std::path::Path;
@@ -114,15 +114,8 @@ pub fn place_for(
     r_min: f64,
 ) -> Result<Vec<dem_defects::Ellipse>, String> {
     let spec = PoreSpec::new(count, ar, b).map_err(|e| e.to_string())?;
-    let overlap = match policy.overlap.as_str() {
-        "allow" => OverlapPolicy::Allow,
-        _ => OverlapPolicy::Reject { min_gap: policy.min_gap_radii * r_min },
-    };
-    let boundary = match policy.boundary.as_str() {
-        "fully_inside" => BoundaryPolicy::FullyInside,
-        _ => BoundaryPolicy::CentreInside,
-    };
-    PoreRecipe { spec, overlap, boundary, seed: pore_seed }.place(asm)
+    let overlap = policy.overlap.policy(policy.min_gap_radii * r_min);
+    PoreRecipe { spec, overlap, boundary: policy.boundary, seed: pore_seed }.place(asm)
 }
 
 /// The pores of `setting` placed in the packed specimen, before any run starts: a grid that
@@ -144,9 +137,9 @@ pub fn placed(
             s.count,
             s.aspect_ratio,
             s.semi_minor * 1e6,
-            policy.overlap,
+            policy.overlap.name(),
             policy.min_gap_radii,
-            policy.boundary
+            boundary_name(policy.boundary)
         )
     })
 }

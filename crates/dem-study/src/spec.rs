@@ -1,6 +1,7 @@
 //! Study files (`studies/<name>.json`): what to run at each scale. Only the grids and
 //! settings live here; the physics stays in the library crates.
 
+use dem_defects::{BoundaryPolicy, OverlapPolicy};
 use serde::{Deserialize, Serialize};
 use std::collections::BTreeMap;
 use std::path::Path;
@@ -52,12 +53,61 @@ pub struct PoreScale {
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct PorePolicy {
-    /// `"allow"` or `"reject"` overlapping pores.
-    pub overlap: String,
+    /// Whether pores may overlap (`"allow"`) or not (`"reject"`).
+    pub overlap: PoreOverlap,
     /// Minimum gap between pores in smallest radii (with `"reject"`).
     pub min_gap_radii: f64,
-    /// `"centre_inside"` or `"fully_inside"`.
-    pub boundary: String,
+    /// dem-defects' boundary policy, named `"centre_inside"` or `"fully_inside"` in the file.
+    #[serde(with = "BoundaryName")]
+    pub boundary: BoundaryPolicy,
+}
+
+/// Whether the pores of a study may overlap. A study gives the gap in smallest radii
+/// ([`PorePolicy::min_gap_radii`]); dem-defects' [`OverlapPolicy`] carries it in metres, once
+/// the specimen is packed ([`PoreOverlap::policy`]).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum PoreOverlap {
+    /// Pores may overlap ([`OverlapPolicy::Allow`]), `"allow"`.
+    Allow,
+    /// A pore closer than the gap to a placed one is redrawn ([`OverlapPolicy::Reject`]),
+    /// `"reject"`.
+    Reject,
+}
+
+impl PoreOverlap {
+    /// The name in study files.
+    pub fn name(self) -> &'static str {
+        match self {
+            PoreOverlap::Allow => "allow",
+            PoreOverlap::Reject => "reject",
+        }
+    }
+
+    /// dem-defects' policy with a gap of `min_gap` m between rejected pores.
+    pub fn policy(self, min_gap: f64) -> OverlapPolicy {
+        match self {
+            PoreOverlap::Allow => OverlapPolicy::Allow,
+            PoreOverlap::Reject => OverlapPolicy::Reject { min_gap },
+        }
+    }
+}
+
+/// The study files' names of dem-defects' [`BoundaryPolicy`] (its own serde form names the
+/// variants as in Rust: `CentreInside`).
+#[derive(Serialize, Deserialize)]
+#[serde(remote = "BoundaryPolicy", rename_all = "snake_case")]
+enum BoundaryName {
+    CentreInside,
+    FullyInside,
+}
+
+/// The name of `boundary` in study files: `centre_inside` or `fully_inside`.
+pub fn boundary_name(boundary: BoundaryPolicy) -> &'static str {
+    match boundary {
+        BoundaryPolicy::CentreInside => "centre_inside",
+        BoundaryPolicy::FullyInside => "fully_inside",
+    }
 }
 
 /// Elastic loading used to measure the modulus.
@@ -221,25 +271,13 @@ impl PoreScale {
 }
 
 impl PorePolicy {
-    /// Checks the policy names and the gap.
+    /// Checks the gap (the policy names are checked as the file is read).
     pub fn validate(&self, p: &mut Problems) {
-        p.check(
-            matches!(self.overlap.as_str(), "allow" | "reject"),
-            "pores.overlap",
-            format!("{:?}", self.overlap),
-            "\"allow\" or \"reject\"",
-        );
         p.check(
             self.min_gap_radii.is_finite() && self.min_gap_radii >= 0.0,
             "pores.min_gap_radii",
             self.min_gap_radii,
             ">= 0 smallest radii",
-        );
-        p.check(
-            matches!(self.boundary.as_str(), "centre_inside" | "fully_inside"),
-            "pores.boundary",
-            format!("{:?}", self.boundary),
-            "\"centre_inside\" or \"fully_inside\"",
         );
     }
 }
@@ -267,7 +305,7 @@ pub fn validate_scales(
 ) {
     p.check(!scales.is_empty(), "scales", "{}", "at least one scale");
     for (name, scale) in scales {
-        scale.validate(&format!("scales.{name}"), ars, pores.boundary == "fully_inside", p);
+        scale.validate(&format!("scales.{name}"), ars, pores.boundary == BoundaryPolicy::FullyInside, p);
     }
 }
 
@@ -308,5 +346,37 @@ impl ModulusStudy {
             }
         }
         p.into_result(file)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn pore_policies_read_and_write_the_names_of_the_study_files() {
+        for (text, overlap, boundary) in [
+            (
+                r#"{"overlap":"allow","min_gap_radii":0.0,"boundary":"centre_inside"}"#,
+                PoreOverlap::Allow,
+                BoundaryPolicy::CentreInside,
+            ),
+            (
+                r#"{"overlap":"reject","min_gap_radii":2.0,"boundary":"fully_inside"}"#,
+                PoreOverlap::Reject,
+                BoundaryPolicy::FullyInside,
+            ),
+        ] {
+            let p: PorePolicy = serde_json::from_str(text).unwrap();
+            assert_eq!((p.overlap, p.boundary), (overlap, boundary));
+            assert_eq!(serde_json::to_string(&p).unwrap(), text, "the fingerprints hash this text");
+            assert!(text.contains(p.overlap.name()) && text.contains(boundary_name(p.boundary)));
+        }
+        let gap = PoreOverlap::Reject.policy(3e-6);
+        assert_eq!(gap, OverlapPolicy::Reject { min_gap: 3e-6 });
+        assert_eq!(PoreOverlap::Allow.policy(3e-6), OverlapPolicy::Allow);
+        let bad = r#"{"overlap":"reject","min_gap_radii":2.0,"boundary":"inside"}"#;
+        let e = parse::<PorePolicy>(bad, Path::new("s.json")).unwrap_err();
+        assert!(e.contains("s.json") && e.contains("boundary") && e.contains("fully_inside"), "{e}");
     }
 }

@@ -9,6 +9,7 @@ use crate::run_file::write_text;
 use crate::runner::{run_jobs, Job};
 use crate::specimen_material::{MaterialSet, SpecimenMaterial};
 use crate::stats::mean_sd;
+use crate::test_kind::TestKind;
 use crate::StudyOptions;
 use dem_core::Material;
 use dem_pack::PackSpec;
@@ -138,8 +139,8 @@ pub struct Table1Run {
     pub material: String,
     /// Seed.
     pub seed: u64,
-    /// `ucs`, `3pb`, `senb` or `senb-crack` ([`SHARP_SENB`]).
-    pub test: String,
+    /// The test (`ucs`, `3pb`, `senb` or `senb-crack` in the file).
+    pub test: TestKind,
     /// Properties by key (`E_GPa`, `nu`, `UCS_MPa`, `bending_MPa`, `KIC_MPa_sqrt_m`, ...).
     pub values: BTreeMap<String, f64>,
     /// Stress-strain curve of a UCS run (strain, MPa), thinned.
@@ -156,21 +157,20 @@ pub struct Table1Run {
     pub mode: Option<FailureMode>,
 }
 
-/// One lab test (`ucs`, `3pb`, `senb` or `senb-crack`) of material set `set` on a specimen of seed `seed`
-/// at resolution `f`, with the study's loading speeds. The specimen is packed and bonded with
+/// One lab test of material set `set` on a specimen of seed `seed` at resolution `f`, with the study's loading speeds. The specimen is packed and bonded with
 /// `genesis` if given (then given `set`'s material keeping its strains, see
 /// `World::set_material_keeping_strains`), else with `set`'s material.
 #[allow(clippy::too_many_arguments)]
 pub fn one(
     set: &MaterialSet,
     seed: u64,
-    test: &str,
+    test: TestKind,
     f: f64,
     ucs: UcsSpeed,
     bending: BendSpeed,
     genesis: Option<Material>,
 ) -> Result<Table1Run, String> {
-    let base = if test == "ucs" { PackSpec::default() } else { PackSpec::beam() };
+    let base = if test == TestKind::Ucs { PackSpec::default() } else { PackSpec::beam() };
     let spec = PackSpec { resolution: f, seed, ..base };
     let (specimen, _) = SpecimenRecipe::intact(SpecimenMaterial { material: set.material, genesis }, spec)
         .pack()
@@ -178,7 +178,7 @@ pub fn one(
     let mut values = BTreeMap::new();
     let mut mode = None;
     let (particles, steps, seconds, curve) = match test {
-        "ucs" => {
+        TestKind::Ucs => {
             let cfg = ucs.config();
             let r = run_ucs(&specimen, &cfg).map_err(|e| e.to_string())?;
             let p = r.properties;
@@ -208,18 +208,17 @@ pub fn one(
                 r.samples.iter().step_by(every).map(|s| (s.axial_strain, s.axial_stress / 1e6)).collect();
             (r.particles, r.steps, r.seconds, curve)
         }
-        _ => {
+        TestKind::ThreePointBending | TestKind::Senb | TestKind::SharpSenb => {
             let base = match test {
-                "3pb" => BendConfig::default(),
-                "senb" => BendConfig::senb(),
-                SHARP_SENB => BendConfig { notch_shape: NotchShape::Crack, ..BendConfig::senb() },
-                other => return Err(format!("unknown Table 1 test '{other}' (allowed: {TESTS:?})")),
+                TestKind::Senb => BendConfig::senb(),
+                TestKind::SharpSenb => BendConfig { notch_shape: NotchShape::Crack, ..BendConfig::senb() },
+                _ => BendConfig::default(),
             };
             let cfg = bending.config(base);
             let r = run_bend(&specimen, &cfg).map_err(|e| e.to_string())?;
-            if test == "senb" {
+            if test == TestKind::Senb {
                 values.insert("KIC_MPa_sqrt_m".into(), r.fracture_toughness.unwrap_or(f64::NAN) / 1e6);
-            } else if test == SHARP_SENB {
+            } else if test == TestKind::SharpSenb {
                 values.insert("KIC_sharp_MPa_sqrt_m".into(), r.fracture_toughness.unwrap_or(f64::NAN) / 1e6);
             } else {
                 values.insert("bending_MPa".into(), r.bending_strength / 1e6);
@@ -227,54 +226,39 @@ pub fn one(
             (r.particles, r.steps, r.seconds, Vec::new())
         }
     };
-    Ok(Table1Run {
-        material: set.name.clone(),
-        seed,
-        test: test.into(),
-        values,
-        curve,
-        mode,
-        particles,
-        steps,
-        seconds,
-    })
+    Ok(Table1Run { material: set.name.clone(), seed, test, values, curve, mode, particles, steps, seconds })
 }
 
-/// The SENB test with a sharp notch (`NotchShape::Crack`: bonds cut along mid-span, zero
-/// width) beside the paper's slot; its toughness is `KIC_sharp_MPa_sqrt_m`.
-pub const SHARP_SENB: &str = "senb-crack";
-
-/// The tests of each material set and seed.
-const TESTS: [&str; 4] = ["ucs", "3pb", "senb", SHARP_SENB];
-
-/// The tests to run: all of [`TESTS`], or those named in `only` (each must be one of them).
-pub(crate) fn selected_tests(only: Option<&[String]>) -> Result<Vec<&'static str>, String> {
-    let Some(names) = only else { return Ok(TESTS.to_vec()) };
-    if let Some(bad) = names.iter().find(|n| !TESTS.contains(&n.as_str())) {
-        return Err(format!("--tests: unknown test '{bad}' (allowed: {})", TESTS.join(", ")));
+/// The tests to run: all of [`TestKind::ALL`], or those in `only`, in the order of
+/// [`TestKind::ALL`].
+pub(crate) fn selected_tests(only: Option<&[TestKind]>) -> Result<Vec<TestKind>, String> {
+    let Some(chosen) = only else { return Ok(TestKind::ALL.to_vec()) };
+    if chosen.is_empty() {
+        return Err(format!("--tests: name at least one test (allowed: {})", TestKind::names()));
     }
-    if names.is_empty() {
-        return Err(format!("--tests: name at least one test (allowed: {})", TESTS.join(", ")));
-    }
-    Ok(TESTS.iter().copied().filter(|t| names.iter().any(|n| n == t)).collect())
+    Ok(TestKind::ALL.into_iter().filter(|t| chosen.contains(t)).collect())
 }
 
 /// Run-id suffix of a test's set-up revision: bending runs carry
 /// [`dem_tests::bending::SETUP_REVISION`] (`-b5`) and UCS runs, from revision 2 on,
 /// [`dem_tests::ucs::SETUP_REVISION`] (`-u2`), so a changed beam set-up recomputes the
 /// bending runs of a cache and keeps its UCS runs, and the other way round.
-pub fn setup_tag(test: &str) -> String {
+pub fn setup_tag(test: TestKind) -> String {
     match test {
-        "3pb" | "senb" | SHARP_SENB => format!("-b{}", dem_tests::bending::SETUP_REVISION),
-        "ucs" if dem_tests::ucs::SETUP_REVISION > 1 => format!("-u{}", dem_tests::ucs::SETUP_REVISION),
-        _ => String::new(),
+        TestKind::ThreePointBending | TestKind::Senb | TestKind::SharpSenb => {
+            format!("-b{}", dem_tests::bending::SETUP_REVISION)
+        }
+        TestKind::Ucs if dem_tests::ucs::SETUP_REVISION > 1 => {
+            format!("-u{}", dem_tests::ucs::SETUP_REVISION)
+        }
+        TestKind::Ucs => String::new(),
     }
 }
 
 /// Expected relative cost of one lab test at resolution `f`: the UCS specimen or the beam,
 /// loaded to about the same strain.
-pub fn test_cost(test: &str, f: f64) -> f64 {
-    let spec = if test == "ucs" { PackSpec::default() } else { PackSpec::beam() };
+pub fn test_cost(test: TestKind, f: f64) -> f64 {
+    let spec = if test == TestKind::Ucs { PackSpec::default() } else { PackSpec::beam() };
     crate::cost::run_cost(spec.width * spec.height, spec.height.max(spec.width) * 3e-3, f)
 }
 
@@ -390,7 +374,7 @@ pub fn run(study: &Table1Study, opts: &StudyOptions, dir: &Path) -> Result<(), S
     let mut series = Vec::new();
     let mut ymax: f64 = 100.0;
     let mut xmax: f64 = 1e-3;
-    for (k, r) in runs.iter().filter(|r| r.test == "ucs").enumerate() {
+    for (k, r) in runs.iter().filter(|r| r.test == TestKind::Ucs).enumerate() {
         let colour = study.materials.iter().position(|m| m.name == r.material).unwrap_or(k);
         for &(x, y) in &r.curve {
             ymax = ymax.max(y);
@@ -428,13 +412,27 @@ mod tests {
     use super::*;
 
     #[test]
-    fn a_test_subset_keeps_the_study_order_and_refuses_unknown_names() {
-        assert_eq!(selected_tests(None).unwrap(), TESTS.to_vec());
-        let only = vec!["senb-crack".to_string(), "3pb".to_string()];
-        assert_eq!(selected_tests(Some(&only)).unwrap(), vec!["3pb", "senb-crack"]);
-        let bad = vec!["3pb".to_string(), "sent".to_string()];
-        let e = selected_tests(Some(&bad)).unwrap_err();
-        assert!(e.contains("'sent'") && e.contains("ucs, 3pb, senb, senb-crack"), "{e}");
+    fn a_test_subset_keeps_the_study_order() {
+        assert_eq!(selected_tests(None).unwrap(), TestKind::ALL.to_vec());
+        let only = TestKind::parse_list("senb-crack,3pb").unwrap();
+        assert_eq!(
+            selected_tests(Some(&only)).unwrap(),
+            vec![TestKind::ThreePointBending, TestKind::SharpSenb]
+        );
         assert!(selected_tests(Some(&[])).unwrap_err().contains("at least one"));
+    }
+
+    #[test]
+    fn run_ids_and_setup_tags_spell_the_tests_as_before() {
+        assert_eq!(setup_tag(TestKind::SharpSenb), format!("-b{}", dem_tests::bending::SETUP_REVISION));
+        assert_eq!(setup_tag(TestKind::ThreePointBending), setup_tag(TestKind::Senb));
+        let ucs = if dem_tests::ucs::SETUP_REVISION > 1 {
+            format!("-u{}", dem_tests::ucs::SETUP_REVISION)
+        } else {
+            String::new()
+        };
+        assert_eq!(setup_tag(TestKind::Ucs), ucs);
+        let names: Vec<String> = TestKind::ALL.iter().map(|t| format!("{t}")).collect();
+        assert_eq!(names, ["ucs", "3pb", "senb", "senb-crack"]);
     }
 }

@@ -2,6 +2,7 @@
 //! of the study into the shared output directory, and a merge job that summarises the runs.
 //! Pure text rendering, testable without Slurm.
 
+use crate::test_kind::TestKind;
 use std::path::{Path, PathBuf};
 
 /// Everything the scripts say.
@@ -18,7 +19,7 @@ pub struct ScriptSpec {
     /// Table 1 studies: only these material sets (`--sets`).
     pub sets: Option<Vec<String>>,
     /// Table 1 studies: only these tests (`--tests`).
-    pub tests: Option<Vec<String>>,
+    pub tests: Option<Vec<TestKind>>,
     /// Absolute output directory (`--out`).
     pub out: PathBuf,
     /// Absolute path of the release binary the jobs run.
@@ -83,7 +84,9 @@ impl ScriptSpec {
         }
         // The shards must see the job list the submission planned, so the subset options
         // travel with them.
-        for (flag, names) in [("--sets", &self.sets), ("--tests", &self.tests)] {
+        let tests: Option<Vec<String>> =
+            self.tests.as_ref().map(|t| t.iter().map(|t| t.name().to_string()).collect());
+        for (flag, names) in [("--sets", &self.sets), ("--tests", &tests)] {
             if let Some(names) = names {
                 s.push_str(&format!(" {flag} {}", shell_quote(&names.join(","))));
             }
@@ -180,7 +183,7 @@ mod tests {
     fn the_shards_and_the_merge_get_the_subset_of_sets_and_tests() {
         let mut sp = spec();
         sp.sets = Some(vec!["table2".into(), "my set".into()]);
-        sp.tests = Some(vec!["3pb".into(), "senb".into()]);
+        sp.tests = Some(vec![TestKind::ThreePointBending, TestKind::Senb]);
         let opts = "--scale quick --seeds 3 --sets 'table2,my set' --tests 3pb,senb --out /scratch/out";
         assert!(sp.array_script().contains(&format!("e.json' {opts} --jobs 2")), "{}", sp.array_script());
         assert!(sp.merge_script().contains(&format!("e.json' {opts}\n")), "{}", sp.merge_script());
