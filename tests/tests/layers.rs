@@ -191,7 +191,8 @@ fn crates_depend_only_on_the_layers_below_them() {
         ("dem-tests", 2),
         ("dem-plot", 3),
         ("dem-study", 4),
-        ("dem-py", 4),
+        // The Python module, over the study library's specimen recipe (a top layer, as xtask).
+        ("dem-py", 5),
     ]);
     for (name, &level) in &layer {
         let manifest = root().join("crates").join(name).join("Cargo.toml");

@@ -63,7 +63,8 @@ pub fn ucs(a: UcsBenchArgs) -> CmdResult {
     pool.install(|| {
         eprintln!("packing the 2 x 4 mm specimen at resolution {} ...", a.resolution);
         let t_pack = Instant::now();
-        let (specimen, _) = SpecimenRecipe::intact(SpecimenMaterial::table2(), spec).pack()?;
+        let (specimen, _) =
+            SpecimenRecipe::intact(SpecimenMaterial::table2(), spec).pack().map_err(|e| e.to_string())?;
         let pack_seconds = t_pack.elapsed().as_secs_f64();
         eprintln!("  {} disks in {pack_seconds:.1} s; loading ...", specimen.report.particles);
         let mut due = throttle();

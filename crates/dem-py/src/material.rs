@@ -4,10 +4,10 @@
 
 use crate::errors::OrRaise;
 use dem_core::{BondParams, ContactParams, Material};
+use dem_study::specimen_material::{MaterialSet, SpecimenMaterial};
 use pyo3::exceptions::{PyTypeError, PyValueError};
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
-use serde::{Deserialize, Serialize};
 
 /// The shipped material sets by name, as JSON (the files of `studies/materials/`).
 const SHIPPED: [(&str, &str); 4] = [
@@ -16,17 +16,6 @@ const SHIPPED: [(&str, &str); 4] = [
     ("calibrated-f4", include_str!("../../../studies/materials/calibrated-f4.json")),
     ("calibrated-shear", include_str!("../../../studies/materials/calibrated-shear.json")),
 ];
-
-/// A material set file: name, note, the micro-parameters and the genesis material.
-#[derive(Serialize, Deserialize)]
-#[serde(deny_unknown_fields)]
-struct MaterialSet {
-    name: String,
-    note: String,
-    material: Material,
-    #[serde(default, skip_serializing_if = "Option::is_none")]
-    genesis: Option<Material>,
-}
 
 /// Applies `kwargs` to `target` one attribute at a time (each setter validates); unknown
 /// names raise `TypeError` as `dataclasses.replace` does.
@@ -282,9 +271,9 @@ impl PyMaterial {
         PyMaterial { material, genesis: None, name: None, note: None }
     }
 
-    /// The material the specimen is packed and bonded with.
-    pub fn pack_material(&self) -> Material {
-        self.genesis.unwrap_or(self.material)
+    /// The material with its genesis material, as the specimen recipe takes it.
+    pub fn specimen_material(&self) -> SpecimenMaterial {
+        SpecimenMaterial { material: self.material, genesis: self.genesis }
     }
 
     fn parse(text: &str) -> PyResult<PyMaterial> {

@@ -1,17 +1,16 @@
 //! Specimens and pores: `pack()` makes a bonded specimen (PFC-style genesis, then the
 //! material set's micro-parameters), pores are placed at random by count and size or by
-//! target content under explicit policies, and carved into the specimen.
+//! target content under explicit policies, and carved into the specimen: the steps of
+//! dem-study's specimen recipe (`SpecimenRecipe`, `PoreRecipe`, `carve_pores`), one by one.
 
 use crate::arrays::to_python;
 use crate::errors::{invalid, must_exist, OrRaise};
 use crate::material::PyMaterial;
 use crate::world::PyWorld;
 use dem_core::{DVec2, Rect};
-use dem_defects::{
-    carve, equal_content_semi_minor, place, BoundaryPolicy, CarveReport, Ellipse, OverlapPolicy, Placement,
-    PoreSpec,
-};
-use dem_pack::{pack as pack_rs, Assembly, PackSpec};
+use dem_defects::{equal_content_semi_minor, BoundaryPolicy, CarveReport, Ellipse, OverlapPolicy, PoreSpec};
+use dem_pack::{Assembly, PackSpec};
+use dem_study::recipe::{carve_pores, PoreRecipe, SpecimenRecipe};
 use pyo3::exceptions::PyValueError;
 use pyo3::prelude::*;
 use std::path::PathBuf;
@@ -134,8 +133,7 @@ impl PySpecimen {
     /// the carve report (content `p`, eccentricity `q`, ...) over the specimen area.
     fn carve(&mut self, pores: Vec<PyRef<'_, PyPore>>) -> PyResult<PyCarveReport> {
         let pores: Vec<Ellipse> = pores.iter().map(|p| p.0).collect();
-        let area = self.asm.specimen.area();
-        let report = carve(&mut self.asm.world, &pores, area).or_raise()?;
+        let report = carve_pores(&mut self.asm, &pores).or_raise()?;
         self.pores.extend(pores);
         Ok(PyCarveReport(report))
     }
@@ -198,16 +196,12 @@ pub fn pack(
         isotropic_stress,
         r_min,
         radius_ratio,
-        material: m.pack_material(),
         ..PackSpec::default()
     };
-    let asm = py.detach(|| -> Result<Assembly, dem_pack::PackError> {
-        let mut asm = pack_rs(&spec)?;
-        if m.genesis.is_some() {
-            asm.apply_material(m.material)?;
-        }
-        Ok(asm)
-    });
+    // The specimen recipe of the studies and the lab (packed with the genesis material, if
+    // any, then given the set's).
+    let recipe = SpecimenRecipe::intact(m.specimen_material(), spec);
+    let asm = py.detach(|| recipe.pack().map(|(asm, _)| asm));
     Ok(PySpecimen { asm: asm.or_raise()?, pores: Vec::new() })
 }
 
@@ -415,9 +409,7 @@ pub fn place_pores(
         "fully_inside" => BoundaryPolicy::FullyInside,
         other => return Err(invalid("boundary", format!("'{other}'"), "'centre_inside' or 'fully_inside'")),
     };
-    let placement =
-        Placement::new(rect).with_overlap(overlap).with_boundary(boundary).with_max_tries(max_tries);
-    let pores = place(&spec, &placement, seed).or_raise()?;
+    let pores = PoreRecipe { spec, overlap, boundary, seed }.place_in(rect, max_tries).or_raise()?;
     Ok(pores.into_iter().map(PyPore).collect())
 }
 

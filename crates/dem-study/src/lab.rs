@@ -149,7 +149,11 @@ pub fn prepare(s: &LabSettings) -> Result<(Assembly, LabMeta), String> {
                 Some(recipe) => recipe.place(&asm)?,
                 None => Vec::new(),
             };
-            let carve = if pores.is_some() { Some(carve_pores(&mut asm, &drawn)?) } else { None };
+            let carve = if pores.is_some() {
+                Some(carve_pores(&mut asm, &drawn).map_err(|e| e.to_string())?)
+            } else {
+                None
+            };
             Specimen { assembly: asm, bonds_added: 0, pores: drawn, carve }
         }
         None => {

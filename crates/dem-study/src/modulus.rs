@@ -132,7 +132,7 @@ fn measure(
     semi_minor: f64,
 ) -> Result<ModulusRun, String> {
     let mut a = asm.clone();
-    let report = carve_pores(&mut a, pores)?;
+    let report = carve_pores(&mut a, pores).map_err(|e| e.to_string())?;
     let cfg = UcsConfig {
         platen_speed: test.platen_speed,
         ramp_steps: test.ramp_steps,

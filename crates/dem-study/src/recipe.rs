@@ -3,8 +3,11 @@
 //! the UCS benchmark all make their specimens through it.
 
 use crate::specimen_material::SpecimenMaterial;
-use dem_defects::{carve, place, BoundaryPolicy, CarveReport, Ellipse, OverlapPolicy, Placement, PoreSpec};
-use dem_pack::{Assembly, PackSpec};
+use dem_core::Rect;
+use dem_defects::{
+    carve, place, BoundaryPolicy, CarveReport, DefectError, Ellipse, OverlapPolicy, Placement, PoreSpec,
+};
+use dem_pack::{Assembly, PackError, PackSpec};
 
 /// How the pores of a specimen are drawn: the pore set, the placement policy and the seed of
 /// the draw.
@@ -29,10 +32,17 @@ impl PoreRecipe {
 
     /// Draws the pores inside the specimen rectangle of `asm`.
     pub fn place(&self, asm: &Assembly) -> Result<Vec<Ellipse>, String> {
-        let region =
-            dem_defects::Rect::try_new(asm.specimen.min, asm.specimen.max).map_err(|e| e.to_string())?;
-        let placement = Placement::new(region).with_overlap(self.overlap).with_boundary(self.boundary);
-        place(&self.spec, &placement, self.seed).map_err(|e| e.to_string())
+        let region = Rect::try_new(asm.specimen.min, asm.specimen.max).map_err(|e| e.to_string())?;
+        self.place_in(region, Placement::DEFAULT_MAX_TRIES).map_err(|e| e.to_string())
+    }
+
+    /// Draws the pores in `region`, with up to `max_tries` candidates per pore.
+    pub fn place_in(&self, region: Rect, max_tries: u32) -> Result<Vec<Ellipse>, DefectError> {
+        let placement = Placement::new(region)
+            .with_overlap(self.overlap)
+            .with_boundary(self.boundary)
+            .with_max_tries(max_tries);
+        place(&self.spec, &placement, self.seed)
     }
 }
 
@@ -69,18 +79,18 @@ impl SpecimenRecipe {
 
     /// Packs the intact specimen: returns it and the bonds a genesis material's larger bond
     /// gap added ([`SpecimenMaterial::pack`]).
-    pub fn pack(&self) -> Result<(Assembly, usize), String> {
+    pub fn pack(&self) -> Result<(Assembly, usize), PackError> {
         self.material.pack(&self.pack)
     }
 
     /// Packs the specimen, then places and carves its pores.
     pub fn make(&self) -> Result<Specimen, String> {
-        let (mut assembly, bonds_added) = self.pack()?;
+        let (mut assembly, bonds_added) = self.pack().map_err(|e| e.to_string())?;
         let (pores, carve) = match &self.pores {
             None => (Vec::new(), None),
             Some(recipe) => {
                 let pores = recipe.place(&assembly)?;
-                let report = carve_pores(&mut assembly, &pores)?;
+                let report = carve_pores(&mut assembly, &pores).map_err(|e| e.to_string())?;
                 (pores, Some(report))
             }
         };
@@ -89,9 +99,9 @@ impl SpecimenRecipe {
 }
 
 /// Carves `pores` from the specimen: pore content measured against the specimen rectangle.
-pub fn carve_pores(asm: &mut Assembly, pores: &[Ellipse]) -> Result<CarveReport, String> {
+pub fn carve_pores(asm: &mut Assembly, pores: &[Ellipse]) -> Result<CarveReport, DefectError> {
     let area = asm.specimen.area();
-    carve(&mut asm.world, pores, area).map_err(|e| e.to_string())
+    carve(&mut asm.world, pores, area)
 }
 
 #[cfg(test)]

@@ -4,7 +4,7 @@
 //! calibration, Table 1 and the pore studies alike.
 
 use dem_core::Material;
-use dem_pack::{pack, Assembly, PackSpec};
+use dem_pack::{pack, Assembly, PackError, PackSpec};
 use serde::Deserialize;
 use serde::Serialize;
 use std::path::Path;
@@ -97,12 +97,13 @@ impl SpecimenMaterial {
 
     /// Packs the specimen of `spec` (whose `material` is replaced by [`Self::pack_material`])
     /// and, with a genesis material, gives it `material`; returns the assembly and the bonds
-    /// a larger bond gap added.
-    pub fn pack(&self, spec: &PackSpec) -> Result<(Assembly, usize), String> {
+    /// a larger bond gap added. The error is dem-pack's, so that a caller can tell bad
+    /// input from a genesis that failed.
+    pub fn pack(&self, spec: &PackSpec) -> Result<(Assembly, usize), PackError> {
         let spec = PackSpec { material: self.pack_material(), ..spec.clone() };
-        let mut asm = pack(&spec).map_err(|e| e.to_string())?;
+        let mut asm = pack(&spec)?;
         let added = match self.genesis {
-            Some(_) => asm.apply_material(self.material).map_err(|e| e.to_string())?,
+            Some(_) => asm.apply_material(self.material)?,
             None => 0,
         };
         Ok((asm, added))
@@ -140,5 +141,12 @@ mod tests {
         assert_eq!(with_set.world.material().contact, cal.material.contact);
         // Same disks: the genesis packed both.
         assert_eq!(with_set.world.particles().len(), plain.world.particles().len());
+        // By hand: pack with the genesis material, then give the specimen the set's.
+        let mut by_hand = pack(&PackSpec { material: Material::table2(), ..spec.clone() }).unwrap();
+        by_hand.apply_material(cal.material).unwrap();
+        assert_eq!(
+            serde_json::to_string(&with_set.world).unwrap(),
+            serde_json::to_string(&by_hand.world).unwrap()
+        );
     }
 }

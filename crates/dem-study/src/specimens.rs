@@ -65,7 +65,7 @@ fn specimen(
     };
     eprintln!("  packing specimen seed {seed} ...");
     let recipe = SpecimenRecipe::intact(material.copied().unwrap_or_else(SpecimenMaterial::table2), spec);
-    let (a, added) = recipe.pack()?;
+    let (a, added) = recipe.pack().map_err(|e| e.to_string())?;
     let r = &a.report;
     eprintln!(
         "  packed {} particles, {} bonds, porosity {:.4} in {:.1} s",

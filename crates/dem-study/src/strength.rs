@@ -35,7 +35,7 @@ fn measure(
 ) -> Result<StrengthRun, String> {
     let (seed, aspect_ratio, count, paper_count, semi_minor) = setting;
     let mut a = asm.clone();
-    let report = carve_pores(&mut a, pores)?;
+    let report = carve_pores(&mut a, pores).map_err(|e| e.to_string())?;
     let cfg = test.config();
     let mean_radius = a.world.particles().mean_radius();
     let r = match vtk {
