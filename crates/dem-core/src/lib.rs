@@ -15,8 +15,7 @@
 //! advances it. A reloaded [`World`] continues bit-identically.
 //!
 //! ```
-//! use dem_core::{DampingParams, Material, Stepper, World, WorldConfig};
-//! use glam::DVec2;
+//! use dem_core::{DVec2, DampingParams, Material, Stepper, World, WorldConfig};
 //!
 //! // Two touching SiC grains (Table 2 micro-parameters), bonded, pulled apart slowly.
 //! let mut world = World::new(Material::table2(), WorldConfig {

@@ -106,8 +106,7 @@ impl Particles {
     /// Mean radius (m), summed in index order; 0 if empty.
     ///
     /// ```
-    /// use dem_core::{Material, World, WorldConfig};
-    /// use glam::DVec2;
+    /// use dem_core::{DVec2, Material, World, WorldConfig};
     ///
     /// let mut world = World::new(Material::table2(), WorldConfig::default())?;
     /// assert_eq!(world.particles().mean_radius(), 0.0);

@@ -18,9 +18,8 @@
 //! the value and the allowed range.
 //!
 //! ```
-//! use dem_core::{Material, World, WorldConfig};
+//! use dem_core::{DVec2, Material, World, WorldConfig};
 //! use dem_defects::{carve, place, BoundaryPolicy, OverlapPolicy, Placement, PoreSpec, Rect};
-//! use glam::DVec2;
 //!
 //! // A 0.4 mm x 0.4 mm square packing of 5 um disks.
 //! let (r, n) = (5e-6, 40);
