@@ -1,6 +1,6 @@
 //! The one specimen recipe of the project: material (with its genesis material) + geometry +
-//! seed -> pack -> place pores by a policy -> carve. The lab, the studies, the calibration and
-//! the UCS benchmark all make their specimens through it.
+//! seed -> pack -> place pores by a policy -> carve. The lab, the studies, the calibration,
+//! the UCS benchmark and the Python module all make their specimens through it.
 
 use crate::specimen_material::SpecimenMaterial;
 use dem_core::Rect;
