@@ -3,10 +3,11 @@
 //! displacements and rotations of its two bodies to the pair's normal, shear and bending
 //! deformation (the incremental laws of eqs 4-7 linearised with the frame held fixed).
 
+use dem_core::bond::BondSection;
 use dem_core::contact::{ball_ball_stiffness, ball_wall_stiffness};
 use dem_core::grid::neighbour_pairs;
 use dem_core::kinematics::PairFrame;
-use dem_core::{BondSection, DVec2, World};
+use dem_core::{DVec2, World};
 
 /// The first body of a link: a particle or a wall (the second is always a particle).
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]

@@ -1,8 +1,9 @@
 //! The static solve against closed-form results: the elastic constants of a hexagonal
 //! lattice of equal disks, and the tip deflection and rotation of a clamped bonded chain.
 
+use dem_core::bond::BondSection;
 use dem_core::contact::ball_ball_stiffness;
-use dem_core::{BondSection, DVec2, DampingParams, Fixity, Material, World, WorldConfig};
+use dem_core::{DVec2, DampingParams, Fixity, Material, World, WorldConfig};
 use dem_static::{
     solve_ramped, ContactMode, Load, ParticleDisplacement, PointLoad, StaticOptions, StaticRun,
 };

@@ -4,6 +4,7 @@
 
 use crate::recipe::{carve_pores, PoreRecipe, Specimen, SpecimenRecipe};
 use crate::specimen_material::SpecimenMaterial;
+use crate::test_kind::TestKind;
 use dem_core::Material;
 use dem_defects::{CarveReport, PoreSpec};
 use dem_pack::{Assembly, GenesisReport, PackSpec};
@@ -23,6 +24,17 @@ pub enum Test {
     ThreePoint,
     /// Single-edge-notched beam, notch 0.375 mm.
     Senb,
+}
+
+impl From<Test> for TestKind {
+    /// The study's name of the lab test (`ucs`, `3pb`, `senb`), as in `summary.json`.
+    fn from(t: Test) -> TestKind {
+        match t {
+            Test::Ucs => TestKind::Ucs,
+            Test::ThreePoint => TestKind::ThreePointBending,
+            Test::Senb => TestKind::Senb,
+        }
+    }
 }
 
 /// What defines a lab run; a checkpoint resumes only under the same settings.
@@ -137,7 +149,11 @@ pub fn prepare(s: &LabSettings) -> Result<(Assembly, LabMeta), String> {
                 Some(recipe) => recipe.place(&asm)?,
                 None => Vec::new(),
             };
-            let carve = if pores.is_some() { Some(carve_pores(&mut asm, &drawn)?) } else { None };
+            let carve = if pores.is_some() {
+                Some(carve_pores(&mut asm, &drawn).map_err(|e| e.to_string())?)
+            } else {
+                None
+            };
             Specimen { assembly: asm, bonds_added: 0, pores: drawn, carve }
         }
         None => {
