@@ -447,6 +447,8 @@ fn run_elastic(settings: &LabSettings, strain: f64, load_steps: usize, platen_fr
         "bonds": active.bonds,
         "dofs": active.dofs,
         "floating_held": active.floating_held,
+        "pinned_bodies": active.pinned_bodies,
+        "cycling_contacts": active.cycling_contacts,
         "hold_force_N": [active.hold_force.0, active.hold_force.1],
         "platen_force_N": active.curve.last().map(|p| p.axial_stress * specimen_width(&specimen)),
         "E_GPa": active.youngs_modulus * 1e-9,

@@ -96,6 +96,8 @@ impl ToPyErr for LabError {
             }
             LabError::File { .. } => Kind::Os,
             LabError::NotQuasiStatic(_) => Kind::Simulation,
+            // A static solve without one equilibrium (a floating body, a mechanism).
+            LabError::Static(_) => Kind::Simulation,
             LabError::Engine(source) => core_kind(source),
         };
         raise(kind, self.to_string())

@@ -144,6 +144,31 @@ pub(crate) fn check_constraints<'a>(
     pos: &[DVec2],
     radius: &[f64],
 ) -> Result<()> {
+    check_bodies(rows, held, pos, radius, None)
+}
+
+/// The bodies (their particles) and the motion (0: x, 1: y, 2: rotation) that nothing
+/// resists, after the per-particle check has passed.
+pub(crate) fn unsupported_bodies<'a>(
+    rows: impl Iterator<Item = RowView<'a>> + Clone,
+    held: &[bool],
+    pos: &[DVec2],
+    radius: &[f64],
+) -> Result<Vec<(Vec<usize>, usize)>> {
+    let mut out = Vec::new();
+    check_bodies(rows, held, pos, radius, Some(&mut out))?;
+    Ok(out)
+}
+
+/// [`check_constraints`]; with `collect`, an unsupported body is listed there instead of
+/// being an error.
+fn check_bodies<'a>(
+    rows: impl Iterator<Item = RowView<'a>> + Clone,
+    held: &[bool],
+    pos: &[DVec2],
+    radius: &[f64],
+    mut collect: Option<&mut Vec<(Vec<usize>, usize)>>,
+) -> Result<()> {
     let n = pos.len();
     let mut parent: Vec<usize> = (0..n).collect();
     let block = diagonal_blocks(rows.clone(), n, &mut |a, b| {
@@ -239,6 +264,10 @@ pub(crate) fn check_constraints<'a>(
         let (lambda, v) = smallest_eigen(g);
         if !(scale > 0.0 && lambda > 1e-10 * scale) {
             let axis = (0..3).max_by(|&a, &b| v[a].abs().total_cmp(&v[b].abs())).expect("three components");
+            if let Some(out) = collect.as_deref_mut() {
+                out.push((list.clone(), axis));
+                continue;
+            }
             let motion = ["x translation", "y translation", "rotation"][axis];
             return Err(StaticError::RigidBodyMotion { count: list.len(), first: first(list), motion });
         }

@@ -2,7 +2,7 @@
 //! tangent stiffness with the contact states updated by an active-set loop (open contacts
 //! drop out, closing gaps join, sliding contacts carry `mu Fn` and no shear stiffness).
 
-use crate::checks::{check_constraints, find_floating, RowView};
+use crate::checks::{check_constraints, find_floating, unsupported_bodies, RowView};
 use crate::error::{Result, StaticError};
 use crate::network::{links, Body, Link};
 use dem_core::{DVec2, Fixity, World};
@@ -52,7 +52,11 @@ pub enum FloatingPolicy {
     /// Stop with [`StaticError::FloatingParticles`], naming them.
     Error,
     /// Hold its free degrees of freedom in place (a rattler carries no load, so the
-    /// response is that of the rest); [`StaticRun::floating_held`] lists them.
+    /// response is that of the rest); [`StaticRun::floating_held`] lists them. A body cut
+    /// off from every support gets one degree of freedom held per free rigid motion
+    /// (sideways translation, rotation), or, when it is free to move along y (it touches
+    /// one platen or none), is held whole and its links removed, since it carries no load
+    /// ([`StaticRun::pinned_bodies`] counts both).
     Hold,
 }
 
@@ -162,6 +166,9 @@ pub struct StepReport {
     pub iterations: usize,
     /// Contacts open, sticking and sliding at the end of the step.
     pub contacts: (usize, usize, usize),
+    /// Contacts that cycled between two states and were kept in the last one (see
+    /// [`StaticRun::solve`]).
+    pub cycling: usize,
     /// Wall-clock seconds of the step.
     pub seconds: f64,
 }
@@ -200,6 +207,8 @@ pub struct ContactForce {
 #[derive(Debug, Clone, Copy, PartialEq)]
 struct ContactTrack {
     state: ContactState,
+    /// State changes in this load step.
+    flips: u32,
     normal: f64,
     shear: f64,
     shear_at_start: f64,
@@ -228,6 +237,7 @@ pub struct StaticRun<'w> {
     contacts: Vec<Option<ContactTrack>>,
     steps: Vec<StepReport>,
     floating: Vec<usize>,
+    pinned_bodies: usize,
 }
 
 /// The springs of a link in one iteration: stiffness and constant of the normal, shear and
@@ -278,6 +288,7 @@ impl<'w> StaticRun<'w> {
                     let shear = if in_contact { c.initial_shear } else { 0.0 };
                     ContactTrack {
                         state,
+                        flips: 0,
                         normal,
                         shear,
                         shear_at_start: shear,
@@ -289,17 +300,32 @@ impl<'w> StaticRun<'w> {
         // Floating particles (rattlers) under the initial springs: held in place, or left to
         // the check before the first solve, which names them.
         let mut floating: Vec<usize> = Vec::new();
+        let mut pinned_bodies = 0;
+        let mut passive = vec![false; n];
         if options.floating == FloatingPolicy::Hold {
             let springs: Vec<Springs> =
                 links.iter().zip(&contacts).map(|(l, t)| link_springs(l, *t)).collect();
-            let dofs: Vec<[Option<usize>; 6]> = links.iter().map(|l| dofs_of(l, &held_dof)).collect();
-            let rows = links.iter().zip(&dofs).zip(&springs).flat_map(|((link, dofs), s)| {
-                let r = &link.rows;
-                [(&r.normal, s.k[0]), (&r.shear, s.k[1]), (&r.rotation, s.k[2])]
-                    .into_iter()
-                    .map(move |(coefficients, stiffness)| RowView { dofs, coefficients, stiffness })
-            });
-            let (loose, spinning) = find_floating(rows, &held_dof, p.radius());
+            let rows_with = |held: &[bool]| {
+                let dofs: Vec<[Option<usize>; 6]> = links.iter().map(|l| dofs_of(l, held)).collect();
+                let mut rows = Vec::with_capacity(3 * links.len());
+                for (l, link) in links.iter().enumerate() {
+                    let r = &link.rows;
+                    for (m, coefficients) in [r.normal, r.shear, r.rotation].into_iter().enumerate() {
+                        rows.push((dofs[l], coefficients, springs[l].k[m]));
+                    }
+                }
+                rows
+            };
+            let rows = rows_with(&held_dof);
+            let (loose, spinning) = find_floating(
+                rows.iter().map(|(dofs, coefficients, stiffness)| RowView {
+                    dofs,
+                    coefficients,
+                    stiffness: *stiffness,
+                }),
+                &held_dof,
+                p.radius(),
+            );
             for &k in &loose {
                 mark(&mut held_dof, k, Fixity::ALL);
             }
@@ -308,6 +334,53 @@ impl<'w> StaticRun<'w> {
             }
             floating = loose.iter().chain(&spinning).copied().collect();
             floating.sort_unstable();
+            // Bodies cut off from every support (islands between pores and an edge): one
+            // degree of freedom held per free rigid motion, at the particle nearest the
+            // body's centroid.
+            for _ in 0..3 {
+                let rows = rows_with(&held_dof);
+                let bodies = unsupported_bodies(
+                    rows.iter().map(|(dofs, coefficients, stiffness)| RowView {
+                        dofs,
+                        coefficients,
+                        stiffness: *stiffness,
+                    }),
+                    &held_dof,
+                    p.pos(),
+                    p.radius(),
+                )?;
+                if bodies.is_empty() {
+                    break;
+                }
+                for (members, axis) in bodies {
+                    let c = members.iter().map(|&k| p.pos()[k]).sum::<DVec2>() / members.len() as f64;
+                    let k = *members
+                        .iter()
+                        .min_by(|&&a, &&b| p.pos()[a].distance(c).total_cmp(&p.pos()[b].distance(c)))
+                        .expect("a body has particles");
+                    if axis == 1 {
+                        // Free to move along y (it touches one platen or none): such a body
+                        // would ride on a platen without carrying load, so it takes no part.
+                        for &m in &members {
+                            mark(&mut held_dof, m, Fixity::ALL);
+                            passive[m] = true;
+                        }
+                    } else {
+                        mark(&mut held_dof, k, [Fixity::X, Fixity::Y, Fixity::ROTATION][axis]);
+                    }
+                    pinned_bodies += 1;
+                }
+            }
+        }
+        // The links of bodies that take no part carry nothing.
+        let (mut links, mut contacts) = (links, contacts);
+        for (link, track) in links.iter_mut().zip(contacts.iter_mut()) {
+            let i_passive = matches!(link.i, Body::Particle(i) if passive[i]);
+            if passive[link.j] || i_passive {
+                link.contact = None;
+                link.bond = None;
+                *track = None;
+            }
         }
         let mut free = vec![None; 3 * n];
         let mut free_count = 0;
@@ -351,12 +424,19 @@ impl<'w> StaticRun<'w> {
             contacts,
             steps: Vec::new(),
             floating,
+            pinned_bodies,
         })
     }
 
     /// Floating particles held in place by [`FloatingPolicy::Hold`], in index order.
     pub fn floating_held(&self) -> &[usize] {
         &self.floating
+    }
+
+    /// Rigid motions of unsupported bodies held by [`FloatingPolicy::Hold`] (one degree of
+    /// freedom each).
+    pub fn pinned_bodies(&self) -> usize {
+        self.pinned_bodies
     }
 
     /// Free degrees of freedom.
@@ -413,7 +493,9 @@ impl<'w> StaticRun<'w> {
         [s.c[0] + s.k[0] * e[0], s.c[1] + s.k[1] * e[1], s.c[2] + s.k[2] * e[2]]
     }
 
-    /// Solves one load step to the total `load` (measured from the world's state).
+    /// Solves one load step to the total `load` (measured from the world's state). A contact
+    /// that changes its state four times within the step (cycling between stick and slip,
+    /// or open and closed) keeps its state from then on; [`StepReport::cycling`] counts them.
     pub fn solve(&mut self, load: &Load) -> Result<StepReport> {
         let start = Instant::now();
         let step = self.steps.len() + 1;
@@ -426,6 +508,7 @@ impl<'w> StaticRun<'w> {
                 let t = self.contacts[l].as_mut().expect("a contact");
                 t.shear_at_start = t.shear;
                 t.shear_deformation_at_start = e_s;
+                t.flips = 0;
             }
         }
         if !load.wall_displacement.is_empty() && load.wall_displacement.len() != nw {
@@ -497,6 +580,7 @@ impl<'w> StaticRun<'w> {
                         let e_s = self.deformation(l)[1];
                         self.contacts[l] = Some(ContactTrack {
                             state,
+                            flips: 0,
                             normal: c.normal * gap_closed.max(0.0),
                             shear: 0.0,
                             shear_at_start: 0.0,
@@ -519,6 +603,7 @@ impl<'w> StaticRun<'w> {
             }
         }
         let mut counts = (0, 0, 0);
+        let cycling = self.contacts.iter().flatten().filter(|t| t.flips >= FLIP_LIMIT).count();
         for t in self.contacts.iter().flatten() {
             match t.state {
                 ContactState::Open => counts.0 += 1,
@@ -526,8 +611,13 @@ impl<'w> StaticRun<'w> {
                 ContactState::Slip => counts.2 += 1,
             }
         }
-        let report =
-            StepReport { step, iterations, contacts: counts, seconds: start.elapsed().as_secs_f64() };
+        let report = StepReport {
+            step,
+            iterations,
+            contacts: counts,
+            cycling,
+            seconds: start.elapsed().as_secs_f64(),
+        };
         self.steps.push(report);
         Ok(report)
     }
@@ -641,18 +731,23 @@ impl<'w> StaticRun<'w> {
                 _ if c.friction > 0.0 && stick_shear.abs() <= c.friction * normal => ContactState::Stick,
                 _ => ContactState::Slip,
             };
+            // A contact that has changed its state `FLIP_LIMIT` times in this step (cycling
+            // between two states that each call for the other) keeps its state.
+            let state = if state != t.state && t.flips >= FLIP_LIMIT { t.state } else { state };
             let (normal, shear) = match state {
                 ContactState::Open => (0.0, 0.0),
                 ContactState::Stick => (normal, stick_shear),
                 ContactState::Slip => (normal, (c.friction * normal).copysign(stick_shear)),
             };
+            let mut flips = t.flips;
             if state != t.state {
                 changing += 1;
+                flips += 1;
             } else if state == ContactState::Slip {
                 largest_change = largest_change.max((shear - t.shear).abs());
             }
             largest_normal = largest_normal.max(normal.abs());
-            self.contacts[l] = Some(ContactTrack { state, normal, shear, ..t });
+            self.contacts[l] = Some(ContactTrack { state, flips, normal, shear, ..t });
         }
         (changing, largest_change <= self.options.tolerance * largest_normal)
     }
@@ -850,6 +945,9 @@ fn mark(held: &mut [bool], k: usize, f: Fixity) {
         held[3 * k + 2] = true;
     }
 }
+
+/// State changes of one contact in one load step after which it keeps its state.
+const FLIP_LIMIT: u32 = 4;
 
 /// Ramps `load` linearly over `steps` load steps from the world's state and returns the run.
 pub fn solve_ramped<'w>(

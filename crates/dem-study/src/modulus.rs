@@ -9,12 +9,13 @@ use crate::recipe::carve_pores;
 use crate::run_file::write_text;
 use crate::runner::shard_outcome;
 use crate::runner::{run_jobs, Job};
-use crate::spec::{ModulusStudy, PoreScale};
+use crate::spec::{ModulusMethod, ModulusStudy, PoreScale};
 use crate::specimens::LazySpecimen;
 use crate::stats::mean_sd;
 use crate::StudyOptions;
 use dem_pack::Assembly;
 use dem_plot::plot::{self, Figure, Kind, Series};
+use dem_tests::elastic::{run_static_ucs, StaticUcsConfig};
 use dem_tests::ucs::{run_ucs, ModulusWindow, StopRule, UcsConfig};
 use serde::{Deserialize, Serialize};
 use std::collections::BTreeMap;
@@ -34,7 +35,7 @@ pub struct ModulusRun {
     pub youngs_modulus_gauge: f64,
     /// Particles in the test.
     pub particles: usize,
-    /// Steps of the test.
+    /// Steps of the test (0 for a static solve).
     pub steps: u64,
     /// Wall-clock seconds of the test.
     pub seconds: f64,
@@ -53,7 +54,14 @@ pub fn run(study: &ModulusStudy, opts: &StudyOptions, source: &Path, dir: &Path)
     let test = study.test.at(scale);
     let material = material::resolve(scale.material_or(study.material.as_deref()), source)?;
     let settings = (scale, &study.aspect_ratios, &study.pores, &test, dem_tests::ucs::SETUP_REVISION);
-    let fp = material::cache_fingerprint(material.as_ref(), &settings);
+    let method = study.method;
+    // The dynamic runs keep the fingerprint they had before the static method existed.
+    let fp = match method {
+        ModulusMethod::Dynamic => material::cache_fingerprint(material.as_ref(), &settings),
+        ModulusMethod::Static => {
+            material::cache_fingerprint(material.as_ref(), &(settings, "static", STATIC_LOAD_STEPS))
+        }
+    };
     let cache = dir.join(format!("cache-{}-{fp}", opts.scale));
     std::fs::create_dir_all(cache.join("specimens")).map_err(|e| e.to_string())?;
     eprintln!(
@@ -76,7 +84,7 @@ pub fn run(study: &ModulusStudy, opts: &StudyOptions, source: &Path, dir: &Path)
         jobs.push(Job {
             id: format!("s{seed}-intact"),
             cost: setting_cost(scale, test.strain, None),
-            work: Box::new(move || measure(&*asm.get()?, &[], test, seed, 0.0, 0, 0, 0.0)),
+            work: Box::new(move || measure(&*asm.get()?, &[], test, method, seed, (0.0, 0, 0, 0.0))),
         });
         for setting in pore_settings(&study.aspect_ratios, scale, seed)? {
             if validate {
@@ -92,7 +100,8 @@ pub fn run(study: &ModulusStudy, opts: &StudyOptions, source: &Path, dir: &Path)
                 work: Box::new(move || {
                     let asm = lazy.get()?;
                     let pores = placed(&asm, &s, &policy, &source)?;
-                    measure(&asm, &pores, test, seed, s.aspect_ratio, s.count, s.paper_count, s.semi_minor)
+                    let setting = (s.aspect_ratio, s.count, s.paper_count, s.semi_minor);
+                    measure(&asm, &pores, test, method, seed, setting)
                 }),
             });
         }
@@ -119,39 +128,56 @@ pub fn run(study: &ModulusStudy, opts: &StudyOptions, source: &Path, dir: &Path)
     }
 }
 
-/// Carves `pores` from a copy of the specimen and measures its modulus.
-#[allow(clippy::too_many_arguments)]
+/// Load steps of a static run over the test's strain (the window then holds the steps at
+/// or above `window_from`).
+pub const STATIC_LOAD_STEPS: usize = 6;
+
+/// Carves `pores` from a copy of the specimen and measures its modulus by `method`;
+/// `setting` is (aspect ratio, count, paper count, semi-minor axis).
 fn measure(
     asm: &Assembly,
     pores: &[dem_defects::Ellipse],
     test: crate::spec::ElasticTest,
+    method: ModulusMethod,
     seed: u64,
-    aspect_ratio: f64,
-    count: usize,
-    paper_count: usize,
-    semi_minor: f64,
+    setting: (f64, usize, usize, f64),
 ) -> Result<ModulusRun, String> {
     let mut a = asm.clone();
     let report = carve_pores(&mut a, pores).map_err(|e| e.to_string())?;
-    let cfg = UcsConfig {
-        platen_speed: test.platen_speed,
-        ramp_steps: test.ramp_steps,
-        sample_every: test.sample_every,
-        stop: StopRule::Strain(test.strain),
-        modulus_window: ModulusWindow::Strain(test.window_from, test.strain),
-        ..UcsConfig::default()
+    let (e, eg, particles, steps, seconds) = match method {
+        ModulusMethod::Dynamic => {
+            let cfg = UcsConfig {
+                platen_speed: test.platen_speed,
+                ramp_steps: test.ramp_steps,
+                sample_every: test.sample_every,
+                stop: StopRule::Strain(test.strain),
+                modulus_window: ModulusWindow::Strain(test.window_from, test.strain),
+                ..UcsConfig::default()
+            };
+            let r = run_ucs(&a, &cfg).map_err(|e| e.to_string())?;
+            let e = r.properties.youngs_modulus.ok_or("too few samples in the modulus window")?;
+            let eg = r.properties.youngs_modulus_gauge.ok_or("too few samples in the modulus window")?;
+            (e, eg, r.particles, r.steps, r.seconds)
+        }
+        ModulusMethod::Static => {
+            let cfg = StaticUcsConfig {
+                strain: test.strain,
+                load_steps: STATIC_LOAD_STEPS,
+                window: (test.window_from, test.strain),
+                ..StaticUcsConfig::default()
+            };
+            let r = run_static_ucs(&a, &cfg).map_err(|e| e.to_string())?;
+            (r.youngs_modulus, r.youngs_modulus_gauge, r.particles, 0, r.solve_seconds)
+        }
     };
-    let r = run_ucs(&a, &cfg).map_err(|e| e.to_string())?;
-    let e = r.properties.youngs_modulus.ok_or("too few samples in the modulus window")?;
-    let eg = r.properties.youngs_modulus_gauge.ok_or("too few samples in the modulus window")?;
     Ok(ModulusRun {
-        key: PoreRunKey::new(seed, (aspect_ratio, count, paper_count, semi_minor), &report),
+        key: PoreRunKey::new(seed, setting, &report),
         removed_fraction: report.removed_solid_fraction,
         youngs_modulus: e,
         youngs_modulus_gauge: eg,
-        particles: r.particles,
-        steps: r.steps,
-        seconds: r.seconds,
+        particles,
+        steps,
+        seconds,
     })
 }
 

@@ -126,6 +126,25 @@ pub struct ElasticTest {
     pub sample_every: u64,
 }
 
+/// How a modulus study measures E.
+#[derive(Debug, Clone, Copy, Default, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "lowercase")]
+pub enum ModulusMethod {
+    /// A dynamic UCS run to the test's strain, E fitted over its window.
+    #[default]
+    Dynamic,
+    /// Static load steps of the same specimen between the same platens
+    /// ([`dem_tests::elastic`]), E fitted over the same strain window.
+    Static,
+}
+
+impl ModulusMethod {
+    /// True for [`ModulusMethod::Dynamic`] (the default, left out of written files).
+    pub fn is_dynamic(&self) -> bool {
+        *self == ModulusMethod::Dynamic
+    }
+}
+
 /// A modulus study (Fig 13).
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
@@ -142,6 +161,10 @@ pub struct ModulusStudy {
     pub pores: PorePolicy,
     /// Elastic test.
     pub test: ElasticTest,
+    /// How each run measures E: a static solve or a dynamic elastic UCS run (absent:
+    /// dynamic).
+    #[serde(default, skip_serializing_if = "ModulusMethod::is_dynamic")]
+    pub method: ModulusMethod,
     /// The material (`table2`, `calibrated` or a file, see
     /// [`crate::material::resolve`]); absent: Table 2.
     #[serde(default, skip_serializing_if = "Option::is_none")]

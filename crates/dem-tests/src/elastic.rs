@@ -92,6 +92,11 @@ pub struct StaticUcsResult {
     pub youngs_modulus_gauge: f64,
     /// Floating particles (rattlers) held in place.
     pub floating_held: usize,
+    /// Rigid motions of bodies cut off from the platens (islands between pores) held by one
+    /// degree of freedom each.
+    pub pinned_bodies: usize,
+    /// Contact-step pairs that cycled between two states and kept the last one.
+    pub cycling_contacts: usize,
     /// Axial strain of the seated platens (the first step), from the initial gap.
     pub seated_strain: f64,
     /// The load steps.
@@ -220,6 +225,8 @@ pub fn run_static_ucs(assembly: &Assembly, config: &StaticUcsConfig) -> Result<S
         poisson_ratio,
         youngs_modulus_gauge,
         floating_held: run.floating_held().len(),
+        pinned_bodies: run.pinned_bodies(),
+        cycling_contacts: run.steps().iter().map(|s| s.cycling).sum(),
         seated_strain: seated,
         active_set_iterations: run.steps().iter().map(|s| s.iterations).sum(),
         curve,
