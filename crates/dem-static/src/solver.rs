@@ -326,8 +326,11 @@ impl<'w> StaticRun<'w> {
                 &held_dof,
                 p.radius(),
             );
+            // A rattler carries no load: held in place with its contacts removed, so that
+            // disks closing on it under load do not press against a fixed point.
             for &k in &loose {
                 mark(&mut held_dof, k, Fixity::ALL);
+                passive[k] = true;
             }
             for &k in &spinning {
                 mark(&mut held_dof, k, Fixity::ROTATION);

@@ -1,0 +1,41 @@
+//! The static UCS solve against the dynamic UCS test on the same specimen: Young's modulus
+//! over the same strain window, from two independent computations (a sparse linear solve
+//! and explicit time stepping).
+
+use dem_pack::{pack, PackSpec};
+use dem_tests::elastic::{run_static_ucs, StaticUcsConfig};
+use dem_tests::ucs::{run_ucs, ModulusWindow, StopRule, UcsConfig};
+
+#[test]
+fn static_and_dynamic_moduli_agree_on_a_small_specimen() {
+    let asm = pack(&PackSpec { resolution: 6.0, seed: 2, width: 1e-3, height: 2e-3, ..PackSpec::default() })
+        .unwrap();
+    let window = (1.5e-4, 3e-4);
+    let dynamic = run_ucs(
+        &asm,
+        &UcsConfig {
+            platen_speed: 0.15,
+            ramp_steps: 1500,
+            sample_every: 50,
+            stop: StopRule::Strain(window.1),
+            modulus_window: ModulusWindow::Strain(window.0, window.1),
+            ..UcsConfig::default()
+        },
+    )
+    .unwrap();
+    let e_dynamic = dynamic.properties.youngs_modulus.unwrap();
+    let stat = run_static_ucs(
+        &asm,
+        &StaticUcsConfig { strain: window.1, load_steps: 6, window, ..StaticUcsConfig::default() },
+    )
+    .unwrap();
+    let rel = stat.youngs_modulus / e_dynamic - 1.0;
+    println!(
+        "E static {:.1} GPa, dynamic {:.1} GPa ({:+.2} %), {} particles",
+        stat.youngs_modulus * 1e-9,
+        e_dynamic * 1e-9,
+        100.0 * rel,
+        stat.particles
+    );
+    assert!(rel.abs() < 0.01, "static {:e} against dynamic {e_dynamic:e} Pa", stat.youngs_modulus);
+}
