@@ -835,14 +835,16 @@ impl<'w> StaticRun<'w> {
     /// per contact in touch.
     pub fn strain_energy(&self) -> f64 {
         let mut total = 0.0;
-        for b in self.bond_forces() {
-            let link =
-                self.links.iter().find(|l| l.bond.is_some_and(|x| x.index == b.bond)).expect("its link");
-            let s = link.bond.expect("a bond");
-            total += 0.5
-                * (b.normal * b.normal / s.normal
-                    + b.shear * b.shear / s.shear
-                    + b.moment * b.moment / s.bending);
+        for (l, link) in self.links.iter().enumerate() {
+            if let Some(b) = link.bond {
+                let e = self.deformation(l);
+                let s = [
+                    b.initial[0] + b.normal * e[0],
+                    b.initial[1] + b.shear * e[1],
+                    b.initial[2] + b.bending * e[2],
+                ];
+                total += 0.5 * (s[0] * s[0] / b.normal + s[1] * s[1] / b.shear + s[2] * s[2] / b.bending);
+            }
         }
         for (link, t) in self.links.iter().zip(&self.contacts) {
             if let (Some(c), Some(t)) = (link.contact, t) {
