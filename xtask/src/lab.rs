@@ -16,7 +16,7 @@ use dem_tests::bending::{BendConfig, BendRun, NotchShape};
 use dem_tests::loading::AdaptiveLoading;
 use dem_tests::modes::{analyse_microcracks, FailureMode, Microcrack, ModeConfig};
 use dem_tests::session::SessionOptions;
-use dem_tests::ucs::{UcsConfig, UcsRun};
+use dem_tests::ucs::{UcsConfig, UcsResult, UcsRun};
 use dem_tests::Tick;
 use std::path::{Path, PathBuf};
 use std::time::Instant;
@@ -127,6 +127,10 @@ pub struct LabArgs {
     /// `elastic` only: load steps up to `--strain` (E and nu are fitted over all of them).
     #[arg(long, default_value_t = 4)]
     load_steps: usize,
+    /// `ucs` only: after the dynamic run, solve the same specimen statically over the
+    /// dynamic fit's strain window (`dem_static`) and print both, with their differences.
+    #[arg(long)]
+    static_check: bool,
     /// Output directory.
     #[arg(long, default_value = "results/lab")]
     out: PathBuf,
@@ -178,6 +182,9 @@ pub fn run(a: LabArgs) -> CmdResult {
     let test: Test = a.test.into();
     if a.test != TestArg::Elastic && (a.strain != 1e-3 || a.load_steps != 4) {
         return Err("--strain and --load-steps apply to `lab elastic` only".into());
+    }
+    if a.static_check && a.test != TestArg::Ucs {
+        return Err("--static-check applies to `lab ucs` only".into());
     }
     let out = if a.out.is_absolute() { a.out.clone() } else { crate::project_root().join(&a.out) };
     std::fs::create_dir_all(&out).map_err(|e| format!("{}: {e}", out.display()))?;
@@ -282,6 +289,8 @@ pub fn run(a: LabArgs) -> CmdResult {
             let (r, _) = run.finish(seconds);
             let p = r.properties;
             let failure = failure_pictures(&r.cracks, &meta, &out);
+            let beside = if a.static_check { Some(static_beside(&settings, &r)?) } else { None };
+            let first_break_step = r.cracks.first().map(|c| c.step);
             let summary = serde_json::json!({
                 "test": test_name, "particles": r.particles, "steps": r.steps, "seconds": r.seconds,
                 "stop": format!("{:?}", r.stop),
@@ -292,6 +301,9 @@ pub fn run(a: LabArgs) -> CmdResult {
                 "cracks": r.cracks.len(),
                 "mode": failure.map(|(m, _)| m.label()),
                 "axial_fraction": failure.and_then(|(_, f)| f),
+                "first_break_step": first_break_step,
+                "steps_before_first_break": first_break_step.map(|k| k as f64 / r.steps.max(1) as f64),
+                "static": beside,
             });
             (summary, serde_json::to_value(&r).map_err(|e| e.to_string())?, meta, seconds)
         }
@@ -423,6 +435,55 @@ fn remove_checkpoint(path: &Path) -> CmdResult {
 fn specimen_width(a: &dem_pack::Assembly) -> f64 {
     let (lo, hi) = dem_tests::specimen::extent(&a.world);
     (hi.x - lo.x) * a.world.config().thickness
+}
+
+/// `cargo xtask lab ucs --static-check`: the specimen of `settings` built again and solved
+/// statically over the strain window of `dynamic`'s fit of E and nu (six load steps up to
+/// its upper strain, the steps inside the window fitted), contacts following the load and
+/// as the initial tangent; a JSON object with both and their differences to the dynamic fit.
+fn static_beside(settings: &LabSettings, dynamic: &UcsResult) -> Result<serde_json::Value, String> {
+    use dem_static::ContactMode;
+    use dem_tests::elastic::{run_static_ucs, StaticUcsConfig};
+    let p = &dynamic.properties;
+    let (lo, hi) = dynamic
+        .samples
+        .iter()
+        .filter(|s| s.axial_strain <= p.strain_at_peak)
+        .filter(|s| s.axial_stress >= p.window_stress.0 && s.axial_stress <= p.window_stress.1)
+        .fold((f64::INFINITY, f64::NEG_INFINITY), |(lo, hi), s| {
+            (lo.min(s.axial_strain), hi.max(s.axial_strain))
+        });
+    let (Some(e_dyn), Some(nu_dyn)) = (p.youngs_modulus, p.poisson_ratio) else {
+        return Err("--static-check: the dynamic run has no E or nu to compare with".into());
+    };
+    if !(lo.is_finite() && hi > lo) {
+        return Err(format!("--static-check: the dynamic fit window [{lo}, {hi}] is empty"));
+    }
+    let (specimen, _) = prepare(settings)?;
+    let config = StaticUcsConfig {
+        strain: hi,
+        load_steps: 6,
+        window: (lo, 1.0),
+        platen_friction: dynamic.config.platen_friction,
+        contacts: ContactMode::ActiveSet,
+    };
+    let active = run_static_ucs(&specimen, &config).map_err(|e| e.to_string())?;
+    let tangent =
+        run_static_ucs(&specimen, &StaticUcsConfig { contacts: ContactMode::InitialTangent, ..config })
+            .map_err(|e| e.to_string())?;
+    Ok(serde_json::json!({
+        "window_strain": [lo, hi],
+        "E_GPa": active.youngs_modulus * 1e-9,
+        "nu": active.poisson_ratio,
+        "E_tangent_GPa": tangent.youngs_modulus * 1e-9,
+        "nu_tangent": tangent.poisson_ratio,
+        "E_difference_percent": 100.0 * (active.youngs_modulus / e_dyn - 1.0),
+        "nu_difference": active.poisson_ratio - nu_dyn,
+        "active_set_iterations": active.active_set_iterations,
+        "floating_held": active.floating_held,
+        "pinned_bodies": active.pinned_bodies,
+        "solve_seconds": active.solve_seconds,
+    }))
 }
 
 /// `cargo xtask lab elastic`: the specimen of `settings`, solved statically twice (contacts
