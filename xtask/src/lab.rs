@@ -521,6 +521,7 @@ fn run_elastic(settings: &LabSettings, strain: f64, load_steps: usize, platen_fr
         "strain": strain,
         "seated_strain": active.seated_strain,
         "active_set_iterations": active.active_set_iterations,
+        "factorisations": active.curve.iter().map(|p| p.factorisations).sum::<usize>(),
         "solve_seconds": active.solve_seconds,
         "tangent_solve_seconds": tangent.solve_seconds,
         "prepare_seconds": meta.prepare_seconds,

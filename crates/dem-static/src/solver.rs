@@ -164,6 +164,9 @@ pub struct StepReport {
     pub step: usize,
     /// Linear solves (active-set iterations) of this step.
     pub iterations: usize,
+    /// Numeric factorisations of this step: an iteration whose matrix equals the previous
+    /// one (no contact changed its state) reuses that factorisation.
+    pub factorisations: usize,
     /// Contacts open, sticking and sliding at the end of the step.
     pub contacts: (usize, usize, usize),
     /// Contacts that cycled between two states and were kept in the last one (see
@@ -231,6 +234,10 @@ pub struct StaticRun<'w> {
     pattern: SymbolicSparseColMat<usize>,
     argsort: Argsort<usize>,
     symbolic: Option<SymbolicLlt<usize>>,
+    /// The last numeric factorisation and the matrix values it was made from: a solve whose
+    /// matrix is bit-identical (only the constant forces changed, e.g. sliding forces
+    /// settling) reuses it.
+    factor: Option<(Vec<f64>, Llt<usize, f64>)>,
     /// Displacement and rotation of every particle: `[ux, uy, th]` per particle.
     u: Vec<f64>,
     walls: Vec<DVec2>,
@@ -422,6 +429,7 @@ impl<'w> StaticRun<'w> {
             pattern,
             argsort,
             symbolic: None,
+            factor: None,
             u: vec![0.0; 3 * n],
             walls: vec![DVec2::ZERO; world.walls().len()],
             contacts,
@@ -593,10 +601,12 @@ impl<'w> StaticRun<'w> {
                 }
             }
         }
-        let mut iterations = 0;
+        let (mut iterations, mut factorisations) = (0, 0);
         loop {
             iterations += 1;
-            self.solve_linear(&external, step)?;
+            if self.solve_linear(&external, step)? {
+                factorisations += 1;
+            }
             let (changing, settled) = self.update_contacts();
             if changing == 0 && settled {
                 break;
@@ -617,6 +627,7 @@ impl<'w> StaticRun<'w> {
         let report = StepReport {
             step,
             iterations,
+            factorisations,
             contacts: counts,
             cycling,
             seconds: start.elapsed().as_secs_f64(),
@@ -626,18 +637,9 @@ impl<'w> StaticRun<'w> {
     }
 
     /// Solves `K u = f` for the current contact states; writes the free displacements.
-    fn solve_linear(&mut self, external: &[f64], step: usize) -> Result<()> {
+    /// Returns whether it factorised the matrix (false: the previous factorisation served).
+    fn solve_linear(&mut self, external: &[f64], step: usize) -> Result<bool> {
         let springs: Vec<Springs> = (0..self.links.len()).map(|l| self.springs(l)).collect();
-        {
-            let rows = self.links.iter().zip(&self.link_dofs).zip(&springs).flat_map(|((link, dofs), s)| {
-                let r = &link.rows;
-                [(&r.normal, s.k[0]), (&r.shear, s.k[1]), (&r.rotation, s.k[2])]
-                    .into_iter()
-                    .map(move |(coefficients, stiffness)| RowView { dofs, coefficients, stiffness })
-            });
-            let p = self.world.particles();
-            check_constraints(rows, &self.held, p.pos(), p.radius())?;
-        }
         let mut values = Vec::with_capacity(self.argsort_len());
         let mut rhs = vec![0.0; self.free_count];
         for (d, f) in self.free.iter().zip(external) {
@@ -679,22 +681,39 @@ impl<'w> StaticRun<'w> {
             }
         }
         values.extend(std::iter::repeat_n(0.0, self.free_count));
-        let matrix = SparseColMat::new_from_argsort(self.pattern.clone(), &self.argsort, &values)
-            .map_err(|e| StaticError::Solver(format!("{e:?}")))?;
-        if self.symbolic.is_none() {
-            self.symbolic = Some(
-                SymbolicLlt::try_new(matrix.symbolic(), Side::Upper)
-                    .map_err(|e| StaticError::Solver(format!("{e:?}")))?,
-            );
+        let same_matrix = self.factor.as_ref().is_some_and(|(previous, _)| {
+            previous.len() == values.len()
+                && previous.iter().zip(&values).all(|(a, b)| a.to_bits() == b.to_bits())
+        });
+        if !same_matrix {
+            self.factor = None;
+            let rows = self.links.iter().zip(&self.link_dofs).zip(&springs).flat_map(|((link, dofs), s)| {
+                let r = &link.rows;
+                [(&r.normal, s.k[0]), (&r.shear, s.k[1]), (&r.rotation, s.k[2])]
+                    .into_iter()
+                    .map(move |(coefficients, stiffness)| RowView { dofs, coefficients, stiffness })
+            });
+            let p = self.world.particles();
+            check_constraints(rows, &self.held, p.pos(), p.radius())?;
+            let matrix = SparseColMat::new_from_argsort(self.pattern.clone(), &self.argsort, &values)
+                .map_err(|e| StaticError::Solver(format!("{e:?}")))?;
+            if self.symbolic.is_none() {
+                self.symbolic = Some(
+                    SymbolicLlt::try_new(matrix.symbolic(), Side::Upper)
+                        .map_err(|e| StaticError::Solver(format!("{e:?}")))?,
+                );
+            }
+            let symbolic = self.symbolic.clone().expect("just made");
+            let llt =
+                Llt::try_new_with_symbolic(symbolic, matrix.as_ref(), Side::Upper).map_err(|e| match e {
+                    faer::sparse::linalg::LltError::Numeric(
+                        faer::linalg::cholesky::llt::factor::LltError::NonPositivePivot { index },
+                    ) => StaticError::Singular { pivot: index, dofs: self.free_count, step },
+                    other => StaticError::Solver(format!("{other:?}")),
+                })?;
+            self.factor = Some((values, llt));
         }
-        let symbolic = self.symbolic.clone().expect("just made");
-        let llt =
-            Llt::try_new_with_symbolic(symbolic, matrix.as_ref(), Side::Upper).map_err(|e| match e {
-                faer::sparse::linalg::LltError::Numeric(
-                    faer::linalg::cholesky::llt::factor::LltError::NonPositivePivot { index },
-                ) => StaticError::Singular { pivot: index, dofs: self.free_count, step },
-                other => StaticError::Solver(format!("{other:?}")),
-            })?;
+        let llt = &self.factor.as_ref().expect("factorised above").1;
         let mut x = Mat::<f64>::from_fn(self.free_count, 1, |i, _| rhs[i]);
         llt.solve_in_place(x.as_mut());
         for (d, f) in self.free.iter().enumerate() {
@@ -706,7 +725,7 @@ impl<'w> StaticRun<'w> {
                 self.u[d] = v;
             }
         }
-        Ok(())
+        Ok(!same_matrix)
     }
 
     fn argsort_len(&self) -> usize {

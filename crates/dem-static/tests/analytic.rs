@@ -192,3 +192,31 @@ fn clamped_chain_tip_deflection_and_rotation_are_exact() {
         );
     }
 }
+
+/// A load step whose matrix equals the previous step's (a bonded chain has no contacts to
+/// change) reuses that factorisation, and its solution is bit-identical to a fresh solve.
+#[test]
+fn an_unchanged_matrix_reuses_its_factorisation_bit_for_bit() {
+    let material = Material::table2();
+    let r = 5e-6;
+    let mut world = world_with(material);
+    for k in 0..8 {
+        world.add_particle(DVec2::new(k as f64 * (2.0 * r + 1e-3 * r), 0.0), r).unwrap();
+    }
+    world.install_bonds();
+    let load = |p: f64| Load {
+        point_loads: vec![PointLoad { particle: 7, force: DVec2::new(0.3 * p, p), moment: 0.0 }],
+        ..Load::default()
+    };
+    let clamp = [(0, Fixity::ALL)];
+    let mut stepped = StaticRun::new(&world, StaticOptions::default(), &clamp).unwrap();
+    let first = stepped.solve(&load(1e-3)).unwrap();
+    let second = stepped.solve(&load(2e-3)).unwrap();
+    assert_eq!((first.factorisations, second.factorisations), (1, 0));
+    let mut fresh = StaticRun::new(&world, StaticOptions::default(), &clamp).unwrap();
+    fresh.solve(&load(2e-3)).unwrap();
+    for k in 0..8 {
+        assert_eq!(stepped.displacement(k), fresh.displacement(k), "particle {k}");
+        assert_eq!(stepped.rotation(k).to_bits(), fresh.rotation(k).to_bits(), "particle {k}");
+    }
+}

@@ -69,6 +69,10 @@ pub struct StaticUcsPoint {
     pub gauge_axial_strain: f64,
     /// Active-set iterations (linear solves) of the step.
     pub iterations: usize,
+    /// Numeric factorisations of the step (an iteration with no contact state changed
+    /// reuses the previous one).
+    #[serde(default)]
+    pub factorisations: usize,
     /// Contacts open, sticking and sliding after the step.
     pub contacts: (usize, usize, usize),
 }
@@ -192,6 +196,7 @@ pub fn run_static_ucs(assembly: &Assembly, config: &StaticUcsConfig) -> Result<S
             lateral_strain: (mean_dx(&run, right, x0_right) - mean_dx(&run, left, x0_left)) / w0,
             gauge_axial_strain: (gauge0 - (mean_y(&run, upper) - mean_y(&run, lower))) / gauge0,
             iterations: report.iterations,
+            factorisations: report.factorisations,
             contacts: report.contacts,
         });
     }
