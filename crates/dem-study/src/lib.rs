@@ -40,6 +40,7 @@ pub mod strength_run;
 pub mod table1;
 pub mod table4;
 pub mod test_kind;
+pub mod trends;
 
 pub use options::{StudyOptions, VtkRequest};
 pub use recipe::{PoreRecipe, Specimen, SpecimenRecipe};

@@ -335,10 +335,26 @@ fn summarise(
         });
         series.push(Series { label: String::new(), points: pts, kind: Kind::ThinLine, colour: k });
     }
+    let trends = crate::trends::strength_trends(runs, &value);
+    // Fig 12's second claim: the initiation stress as a fraction of the strength over p.
+    let ratio_trends = (study.plot == "crack_initiation")
+        .then(|| crate::trends::strength_trends(runs, &|r| r.crack_initiation.map(|c| c / r.ucs)));
+    for t in &trends.per_aspect_ratio {
+        eprintln!(
+            "Ar {}: Spearman rho {} over {} settings ({} over {} distinct p); exp(-b p): b = {}",
+            t.aspect_ratio,
+            t.spearman_settings.map_or("-".into(), |r| format!("{r:+.3}")),
+            t.settings,
+            t.spearman_equal_p.map_or("-".into(), |r| format!("{r:+.3}")),
+            t.distinct_p,
+            t.fit.map_or("-".into(), |f| format!("{:.2} [{:.2}, {:.2}]", f.b, f.b_ci95.0, f.b_ci95.1)),
+        );
+    }
     let summary = serde_json::json!({
         "study": study.name, "scale": opts.scale, "property": study.plot,
         "material": opts_material(study, opts),
         "intact_MPa": {"mean": i_mean, "sd": i_sd, "seeds": intact.len()}, "rows": rows,
+        "trends": trends, "initiation_over_strength_trends": ratio_trends,
         "older_records": older,
     });
     crate::provenance::write_summary(dir, summary)?;
