@@ -124,9 +124,17 @@ pub struct LabArgs {
     /// `elastic` only: axial strain of the last load step.
     #[arg(long, default_value_t = 1e-3)]
     strain: f64,
-    /// `elastic` only: load steps up to `--strain` (E and nu are fitted over all of them).
+    /// `elastic` only: load steps up to `--strain` (E and nu are fitted over those at or
+    /// above `--window-from`).
     #[arg(long, default_value_t = 4)]
     load_steps: usize,
+    /// `elastic` only: axial strain of the first load step (default: even steps from zero);
+    /// the others run evenly from it to `--strain`.
+    #[arg(long)]
+    first_strain: Option<f64>,
+    /// `elastic` only: lower end of the fit window (axial strain from the initial gap).
+    #[arg(long, default_value_t = 0.0)]
+    window_from: f64,
     /// `ucs` only: after the dynamic run, solve the same specimen statically over the
     /// dynamic fit's strain window (`dem_static`) and print both, with their differences.
     #[arg(long)]
@@ -180,8 +188,12 @@ pub(crate) fn throttle() -> impl FnMut() -> bool {
 /// Runs the command.
 pub fn run(a: LabArgs) -> CmdResult {
     let test: Test = a.test.into();
-    if a.test != TestArg::Elastic && (a.strain != 1e-3 || a.load_steps != 4) {
-        return Err("--strain and --load-steps apply to `lab elastic` only".into());
+    if a.test != TestArg::Elastic
+        && (a.strain != 1e-3 || a.load_steps != 4 || a.first_strain.is_some() || a.window_from != 0.0)
+    {
+        return Err(
+            "--strain, --load-steps, --first-strain and --window-from apply to `lab elastic` only".into()
+        );
     }
     if a.static_check && a.test != TestArg::Ucs {
         return Err("--static-check applies to `lab ucs` only".into());
@@ -244,7 +256,15 @@ pub fn run(a: LabArgs) -> CmdResult {
         span: a.span,
     };
     if a.test == TestArg::Elastic {
-        return run_elastic(&settings, a.strain, a.load_steps, a.platen_friction.unwrap_or(0.0));
+        let config = dem_tests::elastic::StaticUcsConfig {
+            strain: a.strain,
+            load_steps: a.load_steps,
+            first_strain: a.first_strain,
+            window: (a.window_from, 1.0),
+            platen_friction: a.platen_friction.unwrap_or(0.0),
+            contacts: dem_static::ContactMode::ActiveSet,
+        };
+        return run_elastic(&settings, &config);
     }
     let opts = SessionOptions {
         dir: out.clone(),
@@ -463,6 +483,7 @@ fn static_beside(settings: &LabSettings, dynamic: &UcsResult) -> Result<serde_js
     let config = StaticUcsConfig {
         strain: hi,
         load_steps: 6,
+        first_strain: Some(lo),
         window: (lo, 1.0),
         platen_friction: dynamic.config.platen_friction,
         contacts: ContactMode::ActiveSet,
@@ -488,17 +509,11 @@ fn static_beside(settings: &LabSettings, dynamic: &UcsResult) -> Result<serde_js
 
 /// `cargo xtask lab elastic`: the specimen of `settings`, solved statically twice (contacts
 /// following the load, and the initial tangent), one JSON line on stdout.
-fn run_elastic(settings: &LabSettings, strain: f64, load_steps: usize, platen_friction: f64) -> CmdResult {
+fn run_elastic(settings: &LabSettings, config: &dem_tests::elastic::StaticUcsConfig) -> CmdResult {
     use dem_static::ContactMode;
     use dem_tests::elastic::{run_static_ucs, StaticUcsConfig};
     let (specimen, meta) = prepare(settings)?;
-    let config = StaticUcsConfig {
-        strain,
-        load_steps,
-        window: (0.0, 1.0),
-        platen_friction,
-        contacts: ContactMode::ActiveSet,
-    };
+    let config = *config;
     let active = run_static_ucs(&specimen, &config).map_err(|e| e.to_string())?;
     let tangent =
         run_static_ucs(&specimen, &StaticUcsConfig { contacts: ContactMode::InitialTangent, ..config })
@@ -517,8 +532,10 @@ fn run_elastic(settings: &LabSettings, strain: f64, load_steps: usize, platen_fr
         "nu": active.poisson_ratio,
         "E_tangent_GPa": tangent.youngs_modulus * 1e-9,
         "nu_tangent": tangent.poisson_ratio,
-        "load_steps": load_steps,
-        "strain": strain,
+        "load_steps": config.load_steps,
+        "strain": config.strain,
+        "first_strain": config.first_strain,
+        "window_from": config.window.0,
         "seated_strain": active.seated_strain,
         "active_set_iterations": active.active_set_iterations,
         "factorisations": active.curve.iter().map(|p| p.factorisations).sum::<usize>(),

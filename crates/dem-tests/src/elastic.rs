@@ -20,6 +20,11 @@ pub struct StaticUcsConfig {
     /// Load steps over `strain` (the platens seated first); the first step also settles
     /// the specimen's own forces.
     pub load_steps: usize,
+    /// Axial strain added by the first load step (-); the others then run evenly from it to
+    /// `strain`. `None`: even steps from zero (`strain / load_steps` each). Set it to the
+    /// lower end of a fit window to fit the same strain range as a dynamic test.
+    #[serde(default)]
+    pub first_strain: Option<f64>,
     /// Axial strain window of the fit of E and nu (-), in strain from the initial gap
     /// (seating included); the default takes every step.
     pub window: (f64, f64),
@@ -35,6 +40,7 @@ impl Default for StaticUcsConfig {
         StaticUcsConfig {
             strain: 1e-3,
             load_steps: 4,
+            first_strain: None,
             window: (0.0, 1.0),
             platen_friction: 0.0,
             contacts: ContactMode::ActiveSet,
@@ -47,6 +53,9 @@ impl StaticUcsConfig {
     pub fn validate(&self) -> Result<()> {
         check("strain", self.strain, self.strain > 0.0 && self.strain < 0.1, "in (0, 0.1)")?;
         check("load_steps", self.load_steps as f64, self.load_steps >= 3, ">= 3 (a fit needs three points)")?;
+        if let Some(first) = self.first_strain {
+            check("first_strain", first, first > 0.0 && first < self.strain, "in (0, strain)")?;
+        }
         check("window.lo", self.window.0, self.window.0 >= 0.0, ">= 0")?;
         check("window.hi", self.window.1, self.window.1 > self.window.0, "> window.lo")?;
         check("platen_friction", self.platen_friction, self.platen_friction >= 0.0, ">= 0")?;
@@ -180,7 +189,10 @@ pub fn run_static_ucs(assembly: &Assembly, config: &StaticUcsConfig) -> Result<S
     // platen, which leaves it free to move; the first step relaxes and loads together.
     let mut curve = Vec::with_capacity(config.load_steps);
     for s in 1..=config.load_steps {
-        let added = config.strain * s as f64 / config.load_steps as f64;
+        let added = match config.first_strain {
+            None => config.strain * s as f64 / config.load_steps as f64,
+            Some(first) => first + (config.strain - first) * (s - 1) as f64 / (config.load_steps - 1) as f64,
+        };
         let strain = seated + added;
         let extra = 0.5 * added * h0;
         let mut walls = vec![DVec2::ZERO; world.walls().len()];
@@ -239,4 +251,20 @@ pub fn run_static_ucs(assembly: &Assembly, config: &StaticUcsConfig) -> Result<S
         hold_force: (run.internal_force(pins[0]).0.x, run.internal_force(pins[1]).0.x),
         solve_seconds,
     })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn the_first_step_must_lie_inside_the_strain() {
+        let ok = StaticUcsConfig { first_strain: Some(5e-4), ..StaticUcsConfig::default() };
+        assert!(ok.validate().is_ok());
+        for bad in [0.0, 1e-3, 2e-3, f64::NAN] {
+            let c = StaticUcsConfig { first_strain: Some(bad), ..StaticUcsConfig::default() };
+            let e = c.validate().expect_err("outside (0, strain)").to_string();
+            assert!(e.contains("first_strain"), "{e}");
+        }
+    }
 }
