@@ -458,42 +458,26 @@ fn specimen_width(a: &dem_pack::Assembly) -> f64 {
 }
 
 /// `cargo xtask lab ucs --static-check`: the specimen of `settings` built again and solved
-/// statically over the strain window of `dynamic`'s fit of E and nu (six load steps up to
-/// its upper strain, the steps inside the window fitted), contacts following the load and
-/// as the initial tangent; a JSON object with both and their differences to the dynamic fit.
+/// statically over the strain window of `dynamic`'s fit of E and nu
+/// ([`dem_tests::elastic::static_config_over_dynamic_window`]), contacts following the load
+/// and as the initial tangent; a JSON object with both and their differences to the dynamic
+/// fit.
 fn static_beside(settings: &LabSettings, dynamic: &UcsResult) -> Result<serde_json::Value, String> {
     use dem_static::ContactMode;
-    use dem_tests::elastic::{run_static_ucs, StaticUcsConfig};
+    use dem_tests::elastic::{run_static_ucs, static_config_over_dynamic_window, StaticUcsConfig};
     let p = &dynamic.properties;
-    let (lo, hi) = dynamic
-        .samples
-        .iter()
-        .filter(|s| s.axial_strain <= p.strain_at_peak)
-        .filter(|s| s.axial_stress >= p.window_stress.0 && s.axial_stress <= p.window_stress.1)
-        .fold((f64::INFINITY, f64::NEG_INFINITY), |(lo, hi), s| {
-            (lo.min(s.axial_strain), hi.max(s.axial_strain))
-        });
     let (Some(e_dyn), Some(nu_dyn)) = (p.youngs_modulus, p.poisson_ratio) else {
         return Err("--static-check: the dynamic run has no E or nu to compare with".into());
     };
-    if !(lo.is_finite() && hi > lo) {
-        return Err(format!("--static-check: the dynamic fit window [{lo}, {hi}] is empty"));
-    }
+    let (config, window) = static_config_over_dynamic_window(dynamic, ContactMode::ActiveSet)
+        .map_err(|e| format!("--static-check: {e}"))?;
     let (specimen, _) = prepare(settings)?;
-    let config = StaticUcsConfig {
-        strain: hi,
-        load_steps: 6,
-        first_strain: Some(lo),
-        window: (lo, 1.0),
-        platen_friction: dynamic.config.platen_friction,
-        contacts: ContactMode::ActiveSet,
-    };
     let active = run_static_ucs(&specimen, &config).map_err(|e| e.to_string())?;
     let tangent =
         run_static_ucs(&specimen, &StaticUcsConfig { contacts: ContactMode::InitialTangent, ..config })
             .map_err(|e| e.to_string())?;
     Ok(serde_json::json!({
-        "window_strain": [lo, hi],
+        "window_strain": [window.0, window.1],
         "E_GPa": active.youngs_modulus * 1e-9,
         "nu": active.poisson_ratio,
         "E_tangent_GPa": tangent.youngs_modulus * 1e-9,

@@ -4,7 +4,7 @@
 
 use crate::error::{check, Result};
 use crate::fit::slope;
-use crate::ucs::{UcsConfig, UcsRun};
+use crate::ucs::{UcsConfig, UcsResult, UcsRun};
 use dem_core::{DVec2, Fixity};
 use dem_pack::Assembly;
 use dem_static::{ContactMode, FloatingPolicy, Load, StaticOptions, StaticRun};
@@ -251,6 +251,44 @@ pub fn run_static_ucs(assembly: &Assembly, config: &StaticUcsConfig) -> Result<S
         hold_force: (run.internal_force(pins[0]).0.x, run.internal_force(pins[1]).0.x),
         solve_seconds,
     })
+}
+
+/// Load steps of [`static_config_over_dynamic_window`].
+pub const DYNAMIC_WINDOW_STEPS: usize = 6;
+
+/// The static counterpart of a dynamic UCS test's fit of E and nu: six load steps evenly
+/// over the strain range of the samples that fit used (pre-peak, inside its stress window),
+/// fitted over all of them, with the dynamic test's platen friction. Also returns that
+/// strain range. An error if the dynamic fit had no window.
+pub fn static_config_over_dynamic_window(
+    dynamic: &UcsResult,
+    contacts: ContactMode,
+) -> Result<(StaticUcsConfig, (f64, f64))> {
+    let p = &dynamic.properties;
+    let (lo, hi) = dynamic
+        .samples
+        .iter()
+        .filter(|s| s.axial_strain <= p.strain_at_peak)
+        .filter(|s| s.axial_stress >= p.window_stress.0 && s.axial_stress <= p.window_stress.1)
+        .fold((f64::INFINITY, f64::NEG_INFINITY), |(lo, hi), s| {
+            (lo.min(s.axial_strain), hi.max(s.axial_strain))
+        });
+    check(
+        "dynamic fit window (strain span)",
+        hi - lo,
+        lo.is_finite() && hi > lo,
+        "> 0 (a fit window of at least two samples)",
+    )?;
+    let config = StaticUcsConfig {
+        strain: hi,
+        load_steps: DYNAMIC_WINDOW_STEPS,
+        first_strain: Some(lo),
+        window: (lo, 1.0),
+        platen_friction: dynamic.config.platen_friction,
+        contacts,
+    };
+    config.validate()?;
+    Ok((config, (lo, hi)))
 }
 
 #[cfg(test)]

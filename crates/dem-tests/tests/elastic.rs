@@ -3,7 +3,8 @@
 //! and explicit time stepping).
 
 use dem_pack::{pack, PackSpec};
-use dem_tests::elastic::{run_static_ucs, StaticUcsConfig};
+use dem_static::ContactMode;
+use dem_tests::elastic::{run_static_ucs, static_config_over_dynamic_window, StaticUcsConfig};
 use dem_tests::ucs::{run_ucs, ModulusWindow, StopRule, UcsConfig};
 
 #[test]
@@ -38,4 +39,13 @@ fn static_and_dynamic_moduli_agree_on_a_small_specimen() {
         stat.particles
     );
     assert!(rel.abs() < 0.01, "static {:e} against dynamic {e_dynamic:e} Pa", stat.youngs_modulus);
+    // The same comparison set up from the dynamic result: its samples' strain range, steps
+    // evenly over it.
+    let (config, (lo, hi)) = static_config_over_dynamic_window(&dynamic, ContactMode::ActiveSet).unwrap();
+    assert!(lo >= window.0 && hi <= window.1 && hi - lo > 0.5 * (window.1 - window.0), "[{lo:e}, {hi:e}]");
+    assert_eq!((config.strain, config.first_strain), (hi, Some(lo)));
+    let matched = run_static_ucs(&asm, &config).unwrap();
+    let rel = matched.youngs_modulus / e_dynamic - 1.0;
+    println!("over the dynamic samples' range: {:+.2} %", 100.0 * rel);
+    assert!(rel.abs() < 0.01, "static {:e} against dynamic {e_dynamic:e} Pa", matched.youngs_modulus);
 }
