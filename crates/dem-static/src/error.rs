@@ -80,7 +80,8 @@ pub enum StaticError {
     /// The contact active set did not settle.
     #[error(
         "the contact states did not settle in load step {step} after {iterations} iterations \
-         ({changing} contacts still changing); use more load steps"
+         ({changing} contacts still changing state; with none, the sliding forces were still \
+         changing); use more load steps or a larger StaticOptions::max_iterations"
     )]
     ActiveSetNotConverged {
         /// Load step (1-based).
