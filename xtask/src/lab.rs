@@ -458,36 +458,22 @@ fn specimen_width(a: &dem_pack::Assembly) -> f64 {
 }
 
 /// `cargo xtask lab ucs --static-check`: the specimen of `settings` built again and solved
-/// statically over the strain window of `dynamic`'s fit of E and nu
-/// ([`dem_tests::elastic::static_config_over_dynamic_window`]), contacts following the load
-/// and as the initial tangent; a JSON object with both and their differences to the dynamic
-/// fit.
+/// statically over the strain window of `dynamic`'s fit ([`dem_tests::elastic::static_check`]);
+/// a JSON object with both solves and their differences to the dynamic fit.
 fn static_beside(settings: &LabSettings, dynamic: &UcsResult) -> Result<serde_json::Value, String> {
-    use dem_static::ContactMode;
-    use dem_tests::elastic::{run_static_ucs, static_config_over_dynamic_window, StaticUcsConfig};
-    let p = &dynamic.properties;
-    let (Some(e_dyn), Some(nu_dyn)) = (p.youngs_modulus, p.poisson_ratio) else {
-        return Err("--static-check: the dynamic run has no E or nu to compare with".into());
-    };
-    let (config, window) = static_config_over_dynamic_window(dynamic, ContactMode::ActiveSet)
-        .map_err(|e| format!("--static-check: {e}"))?;
     let (specimen, _) = prepare(settings)?;
-    let active = run_static_ucs(&specimen, &config).map_err(|e| e.to_string())?;
-    let tangent =
-        run_static_ucs(&specimen, &StaticUcsConfig { contacts: ContactMode::InitialTangent, ..config })
-            .map_err(|e| e.to_string())?;
+    let c =
+        dem_tests::elastic::static_check(&specimen, dynamic).map_err(|e| format!("--static-check: {e}"))?;
     Ok(serde_json::json!({
-        "window_strain": [window.0, window.1],
-        "E_GPa": active.youngs_modulus * 1e-9,
-        "nu": active.poisson_ratio,
-        "E_tangent_GPa": tangent.youngs_modulus * 1e-9,
-        "nu_tangent": tangent.poisson_ratio,
-        "E_difference_percent": 100.0 * (active.youngs_modulus / e_dyn - 1.0),
-        "nu_difference": active.poisson_ratio - nu_dyn,
-        "active_set_iterations": active.active_set_iterations,
-        "floating_held": active.floating_held,
-        "pinned_bodies": active.pinned_bodies,
-        "solve_seconds": active.solve_seconds,
+        "window_strain": [c.window_strain.0, c.window_strain.1],
+        "E_GPa": c.youngs_modulus * 1e-9,
+        "nu": c.poisson_ratio,
+        "E_tangent_GPa": c.tangent_youngs_modulus * 1e-9,
+        "nu_tangent": c.tangent_poisson_ratio,
+        "E_difference_percent": c.youngs_modulus_difference_percent(),
+        "nu_difference": c.poisson_ratio_difference(),
+        "active_set_iterations": c.active_set_iterations,
+        "solve_seconds": c.solve_seconds,
     }))
 }
 

@@ -17,6 +17,7 @@ pub const STUDIES: &[(&str, &str)] = &[
     ("fig9", "Fig 9: stress-strain and crack-count curves per aspect ratio (studies/fig9.json, runs of fig11)"),
     ("fig11", "Fig 11: compressive strength against pore content for Ar = 1, 0.5, 0.2 (studies/fig11.json)"),
     ("fig12", "Fig 12: crack-initiation stress against pore content (studies/fig12.json, runs of fig11)"),
+    ("resolution", "UCS/UCS0 at the paper's resolution F = 1 beside F = 2, Ar = 0.5, b2 = 40 um, five seeds; E and nu checked statically (`--scale paper`; studies/resolution.json, its F = 2 runs those of fig11 `full`)"),
     ("fig13", "Fig 13: E/E0 against pore density 3p+q beside Mori-Tanaka and self-consistent (studies/fig13.json)"),
 ];
 
@@ -39,7 +40,7 @@ pub fn run_named(name: &str, opts: &StudyOptions, out: &Path) -> CmdResult {
         }
         "table4" => table4::run(&out.join("table4")),
         "table1" | "fig5" | "fig5-shear" | "fig7" | "fig8" | "fig8-shear" | "modes-low-p" | "fig9"
-        | "fig11" | "fig12" | "fig13" => {
+        | "fig11" | "fig12" | "fig13" | "resolution" => {
             run_file(&crate::project_root().join(format!("studies/{name}.json")), &opts, out)
         }
         other if Path::new(other).is_file() => run_file(Path::new(other), &opts, out),

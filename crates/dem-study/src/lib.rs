@@ -23,6 +23,7 @@ pub mod pores;
 pub mod provenance;
 pub mod recipe;
 pub mod records;
+pub mod resolution;
 pub mod run_file;
 pub mod runner;
 #[cfg(test)]

@@ -47,6 +47,11 @@ pub struct PoreScale {
     /// regenerates the figures without computing a run; absent: false.
     #[serde(default, skip_serializing_if = "std::ops::Not::not")]
     pub records: bool,
+    /// Whether each intact run of this scale (strength studies) also solves its specimen
+    /// statically over the strain range of its fit of E and nu
+    /// ([`dem_tests::elastic::static_check`]) and keeps both; absent: false.
+    #[serde(default, skip_serializing_if = "std::ops::Not::not")]
+    pub static_check: bool,
 }
 
 /// Pore placement policy of a study.

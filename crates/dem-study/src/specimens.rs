@@ -94,6 +94,7 @@ mod tests {
             platen_speed: None,
             material: None,
             records: false,
+            static_check: false,
         };
         let file = crate::project_root().join("studies/fig11.json");
         let cal = crate::material::resolve(Some("calibrated"), &file).unwrap().unwrap();

@@ -25,13 +25,15 @@ use std::path::Path;
 const EXPECTED_STRAIN: f64 = 3e-3;
 
 /// Runs the UCS test of one setting; with `vtk`, through a lab session that writes ParaView
-/// snapshots (the same results: the session steps the same run state).
+/// snapshots (the same results: the session steps the same run state); with `static_check`,
+/// also the static solve of the same specimen over the strain range of the fit of E and nu.
 fn measure(
     asm: &Assembly,
     pores: &[dem_defects::Ellipse],
     test: UcsTest,
     setting: (u64, f64, usize, usize, f64),
     vtk: Option<SessionOptions>,
+    static_check: bool,
 ) -> Result<StrengthRun, String> {
     let (seed, aspect_ratio, count, paper_count, semi_minor) = setting;
     let mut a = asm.clone();
@@ -47,11 +49,17 @@ fn measure(
             run.finish(seconds).0
         }
     };
+    let checked = match static_check {
+        true => Some(dem_tests::elastic::static_check(&a, &r).map_err(|e| format!("static check: {e}"))?),
+        false => None,
+    };
     let p = r.properties;
     let every = (r.samples.len() / 300).max(1);
     Ok(StrengthRun {
         key: PoreRunKey::new(seed, (aspect_ratio, count, paper_count, semi_minor), &report),
         youngs_modulus: p.youngs_modulus,
+        poisson_ratio: p.poisson_ratio,
+        static_check: checked,
         ucs: p.peak_stress,
         crack_initiation: p.crack_initiation_stress,
         first_break: p.first_break_stress,
@@ -72,10 +80,20 @@ fn measure(
     })
 }
 
+/// The runs of a study at one scale: the finished ones, the ids of those that failed, and
+/// which came from an older results revision's records.
+struct Collected {
+    runs: Vec<StrengthRun>,
+    failed: Vec<String>,
+    older: Option<String>,
+}
+
 /// Runs the study (read from `source`, named in errors) at the chosen scale; runs live in `<out>/<runs>-<scale>-<fingerprint>/`, the
 /// figure in `dir`. The fingerprint covers what every run of the directory shares (specimen,
 /// count scale, placement policy, test); a run's id names its seed and setting and the seed of
-/// its pore draw, so studies over different grids share the runs they have in common.
+/// its pore draw, so studies over different grids share the runs they have in common. A study
+/// with a `reference_scale` also sets the result beside that scale's
+/// ([`crate::resolution`]), from its runs (computed or read as this scale's are).
 pub fn run(
     study: &StrengthStudy,
     opts: &StudyOptions,
@@ -83,6 +101,40 @@ pub fn run(
     out: &Path,
     dir: &Path,
 ) -> Result<(), String> {
+    std::fs::create_dir_all(dir).map_err(|e| e.to_string())?;
+    let here = collect(study, opts, source, out)?;
+    let total = here.failed.len() + here.runs.len();
+    if !opts.summarises() {
+        return shard_outcome(&here.failed, total);
+    }
+    summarise(study, opts, &here.runs, here.older.as_deref(), dir)?;
+    if let Some(reference) = study.reference_scale.as_deref().filter(|r| *r != opts.scale) {
+        eprintln!("== reference scale '{reference}'");
+        let ref_opts = StudyOptions { scale: reference.to_string(), seeds: opts.seeds, ..opts.clone() };
+        let there = collect(study, &ref_opts, source, out)?;
+        crate::resolution::compare(study, (&opts.scale, &here.runs), (reference, &there.runs), dir)?;
+        if !there.failed.is_empty() {
+            return Err(format!(
+                "{} runs of scale '{reference}' failed: {:?}",
+                there.failed.len(),
+                there.failed
+            ));
+        }
+    }
+    if here.failed.is_empty() {
+        Ok(())
+    } else {
+        Err(format!("{} of {total} runs failed: {:?}", here.failed.len(), here.failed))
+    }
+}
+
+/// Computes (or reads from the cache and the records) every run of the study at `opts.scale`.
+fn collect(
+    study: &StrengthStudy,
+    opts: &StudyOptions,
+    source: &Path,
+    out: &Path,
+) -> Result<Collected, String> {
     let scale = study
         .scales
         .get(&opts.scale)
@@ -123,7 +175,6 @@ pub fn run(
             || records.as_ref().is_some_and(|r| r.has(id))
     };
     std::fs::create_dir_all(runs_dir.join("specimens")).map_err(|e| e.to_string())?;
-    std::fs::create_dir_all(dir).map_err(|e| e.to_string())?;
     eprintln!(
         "study {} at scale '{}': {} seed(s), specimen {:.1} x {:.1} mm at resolution {}; runs in {}",
         study.name,
@@ -146,6 +197,7 @@ pub fn run(
         })
     };
     let mut jobs: Vec<Job<StrengthRun>> = Vec::new();
+    let check_intact = scale.static_check;
     for &seed in &seeds {
         let lazy = LazySpecimen::new(scale, material, seed, &runs_dir.join("specimens"));
         let a0 = lazy.clone();
@@ -154,7 +206,9 @@ pub fn run(
         jobs.push(Job {
             id,
             cost: setting_cost(scale, EXPECTED_STRAIN, None),
-            work: Box::new(move || measure(&*a0.get()?, &[], test, (seed, 0.0, 0, 0, 0.0), vtk.clone())),
+            work: Box::new(move || {
+                measure(&*a0.get()?, &[], test, (seed, 0.0, 0, 0, 0.0), vtk.clone(), check_intact)
+            }),
         });
         for setting in pore_settings(&study.aspect_ratios, scale, seed)? {
             if let Some(only) = &study.only_aspect_ratios {
@@ -178,7 +232,7 @@ pub fn run(
                     let asm = lazy.get()?;
                     let pores = placed(&asm, &s, &policy, &source)?;
                     let key = (seed, s.aspect_ratio, s.count, s.paper_count, s.semi_minor);
-                    measure(&asm, &pores, test, key, vtk.clone())
+                    measure(&asm, &pores, test, key, vtk.clone(), false)
                 }),
             });
         }
@@ -187,21 +241,13 @@ pub fn run(
     eprintln!("{total} UCS runs on {} job thread(s); finished runs are reused", opts.jobs);
     let results = run_jobs_recorded(&runs_dir, jobs, opts, records.as_ref())?;
     let older = records.as_ref().map_or(0, |r| r.older_used.load(std::sync::atomic::Ordering::SeqCst));
-    let provenance = match opts.accept_revisions.first() {
+    let older = match opts.accept_revisions.first() {
         Some(rev) if older > 0 => Some(format!("{older} runs from records of results revision {rev}")),
         _ => None,
     };
     let failed: Vec<String> = results.iter().filter(|r| r.1.is_err()).map(|r| r.0.clone()).collect();
     let runs: Vec<StrengthRun> = results.into_iter().filter_map(|r| r.1.ok()).collect();
-    if !opts.summarises() {
-        return shard_outcome(&failed, failed.len() + runs.len());
-    }
-    summarise(study, opts, &runs, provenance.as_deref(), dir)?;
-    if failed.is_empty() {
-        Ok(())
-    } else {
-        Err(format!("{} of {total} runs failed: {failed:?}", failed.len()))
-    }
+    Ok(Collected { runs, failed, older })
 }
 
 /// Fig 9: per aspect ratio, the stress-strain curves and the crack-count curves of the first

@@ -93,6 +93,10 @@ pub struct StrengthStudy {
     /// absent: Table 2.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub material: Option<String>,
+    /// A scale of this file to set the results of any other scale beside
+    /// ([`crate::resolution`]); absent: none.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub reference_scale: Option<String>,
 }
 
 impl StrengthStudy {
@@ -112,6 +116,15 @@ impl StrengthStudy {
             format!("{:?}", self.runs),
             "a non-empty file-name-safe name (letters, digits, - _ .)",
         );
+        if let Some(r) = &self.reference_scale {
+            let names: Vec<&str> = self.scales.keys().map(String::as_str).collect();
+            p.check(
+                self.scales.contains_key(r),
+                "reference_scale",
+                format!("{r:?}"),
+                &format!("one of {names:?}"),
+            );
+        }
         validate_aspect_ratios(&self.aspect_ratios, &mut p);
         validate_scales(&self.scales, &self.aspect_ratios, &self.pores, &mut p);
         self.pores.validate(&mut p);
@@ -152,6 +165,13 @@ pub struct StrengthRun {
     pub key: PoreRunKey,
     /// Young's modulus (Pa), 10-50 % of peak.
     pub youngs_modulus: Option<f64>,
+    /// Poisson's ratio over the same window (absent in records written before it was kept).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub poisson_ratio: Option<f64>,
+    /// The static solve of the same specimen over the strain range of the fit of E and nu
+    /// (intact runs of a scale with `"static_check": true` only).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub static_check: Option<dem_tests::elastic::StaticCheck>,
     /// Compressive strength (Pa).
     pub ucs: f64,
     /// Crack-initiation stress, 1 % of cracks at peak (Pa).
@@ -282,6 +302,17 @@ mod tests {
             let e = study.validate(&path).unwrap_err();
             assert!(e.contains("scales.quick.platen_speed"), "{e}");
         }
+    }
+
+    #[test]
+    fn a_reference_scale_must_be_a_scale_of_the_file() {
+        let (mut study, path) = fig8();
+        assert!(!serde_json::to_string(&study).unwrap().contains("reference_scale"));
+        study.reference_scale = Some("quick".into());
+        assert!(study.validate(&path).is_ok());
+        study.reference_scale = Some("huge".into());
+        let e = study.validate(&path).unwrap_err();
+        assert!(e.contains("field `reference_scale` = \"huge\"") && e.contains("\"quick\""), "{e}");
     }
 
     #[test]

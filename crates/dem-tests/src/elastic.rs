@@ -291,6 +291,72 @@ pub fn static_config_over_dynamic_window(
     Ok((config, (lo, hi)))
 }
 
+/// A dynamic UCS test's E and nu beside the static solve of the same specimen over the same
+/// strain range ([`static_config_over_dynamic_window`]), contacts following the load and as
+/// the initial tangent.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+pub struct StaticCheck {
+    /// Strain range of the dynamic fit, solved in [`DYNAMIC_WINDOW_STEPS`] load steps (-).
+    pub window_strain: (f64, f64),
+    /// The dynamic test's Young's modulus (Pa).
+    pub dynamic_youngs_modulus: f64,
+    /// The dynamic test's Poisson's ratio.
+    pub dynamic_poisson_ratio: f64,
+    /// Static Young's modulus, contacts following the load (Pa).
+    pub youngs_modulus: f64,
+    /// Static Poisson's ratio, contacts following the load.
+    pub poisson_ratio: f64,
+    /// Static Young's modulus of the initial tangent (every contact in compression sticking).
+    pub tangent_youngs_modulus: f64,
+    /// Static Poisson's ratio of the initial tangent.
+    pub tangent_poisson_ratio: f64,
+    /// Linear solves of the active-set solve.
+    pub active_set_iterations: usize,
+    /// Wall-clock seconds of both static solves.
+    pub solve_seconds: f64,
+}
+
+impl StaticCheck {
+    /// Static E over dynamic E, minus one, in per cent.
+    pub fn youngs_modulus_difference_percent(&self) -> f64 {
+        100.0 * (self.youngs_modulus / self.dynamic_youngs_modulus - 1.0)
+    }
+
+    /// Static nu minus dynamic nu.
+    pub fn poisson_ratio_difference(&self) -> f64 {
+        self.poisson_ratio - self.dynamic_poisson_ratio
+    }
+}
+
+/// Solves `assembly` (the specimen before `dynamic` loaded it) statically over the strain
+/// range of `dynamic`'s fit, as the active set and as the initial tangent. An error if the
+/// dynamic test has no E or nu, or its fit no window.
+pub fn static_check(assembly: &Assembly, dynamic: &UcsResult) -> Result<StaticCheck> {
+    let p = &dynamic.properties;
+    let (Some(e_dyn), Some(nu_dyn)) = (p.youngs_modulus, p.poisson_ratio) else {
+        return Err(crate::LabError::InvalidParameter {
+            field: "dynamic fit",
+            value: p.peak_stress,
+            allowed: "a UCS test with a fitted E and nu (a peak above the fit window)",
+        });
+    };
+    let (config, window_strain) = static_config_over_dynamic_window(dynamic, ContactMode::ActiveSet)?;
+    let active = run_static_ucs(assembly, &config)?;
+    let tangent =
+        run_static_ucs(assembly, &StaticUcsConfig { contacts: ContactMode::InitialTangent, ..config })?;
+    Ok(StaticCheck {
+        window_strain,
+        dynamic_youngs_modulus: e_dyn,
+        dynamic_poisson_ratio: nu_dyn,
+        youngs_modulus: active.youngs_modulus,
+        poisson_ratio: active.poisson_ratio,
+        tangent_youngs_modulus: tangent.youngs_modulus,
+        tangent_poisson_ratio: tangent.poisson_ratio,
+        active_set_iterations: active.active_set_iterations,
+        solve_seconds: active.solve_seconds + tangent.solve_seconds,
+    })
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;

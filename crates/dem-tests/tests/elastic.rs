@@ -4,7 +4,7 @@
 
 use dem_pack::{pack, PackSpec};
 use dem_static::ContactMode;
-use dem_tests::elastic::{run_static_ucs, static_config_over_dynamic_window, StaticUcsConfig};
+use dem_tests::elastic::{run_static_ucs, static_check, static_config_over_dynamic_window, StaticUcsConfig};
 use dem_tests::ucs::{run_ucs, ModulusWindow, StopRule, UcsConfig};
 
 #[test]
@@ -48,4 +48,18 @@ fn static_and_dynamic_moduli_agree_on_a_small_specimen() {
     let rel = matched.youngs_modulus / e_dynamic - 1.0;
     println!("over the dynamic samples' range: {:+.2} %", 100.0 * rel);
     assert!(rel.abs() < 0.01, "static {:e} against dynamic {e_dynamic:e} Pa", matched.youngs_modulus);
+    // The packaged check (what `lab ucs --static-check` and the studies keep) is that solve.
+    let c = static_check(&asm, &dynamic).unwrap();
+    assert_eq!(
+        (c.youngs_modulus, c.poisson_ratio, c.window_strain),
+        (matched.youngs_modulus, matched.poisson_ratio, (lo, hi))
+    );
+    assert_eq!(
+        (c.dynamic_youngs_modulus, c.dynamic_poisson_ratio.to_bits()),
+        (e_dynamic, dynamic.properties.poisson_ratio.unwrap().to_bits())
+    );
+    assert!((c.youngs_modulus_difference_percent() - 100.0 * rel).abs() < 1e-9);
+    // The initial tangent sticks every contact in compression: stiffer than none sliding is
+    // not guaranteed, but it is a different solve.
+    assert_ne!(c.tangent_youngs_modulus, c.youngs_modulus);
 }
