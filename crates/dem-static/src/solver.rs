@@ -40,7 +40,10 @@ pub struct StaticOptions {
     /// Largest number of active-set iterations in one load step.
     pub max_iterations: usize,
     /// A sliding contact's force has converged when it changes by less than this fraction
-    /// of the largest contact normal force.
+    /// of the largest contact normal force; a contact changes its state only when the
+    /// condition for the new state holds by more than this fraction of that force (a band
+    /// that keeps contacts at the very edge of a state from flipping back and forth while the
+    /// sliding forces settle).
     pub tolerance: f64,
     /// What to do with particles that nothing holds at the start (rattlers).
     pub floating: FloatingPolicy,
@@ -66,7 +69,7 @@ impl Default for StaticOptions {
             contacts: ContactMode::ActiveSet,
             contact_range: 0.1,
             max_iterations: 60,
-            tolerance: 1e-9,
+            tolerance: 1e-6,
             floating: FloatingPolicy::Error,
         }
     }
@@ -739,6 +742,15 @@ impl<'w> StaticRun<'w> {
         let mut changing = 0;
         let mut largest_change: f64 = 0.0;
         let mut largest_normal: f64 = 0.0;
+        let trial_normal = |l: usize| {
+            let c = self.links[l].contact.expect("a contact");
+            c.normal * (c.overlap - self.deformation(l)[0])
+        };
+        let band = self.options.tolerance
+            * (0..self.links.len())
+                .filter(|&l| self.links[l].contact.is_some())
+                .map(|l| trial_normal(l).abs())
+                .fold(0.0, f64::max);
         for l in 0..self.links.len() {
             let Some(c) = self.links[l].contact else { continue };
             let e = self.deformation(l);
@@ -747,10 +759,17 @@ impl<'w> StaticRun<'w> {
             let stick_shear = t.shear_at_start - c.shear * (e[1] - t.shear_deformation_at_start);
             // The platens' contacts are boundary conditions: they follow the load in both modes.
             let follows = mode == ContactMode::ActiveSet || matches!(self.links[l].i, Body::Wall(_));
+            // Opening, closing and starting to slide need a margin of `band`; a sliding
+            // contact whose shear force falls below the limit sticks at once (it may
+            // otherwise keep reversing its direction).
+            let open_margin = if t.state == ContactState::Open { band } else { -band };
+            let stick_margin = if t.state == ContactState::Stick { band } else { 0.0 };
             let state = match mode {
                 _ if !follows => t.state,
-                _ if normal <= 0.0 => ContactState::Open,
-                _ if c.friction > 0.0 && stick_shear.abs() <= c.friction * normal => ContactState::Stick,
+                _ if normal <= open_margin => ContactState::Open,
+                _ if c.friction > 0.0 && stick_shear.abs() <= c.friction * normal + stick_margin => {
+                    ContactState::Stick
+                }
                 _ => ContactState::Slip,
             };
             // A contact that has changed its state `FLIP_LIMIT` times in this step (cycling

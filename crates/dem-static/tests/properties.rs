@@ -4,7 +4,10 @@
 //! displacement is stepped in.
 
 use dem_core::{bonded_lattice, DVec2, Fixity, LatticeSpec, Stepper, World, WorldConfig};
-use dem_static::{solve_ramped, ContactMode, FloatingPolicy, Load, PointLoad, StaticOptions, StaticRun};
+use dem_static::{
+    solve_ramped, ContactMode, FloatingPolicy, Load, ParticleDisplacement, PointLoad, StaticOptions,
+    StaticRun,
+};
 use proptest::prelude::*;
 use rand::{Rng, SeedableRng};
 use rand_pcg::Pcg64;
@@ -190,5 +193,58 @@ fn quadratic_form_equals_the_stepped_strain_energy() {
                 "{stepped:e} against 1/2 u^T K u = {quadratic:e} J"
             );
         }
+    }
+}
+
+/// After an active-set solve, every contact force obeys its state to within the solver's
+/// tolerance of the largest contact normal force: open contacts carry nothing, closed ones
+/// no more than that in tension, sticking ones at most `mu Fn` (plus that margin) in shear,
+/// sliding ones exactly `mu Fn`. The lattice is sheared far enough that contacts slide.
+#[test]
+fn contact_forces_obey_their_states_after_the_active_set() {
+    use dem_static::ContactState;
+    for seed in [1, 2, 3] {
+        let world = lattice(seed, true);
+        let p = world.particles();
+        let r = p.mean_radius();
+        let (ymin, ymax) =
+            p.pos().iter().fold((f64::INFINITY, f64::NEG_INFINITY), |(lo, hi), x| (lo.min(x.y), hi.max(x.y)));
+        let bottom: Vec<usize> = (0..p.len()).filter(|&k| p.pos()[k].y < ymin + 0.3 * r).collect();
+        let top: Vec<usize> = (0..p.len()).filter(|&k| p.pos()[k].y > ymax - 0.3 * r).collect();
+        let held: Vec<_> = bottom.iter().chain(&top).map(|&k| (k, Fixity::ALL)).collect();
+        let options = StaticOptions::default();
+        let mut run = StaticRun::new(&world, options, &held).unwrap();
+        let load = Load {
+            particle_displacement: top
+                .iter()
+                .map(|&k| ParticleDisplacement {
+                    particle: k,
+                    displacement: DVec2::new(0.2 * r, -0.02 * r),
+                    rotation: 0.0,
+                })
+                .collect(),
+            ..Load::default()
+        };
+        let report = run.solve(&load).unwrap();
+        let forces = run.contact_forces();
+        let largest = forces.iter().map(|c| c.normal.abs()).fold(0.0, f64::max);
+        let margin = options.tolerance * largest * (1.0 + 1e-9);
+        let mu = world.material().contact.friction;
+        let mut sliding = 0;
+        for c in &forces {
+            match c.state {
+                ContactState::Open => assert_eq!((c.normal, c.shear), (0.0, 0.0), "{c:?}"),
+                ContactState::Stick => {
+                    assert!(c.normal >= -margin, "{c:?}");
+                    assert!(c.shear.abs() <= mu * c.normal + margin, "{c:?}");
+                }
+                ContactState::Slip => {
+                    sliding += 1;
+                    assert!(c.normal >= -margin, "{c:?}");
+                    assert!((c.shear.abs() - mu * c.normal.abs()).abs() <= 1e-9 * largest, "{c:?}");
+                }
+            }
+        }
+        assert!(sliding > 0 && report.contacts.2 == sliding, "seed {seed}: {report:?}");
     }
 }

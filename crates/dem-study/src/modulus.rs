@@ -59,7 +59,8 @@ pub fn run(study: &ModulusStudy, opts: &StudyOptions, source: &Path, dir: &Path)
     let fp = match method {
         ModulusMethod::Dynamic => material::cache_fingerprint(material.as_ref(), &settings),
         ModulusMethod::Static => {
-            material::cache_fingerprint(material.as_ref(), &(settings, "static", STATIC_LOAD_STEPS))
+            let solver = dem_tests::elastic::SOLVER_REVISION;
+            material::cache_fingerprint(material.as_ref(), &(settings, "static", STATIC_LOAD_STEPS, solver))
         }
     };
     let cache = dir.join(format!("cache-{}-{fp}", opts.scale));

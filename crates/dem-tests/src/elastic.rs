@@ -11,6 +11,10 @@ use dem_static::{ContactMode, FloatingPolicy, Load, StaticOptions, StaticRun};
 use serde::{Deserialize, Serialize};
 use std::time::Instant;
 
+/// The static solver's revision ([`dem_static::SOLVER_REVISION`]), for the fingerprints of
+/// static results.
+pub use dem_static::SOLVER_REVISION;
+
 /// Settings of a static UCS solve (SI units).
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields, default)]
@@ -314,6 +318,8 @@ pub struct StaticCheck {
     pub active_set_iterations: usize,
     /// Wall-clock seconds of both static solves.
     pub solve_seconds: f64,
+    /// [`dem_static::SOLVER_REVISION`] of the solves.
+    pub solver_revision: u32,
 }
 
 impl StaticCheck {
@@ -354,6 +360,7 @@ pub fn static_check(assembly: &Assembly, dynamic: &UcsResult) -> Result<StaticCh
         tangent_poisson_ratio: tangent.poisson_ratio,
         active_set_iterations: active.active_set_iterations,
         solve_seconds: active.solve_seconds + tangent.solve_seconds,
+        solver_revision: SOLVER_REVISION,
     })
 }
 
