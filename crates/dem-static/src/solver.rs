@@ -6,8 +6,8 @@ use crate::checks::{check_constraints, find_floating, unsupported_bodies, RowVie
 use crate::error::{Result, StaticError};
 use crate::network::{links, Body, Link};
 use dem_core::{DVec2, Fixity, World};
-use faer::linalg::solvers::Solve;
-use faer::sparse::linalg::solvers::{Llt, SymbolicLlt};
+use faer::dyn_stack::{MemBuffer, MemStack};
+use faer::sparse::linalg::cholesky::{factorize_symbolic_cholesky, LltRef, SymbolicCholesky};
 use faer::sparse::{Argsort, Pair, SparseColMat, SymbolicSparseColMat};
 use faer::{Mat, Side};
 use serde::{Deserialize, Serialize};
@@ -236,11 +236,8 @@ pub struct StaticRun<'w> {
     free_count: usize,
     pattern: SymbolicSparseColMat<usize>,
     argsort: Argsort<usize>,
-    symbolic: Option<SymbolicLlt<usize>>,
-    /// The last numeric factorisation and the matrix values it was made from: a solve whose
-    /// matrix is bit-identical (only the constant forces changed, e.g. sliding forces
-    /// settling) reuses it.
-    factor: Option<(Vec<f64>, Llt<usize, f64>)>,
+    /// The factorisation's storage, made at the first solve and reused by every other.
+    factor: Option<Factor>,
     /// Displacement and rotation of every particle: `[ux, uy, th]` per particle.
     u: Vec<f64>,
     walls: Vec<DVec2>,
@@ -431,7 +428,6 @@ impl<'w> StaticRun<'w> {
             free_count,
             pattern,
             argsort,
-            symbolic: None,
             factor: None,
             u: vec![0.0; 3 * n],
             walls: vec![DVec2::ZERO; world.walls().len()],
@@ -684,12 +680,11 @@ impl<'w> StaticRun<'w> {
             }
         }
         values.extend(std::iter::repeat_n(0.0, self.free_count));
-        let same_matrix = self.factor.as_ref().is_some_and(|(previous, _)| {
+        let same_matrix = self.factor.as_ref().and_then(|f| f.matrix.as_ref()).is_some_and(|previous| {
             previous.len() == values.len()
                 && previous.iter().zip(&values).all(|(a, b)| a.to_bits() == b.to_bits())
         });
         if !same_matrix {
-            self.factor = None;
             let rows = self.links.iter().zip(&self.link_dofs).zip(&springs).flat_map(|((link, dofs), s)| {
                 let r = &link.rows;
                 [(&r.normal, s.k[0]), (&r.shear, s.k[1]), (&r.rotation, s.k[2])]
@@ -700,25 +695,19 @@ impl<'w> StaticRun<'w> {
             check_constraints(rows, &self.held, p.pos(), p.radius())?;
             let matrix = SparseColMat::new_from_argsort(self.pattern.clone(), &self.argsort, &values)
                 .map_err(|e| StaticError::Solver(format!("{e:?}")))?;
-            if self.symbolic.is_none() {
-                self.symbolic = Some(
-                    SymbolicLlt::try_new(matrix.symbolic(), Side::Upper)
-                        .map_err(|e| StaticError::Solver(format!("{e:?}")))?,
-                );
-            }
-            let symbolic = self.symbolic.clone().expect("just made");
-            let llt =
-                Llt::try_new_with_symbolic(symbolic, matrix.as_ref(), Side::Upper).map_err(|e| match e {
-                    faer::sparse::linalg::LltError::Numeric(
-                        faer::linalg::cholesky::llt::factor::LltError::NonPositivePivot { index },
-                    ) => StaticError::Singular { pivot: index, dofs: self.free_count, step },
-                    other => StaticError::Solver(format!("{other:?}")),
-                })?;
-            self.factor = Some((values, llt));
+            let factor = match self.factor.take() {
+                Some(f) => f,
+                None => Factor::new(matrix.symbolic())?,
+            };
+            let factor = self.factor.insert(factor);
+            factor.factorise(matrix.as_ref(), values).map_err(|e| match e {
+                Some(index) => StaticError::Singular { pivot: index, dofs: self.free_count, step },
+                None => StaticError::Solver("the numeric factorisation failed".into()),
+            })?;
         }
-        let llt = &self.factor.as_ref().expect("factorised above").1;
+        let factor = self.factor.as_mut().expect("factorised above");
         let mut x = Mat::<f64>::from_fn(self.free_count, 1, |i, _| rhs[i]);
-        llt.solve_in_place(x.as_mut());
+        factor.solve_in_place(x.as_mut());
         for (d, f) in self.free.iter().enumerate() {
             if let Some(k) = f {
                 let v = x[(*k, 0)];
@@ -938,6 +927,78 @@ impl std::fmt::Debug for StaticRun<'_> {
 }
 
 /// Springs of `link` for the contact state `track`.
+/// faer's supernodal Cholesky factorisation with storage kept between factorisations: the
+/// symbolic analysis (once), the factor's values and the scratch of the factorisation and of
+/// the solves. [`faer::sparse::linalg::solvers::Llt`] computes the same, but allocates and
+/// clears its storage anew for each factorisation and solve (about a third of the time of
+/// a 67k-disk active set went to that).
+struct Factor {
+    symbolic: SymbolicCholesky<usize>,
+    /// The factor's values (valid when `matrix` is `Some`).
+    values: Vec<f64>,
+    /// The matrix values the factor was made from.
+    matrix: Option<Vec<f64>>,
+    factor_scratch: MemBuffer,
+    solve_scratch: MemBuffer,
+}
+
+impl Factor {
+    /// The symbolic analysis of `pattern` (upper triangle) and the storage for its factor.
+    fn new(pattern: faer::sparse::SymbolicSparseColMatRef<'_, usize>) -> Result<Factor> {
+        let solver = |e: faer::sparse::FaerError| StaticError::Solver(format!("{e:?}"));
+        let symbolic =
+            factorize_symbolic_cholesky(pattern, Side::Upper, Default::default(), Default::default())
+                .map_err(solver)?;
+        let par = faer::get_global_parallelism();
+        let factor_scratch =
+            MemBuffer::try_new(symbolic.factorize_numeric_llt_scratch::<f64>(par, Default::default()))
+                .map_err(|e| StaticError::Solver(format!("{e:?}")))?;
+        let solve_scratch = MemBuffer::try_new(symbolic.solve_in_place_scratch::<f64>(1, par))
+            .map_err(|e| StaticError::Solver(format!("{e:?}")))?;
+        let values = vec![0.0; symbolic.len_val()];
+        Ok(Factor { symbolic, values, matrix: None, factor_scratch, solve_scratch })
+    }
+
+    /// Factorises `matrix` (upper triangle), whose values are `values`. On failure the
+    /// factor is invalid and the error is the pivot that was not positive, if that was it.
+    fn factorise(
+        &mut self,
+        matrix: faer::sparse::SparseColMatRef<'_, usize, f64>,
+        values: Vec<f64>,
+    ) -> std::result::Result<(), Option<usize>> {
+        self.matrix = None;
+        let par = faer::get_global_parallelism();
+        self.symbolic
+            .factorize_numeric_llt::<f64>(
+                &mut self.values,
+                matrix,
+                Side::Upper,
+                Default::default(),
+                par,
+                MemStack::new(&mut self.factor_scratch),
+                Default::default(),
+            )
+            .map_err(|e| match e {
+                faer::linalg::cholesky::llt::factor::LltError::NonPositivePivot { index } => Some(index),
+                #[allow(unreachable_patterns)]
+                _ => None,
+            })?;
+        self.matrix = Some(values);
+        Ok(())
+    }
+
+    /// Solves with the factor in place (the factor must be valid).
+    fn solve_in_place(&mut self, rhs: faer::MatMut<'_, f64>) {
+        let par = faer::get_global_parallelism();
+        LltRef::new(&self.symbolic, &self.values).solve_in_place_with_conj(
+            faer::Conj::No,
+            rhs,
+            par,
+            MemStack::new(&mut self.solve_scratch),
+        );
+    }
+}
+
 fn link_springs(link: &Link, track: Option<ContactTrack>) -> Springs {
     let mut s = Springs::default();
     if let Some(b) = link.bond {
