@@ -240,6 +240,9 @@ pub struct StaticRun<'w> {
     factor: Option<Factor>,
     /// Displacement and rotation of every particle: `[ux, uy, th]` per particle.
     u: Vec<f64>,
+    /// `u` at the start of the last load step and the size of that step's prescribed
+    /// displacement increment (for the prediction of the next step's contact states).
+    last_step: Option<(Vec<f64>, f64)>,
     walls: Vec<DVec2>,
     contacts: Vec<Option<ContactTrack>>,
     steps: Vec<StepReport>,
@@ -430,6 +433,7 @@ impl<'w> StaticRun<'w> {
             argsort,
             factor: None,
             u: vec![0.0; 3 * n],
+            last_step: None,
             walls: vec![DVec2::ZERO; world.walls().len()],
             contacts,
             steps: Vec::new(),
@@ -462,6 +466,12 @@ impl<'w> StaticRun<'w> {
     /// The load steps solved so far.
     pub fn steps(&self) -> &[StepReport] {
         &self.steps
+    }
+
+    /// The prescribed displacements: every wall's, then every held degree of freedom's.
+    fn prescribed(&self) -> Vec<f64> {
+        let walls = self.walls.iter().flat_map(|w| [w.x, w.y]);
+        walls.chain(self.held.iter().zip(&self.u).filter(|(h, _)| **h).map(|(_, u)| *u)).collect()
     }
 
     /// Displacement of particle `k` from the world's position (m).
@@ -509,6 +519,7 @@ impl<'w> StaticRun<'w> {
     pub fn solve(&mut self, load: &Load) -> Result<StepReport> {
         let start = Instant::now();
         let step = self.steps.len() + 1;
+        let prescribed_before = self.prescribed();
         let n = self.world.particles().len();
         let nw = self.world.walls().len();
         // Shear state at the start of the step, before the new displacements are prescribed.
@@ -600,10 +611,47 @@ impl<'w> StaticRun<'w> {
                 }
             }
         }
+        // State predictor: from the second step on, the free displacements are extrapolated
+        // from the last step in proportion to the prescribed displacement increments, and the
+        // contact states set from them (not counted as state changes), so that the first
+        // solve starts near the step's own states. Should the predicted states leave the
+        // system unsolvable, the step starts from its own states instead.
+        let increment = self
+            .prescribed()
+            .iter()
+            .zip(&prescribed_before)
+            .map(|(a, b)| (a - b) * (a - b))
+            .sum::<f64>()
+            .sqrt();
+        let u_at_start = self.u.clone();
+        let mut unpredicted = None;
+        if let (ContactMode::ActiveSet, Some((before, last))) = (self.options.contacts, &self.last_step) {
+            if *last > 0.0 && increment > 0.0 {
+                let ratio = increment / last;
+                for (d, free) in self.free.iter().enumerate() {
+                    if free.is_some() {
+                        self.u[d] = u_at_start[d] + ratio * (u_at_start[d] - before[d]);
+                    }
+                }
+                unpredicted = Some(self.contacts.clone());
+                self.update_contacts();
+                for t in self.contacts.iter_mut().flatten() {
+                    t.flips = 0;
+                }
+            }
+        }
         let (mut iterations, mut factorisations) = (0, 0);
         loop {
             iterations += 1;
-            if self.solve_linear(&external, step)? {
+            let solved = match (self.solve_linear(&external, step), unpredicted.take()) {
+                (Err(_), Some(own)) => {
+                    self.contacts = own;
+                    self.u.copy_from_slice(&u_at_start);
+                    self.solve_linear(&external, step)
+                }
+                (solved, _) => solved,
+            };
+            if solved? {
                 factorisations += 1;
             }
             let (changing, settled) = self.update_contacts();
@@ -632,6 +680,7 @@ impl<'w> StaticRun<'w> {
             seconds: start.elapsed().as_secs_f64(),
         };
         self.steps.push(report);
+        self.last_step = Some((u_at_start, increment));
         Ok(report)
     }
 
