@@ -204,7 +204,9 @@ fn summarise(
             .or_default()
             .push(r);
     }
-    let mut csv = String::from("aspect_ratio,paper_N,N,b_um,p,q,density,E_over_E0_mean,E_over_E0_sd,seeds,mori_tanaka,self_consistent\n");
+    let mut csv = String::from(
+        "aspect_ratio,paper_N,N,b_um,p,q,density,E_over_E0_mean,E_over_E0_sd,seeds,mori_tanaka,self_consistent,non_interaction,differential\n",
+    );
     let mut rows = Vec::new();
     for ((ar, n, b), g) in &groups {
         let ratio: Vec<f64> = g.iter().map(|r| r.youngs_modulus / e0[&r.key.seed]).collect();
@@ -213,8 +215,10 @@ fn summarise(
         let density = 3.0 * p + q;
         let mt = homog::mori_tanaka(p, q).unwrap_or(f64::NAN);
         let sc = homog::self_consistent(p, q).unwrap_or(f64::NAN);
+        let ni = homog::non_interaction(p, q).unwrap_or(f64::NAN);
+        let df = homog::differential(p, q).unwrap_or(f64::NAN);
         csv.push_str(&format!(
-            "{ar},{n},{},{b},{p:.6},{q:.6},{density:.6},{m:.5},{sd:.5},{},{mt:.5},{sc:.5}\n",
+            "{ar},{n},{},{b},{p:.6},{q:.6},{density:.6},{m:.5},{sd:.5},{},{mt:.5},{sc:.5},{ni:.5},{df:.5}\n",
             g[0].key.count,
             g.len()
         ));
@@ -222,7 +226,7 @@ fn summarise(
             "aspect_ratio": g[0].key.aspect_ratio, "paper_N": n, "N": g[0].key.count, "b_um": g[0].key.semi_minor * 1e6,
             "p": p, "q": q, "density": density,
             "E_over_E0": {"mean": m, "sd": sd, "seeds": g.len()},
-            "mori_tanaka": mt, "self_consistent": sc,
+            "mori_tanaka": mt, "self_consistent": sc, "non_interaction": ni, "differential": df,
         }));
     }
     let e0s: Vec<f64> = e0.values().copied().collect();
@@ -235,6 +239,7 @@ fn summarise(
         "seeds": e0.keys().collect::<Vec<_>>(),
         "E0_GPa": {"mean": e0m / 1e9, "sd": e0sd / 1e9, "seeds": e0s.len()},
         "modulus": "platen-strain secant-free fit over the strain window of the elastic test",
+        "claims": scheme_claims(&rows),
         "rows": rows,
     });
     crate::provenance::write_summary(dir, summary)?;
@@ -259,6 +264,17 @@ fn summarise(
     let sc = |d: f64| homog::self_consistent(d / 3.0, 0.0).ok().filter(|&y| y >= y_min);
     series.push(curve("Self-consistent (eq 15)", &sc, 5, Kind::Line));
     series.push(curve("Non-interaction", &|d| homog::non_interaction(d / 3.0, 0.0).ok(), 4, Kind::ThinLine));
+    for (k, &ar) in study.aspect_ratios.iter().enumerate() {
+        // The differential scheme depends on the shape (q/p), so it has a curve per Ar.
+        let r = ray(ar);
+        let label = format!("Differential, Ar = {ar}");
+        series.push(curve(
+            &label,
+            &|d| homog::differential(d / (3.0 + r), r * d / (3.0 + r)).ok(),
+            k,
+            Kind::Line,
+        ));
+    }
     for (k, &ar) in study.aspect_ratios.iter().enumerate() {
         let r = ray(ar);
         series.push(curve(
@@ -305,4 +321,75 @@ fn summarise(
         serde_json::json!({"study": study.name, "scale": opts.scale, "runs": runs.len(), "E0_GPa": e0m / 1e9})
     );
     Ok(())
+}
+
+/// Pore density below which the paper calls DEM "close to" Mori-Tanaka and self-consistent,
+/// and above which "somewhat below" Mori-Tanaka (Fig 13's discussion).
+const CLAIM_DENSITIES: (f64, f64) = (0.1, 0.2);
+
+/// The paper's Fig 13 claims in numbers, per aspect ratio: at densities below 0.1 the mean
+/// and largest |E/E0 - scheme| for Mori-Tanaka and self-consistent; at densities of 0.2 and
+/// more the mean E/E0 - Mori-Tanaka and how many settings lie below it.
+fn scheme_claims(rows: &[serde_json::Value]) -> serde_json::Value {
+    let mut by_ar: BTreeMap<String, Vec<&serde_json::Value>> = BTreeMap::new();
+    for r in rows {
+        by_ar.entry(format!("{}", r["aspect_ratio"].as_f64().unwrap_or(f64::NAN))).or_default().push(r);
+    }
+    let f = |r: &serde_json::Value, k: &str| r[k].as_f64().unwrap_or(f64::NAN);
+    let e = |r: &serde_json::Value| r["E_over_E0"]["mean"].as_f64().unwrap_or(f64::NAN);
+    let deviation = |set: &[&serde_json::Value], scheme: &str| {
+        let d: Vec<f64> = set.iter().map(|r| e(r) - f(r, scheme)).filter(|x| x.is_finite()).collect();
+        if d.is_empty() {
+            return serde_json::Value::Null;
+        }
+        let mean = d.iter().sum::<f64>() / d.len() as f64;
+        let largest = d.iter().fold(0.0f64, |m, x| m.max(x.abs()));
+        serde_json::json!({"mean": mean, "largest_abs": largest, "below": d.iter().filter(|x| **x < 0.0).count(), "settings": d.len()})
+    };
+    let out: serde_json::Map<String, serde_json::Value> = by_ar
+        .into_iter()
+        .map(|(ar, set)| {
+            let low: Vec<&serde_json::Value> = set.iter().copied().filter(|r| f(r, "density") < CLAIM_DENSITIES.0).collect();
+            let high: Vec<&serde_json::Value> = set.iter().copied().filter(|r| f(r, "density") >= CLAIM_DENSITIES.1).collect();
+            let claims = serde_json::json!({
+                "low_density": {"below": CLAIM_DENSITIES.0, "mori_tanaka": deviation(&low, "mori_tanaka"), "self_consistent": deviation(&low, "self_consistent")},
+                "high_density": {"from": CLAIM_DENSITIES.1, "mori_tanaka": deviation(&high, "mori_tanaka"), "differential": deviation(&high, "differential")},
+            });
+            (ar, claims)
+        })
+        .collect();
+    serde_json::Value::Object(out)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::scheme_claims;
+
+    #[test]
+    fn the_claims_split_the_settings_at_the_paper_densities() {
+        let row = |density: f64, e: f64, mt: f64| {
+            serde_json::json!({"aspect_ratio": 0.5, "density": density, "E_over_E0": {"mean": e},
+                "mori_tanaka": mt, "self_consistent": 1.0 - density, "differential": mt - 0.01})
+        };
+        // Two low settings (0.02 above and 0.01 below MT), one between, two high below MT.
+        let rows = [
+            row(0.05, 0.97, 0.95),
+            row(0.08, 0.91, 0.92),
+            row(0.15, 0.5, 0.87),
+            row(0.2, 0.8, 0.83),
+            row(0.3, 0.7, 0.76),
+        ];
+        let c = &scheme_claims(&rows)["0.5"];
+        let low = &c["low_density"]["mori_tanaka"];
+        assert_eq!(low["settings"], 2);
+        assert!(
+            (low["mean"].as_f64().unwrap() - 0.005).abs() < 1e-12
+                && (low["largest_abs"].as_f64().unwrap() - 0.02).abs() < 1e-12
+        );
+        let high = &c["high_density"]["mori_tanaka"];
+        assert_eq!((high["settings"].as_u64(), high["below"].as_u64()), (Some(2), Some(2)));
+        assert!((high["mean"].as_f64().unwrap() + 0.045).abs() < 1e-12);
+        // Self-consistent at 0.05 is 0.95 and at 0.08 0.92: deviations +0.02 and -0.01.
+        assert!((c["low_density"]["self_consistent"]["mean"].as_f64().unwrap() - 0.005).abs() < 1e-12);
+    }
 }
