@@ -811,12 +811,17 @@ impl<'w> StaticRun<'w> {
                 _ => ContactState::Slip,
             };
             // A contact that has changed its state `FLIP_LIMIT` times in this step (cycling
-            // between two states that each call for the other) keeps its state.
-            let state = if state != t.state && t.flips >= FLIP_LIMIT { t.state } else { state };
+            // between two states that each call for the other) keeps its state; kept sliding,
+            // it also keeps its sliding direction (its trial force may point either way, and
+            // following it would reverse the sliding force with every solve).
+            let frozen = t.flips >= FLIP_LIMIT;
+            let state = if state != t.state && frozen { t.state } else { state };
+            let direction =
+                if frozen && t.state == ContactState::Slip && t.shear != 0.0 { t.shear } else { stick_shear };
             let (normal, shear) = match state {
                 ContactState::Open => (0.0, 0.0),
                 ContactState::Stick => (normal, stick_shear),
-                ContactState::Slip => (normal, (c.friction * normal).copysign(stick_shear)),
+                ContactState::Slip => (normal, (c.friction * normal).copysign(direction)),
             };
             let mut flips = t.flips;
             if state != t.state {
