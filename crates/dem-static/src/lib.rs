@@ -22,7 +22,11 @@
 //! step repeats the solve with the contact states updated until they settle: a contact
 //! whose normal force would turn tensile opens, a gap that would overlap closes, and a
 //! contact whose shear force would exceed `mu Fn` slides (its shear force held at `mu Fn`,
-//! without shear stiffness). [`ContactMode::InitialTangent`] keeps the states of the start.
+//! without shear stiffness). A state changes only when its condition holds by more than
+//! [`StaticOptions::tolerance`] x the largest contact normal force (a sliding contact whose
+//! shear falls below the limit sticks at once), and from the second load step on the states
+//! start from a prediction extrapolated from the last step. [`ContactMode::InitialTangent`]
+//! keeps the states of the start.
 //!
 //! Before each factorisation the network is checked: a particle with a free degree of
 //! freedom that nothing holds, or a body whose rigid motion no wall or fixity resists, is
