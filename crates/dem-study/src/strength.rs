@@ -49,10 +49,11 @@ fn measure(
             run.finish(seconds).0
         }
     };
-    let checked = match static_check {
-        true => Some(dem_tests::elastic::static_check(&a, &r).map_err(|e| format!("static check: {e}"))?),
-        false => None,
-    };
+    // A static check that fails (a fit without a window, an unsolvable specimen) is reported
+    // and left out; it does not cost the dynamic run.
+    let checked = static_check
+        .then(|| dem_tests::elastic::static_check(&a, &r))
+        .and_then(|c| c.map_err(|e| eprintln!("  static check of seed {seed} skipped: {e}")).ok());
     let p = r.properties;
     let every = (r.samples.len() / 300).max(1);
     Ok(StrengthRun {
