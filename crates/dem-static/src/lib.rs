@@ -65,7 +65,7 @@ pub use error::{Result, StaticError};
 /// Revision of what the solver computes: bumped by any change that alters the result of the
 /// same inputs (not by a change of speed alone). Caches of static results carry it in their
 /// fingerprint, and a recorded static check names it.
-pub const SOLVER_REVISION: u32 = 4;
+pub const SOLVER_REVISION: u32 = 5;
 pub use solver::{
     solve_ramped, BondForce, ContactForce, ContactMode, ContactState, FloatingPolicy, Load,
     ParticleDisplacement, PointLoad, StaticOptions, StaticRun, StepReport,

@@ -60,7 +60,8 @@ pub fn run(study: &ModulusStudy, opts: &StudyOptions, source: &Path, dir: &Path)
         ModulusMethod::Dynamic => material::cache_fingerprint(material.as_ref(), &settings),
         ModulusMethod::Static => {
             let solver = dem_tests::elastic::SOLVER_REVISION;
-            material::cache_fingerprint(material.as_ref(), &(settings, "static", STATIC_LOAD_STEPS, solver))
+            let steps = ("first step to window_from", STATIC_LOAD_STEPS);
+            material::cache_fingerprint(material.as_ref(), &(settings, "static", steps, solver))
         }
     };
     let cache = dir.join(format!("cache-{}-{fp}", opts.scale));
@@ -129,9 +130,11 @@ pub fn run(study: &ModulusStudy, opts: &StudyOptions, source: &Path, dir: &Path)
     }
 }
 
-/// Load steps of a static run over the test's strain (the window then holds the steps at
-/// or above `window_from`).
-pub const STATIC_LOAD_STEPS: usize = 6;
+/// Load steps of a static run: the first to the fit window's lower end `window_from`, the
+/// others evenly from there to the test's strain, so that every step lies in the window.
+/// (Six even steps from zero fit the same four strains, at 34 factorisations of a 67k-disk
+/// specimen against 20, and E within 5e-4 of these.)
+pub const STATIC_LOAD_STEPS: usize = 4;
 
 /// Carves `pores` from a copy of the specimen and measures its modulus by `method`;
 /// `setting` is (aspect ratio, count, paper count, semi-minor axis).
@@ -164,7 +167,9 @@ fn measure(
             let cfg = StaticUcsConfig {
                 strain: test.strain,
                 load_steps: STATIC_LOAD_STEPS,
-                window: (test.window_from, test.strain),
+                first_strain: (test.window_from > 0.0).then_some(test.window_from),
+                // Every step: the seating strain may lift the last one above `strain`.
+                window: (test.window_from, 1.0),
                 ..StaticUcsConfig::default()
             };
             let r = run_static_ucs(&a, &cfg).map_err(|e| e.to_string())?;
