@@ -812,9 +812,9 @@ impl<'w> StaticRun<'w> {
             };
             // A contact that has changed its state or reversed its sliding `FLIP_LIMIT` times
             // in this step (cycling between two states that each call for the other) keeps
-            // its state; kept sliding,
-            // it also keeps its sliding direction (its trial force may point either way, and
-            // following it would reverse the sliding force with every solve).
+            // its state; kept sliding, it also keeps its sliding direction (its trial force
+            // may point either way, and following it would reverse the sliding force with
+            // every solve).
             let frozen = t.flips >= FLIP_LIMIT;
             let state = if state != t.state && frozen { t.state } else { state };
             let direction =
@@ -825,16 +825,14 @@ impl<'w> StaticRun<'w> {
                 ContactState::Slip => (normal, (c.friction * normal).copysign(direction)),
             };
             let mut flips = t.flips;
-            // A reversal of the sliding direction counts as a flip too: a contact with a
-            // near-zero trial shear may otherwise reverse with every solve and never settle.
-            let reversed =
-                state == ContactState::Slip && t.state == ContactState::Slip && shear * t.shear < 0.0;
             if state != t.state {
                 changing += 1;
                 flips += 1;
             } else if state == ContactState::Slip {
                 largest_change = largest_change.max((shear - t.shear).abs());
-                if reversed {
+                // A reversal of the sliding direction counts as a flip too: a contact with a
+                // near-zero trial shear may otherwise reverse with every solve and never settle.
+                if shear * t.shear < 0.0 {
                     flips += 1;
                 }
             }

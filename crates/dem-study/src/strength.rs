@@ -51,9 +51,14 @@ fn measure(
     };
     // A static check that fails (a fit without a window, an unsolvable specimen) is reported
     // and left out; it does not cost the dynamic run.
-    let checked = static_check
-        .then(|| dem_tests::elastic::static_check(&a, &r))
-        .and_then(|c| c.map_err(|e| eprintln!("  static check of seed {seed} skipped: {e}")).ok());
+    let checked = match static_check.then(|| dem_tests::elastic::static_check(&a, &r)) {
+        Some(Ok(check)) => Some(check),
+        Some(Err(e)) => {
+            eprintln!("  static check of seed {seed} skipped: {e}");
+            None
+        }
+        None => None,
+    };
     let p = r.properties;
     let every = (r.samples.len() / 300).max(1);
     Ok(StrengthRun {
