@@ -221,6 +221,64 @@ struct ContactTrack {
     shear_deformation_at_start: f64,
 }
 
+impl ContactTrack {
+    /// The contact's state and forces after an active-set iteration, from its trial normal
+    /// force and its trial shear force if it stuck (`stick_shear`); `follows`: whether its
+    /// state may change in this mode. Returns the new track and, if it kept sliding, how far
+    /// its sliding force moved.
+    fn next(
+        self,
+        normal: f64,
+        stick_shear: f64,
+        friction: f64,
+        band: f64,
+        follows: bool,
+    ) -> (ContactTrack, Option<f64>) {
+        let t = self;
+        // Opening, closing and starting to slide need a margin of `band`; a sliding
+        // contact whose shear force falls below the limit sticks at once (it may
+        // otherwise keep reversing its direction).
+        let open_margin = if t.state == ContactState::Open { band } else { -band };
+        let stick_margin = if t.state == ContactState::Stick { band } else { 0.0 };
+        let state = if !follows {
+            t.state
+        } else if normal <= open_margin {
+            ContactState::Open
+        } else if friction > 0.0 && stick_shear.abs() <= friction * normal + stick_margin {
+            ContactState::Stick
+        } else {
+            ContactState::Slip
+        };
+        // A contact that has changed its state or reversed its sliding `FLIP_LIMIT` times
+        // in this step (cycling between two states that each call for the other) keeps
+        // its state; kept sliding, it also keeps its sliding direction (its trial force
+        // may point either way, and following it would reverse the sliding force with
+        // every solve).
+        let frozen = t.flips >= FLIP_LIMIT;
+        let state = if state != t.state && frozen { t.state } else { state };
+        let direction =
+            if frozen && t.state == ContactState::Slip && t.shear != 0.0 { t.shear } else { stick_shear };
+        let (normal, shear) = match state {
+            ContactState::Open => (0.0, 0.0),
+            ContactState::Stick => (normal, stick_shear),
+            ContactState::Slip => (normal, (friction * normal).copysign(direction)),
+        };
+        let mut flips = t.flips;
+        let mut sliding_change = None;
+        if state != t.state {
+            flips += 1;
+        } else if state == ContactState::Slip {
+            sliding_change = Some((shear - t.shear).abs());
+            // A reversal of the sliding direction counts as a flip too: a contact with a
+            // near-zero trial shear may otherwise reverse with every solve and never settle.
+            if shear * t.shear < 0.0 {
+                flips += 1;
+            }
+        }
+        (ContactTrack { state, flips, normal, shear, ..t }, sliding_change)
+    }
+}
+
 /// A static solve in progress on a world: the network at the world's geometry, the free
 /// degrees of freedom, the symbolic factorisation (shared by every solve) and the state
 /// reached by the load steps so far. The world itself is not changed.
@@ -797,47 +855,15 @@ impl<'w> StaticRun<'w> {
             let stick_shear = t.shear_at_start - c.shear * (e[1] - t.shear_deformation_at_start);
             // The platens' contacts are boundary conditions: they follow the load in both modes.
             let follows = mode == ContactMode::ActiveSet || matches!(self.links[l].i, Body::Wall(_));
-            // Opening, closing and starting to slide need a margin of `band`; a sliding
-            // contact whose shear force falls below the limit sticks at once (it may
-            // otherwise keep reversing its direction).
-            let open_margin = if t.state == ContactState::Open { band } else { -band };
-            let stick_margin = if t.state == ContactState::Stick { band } else { 0.0 };
-            let state = match mode {
-                _ if !follows => t.state,
-                _ if normal <= open_margin => ContactState::Open,
-                _ if c.friction > 0.0 && stick_shear.abs() <= c.friction * normal + stick_margin => {
-                    ContactState::Stick
-                }
-                _ => ContactState::Slip,
-            };
-            // A contact that has changed its state or reversed its sliding `FLIP_LIMIT` times
-            // in this step (cycling between two states that each call for the other) keeps
-            // its state; kept sliding, it also keeps its sliding direction (its trial force
-            // may point either way, and following it would reverse the sliding force with
-            // every solve).
-            let frozen = t.flips >= FLIP_LIMIT;
-            let state = if state != t.state && frozen { t.state } else { state };
-            let direction =
-                if frozen && t.state == ContactState::Slip && t.shear != 0.0 { t.shear } else { stick_shear };
-            let (normal, shear) = match state {
-                ContactState::Open => (0.0, 0.0),
-                ContactState::Stick => (normal, stick_shear),
-                ContactState::Slip => (normal, (c.friction * normal).copysign(direction)),
-            };
-            let mut flips = t.flips;
-            if state != t.state {
+            let (next, sliding_change) = t.next(normal, stick_shear, c.friction, band, follows);
+            if next.state != t.state {
                 changing += 1;
-                flips += 1;
-            } else if state == ContactState::Slip {
-                largest_change = largest_change.max((shear - t.shear).abs());
-                // A reversal of the sliding direction counts as a flip too: a contact with a
-                // near-zero trial shear may otherwise reverse with every solve and never settle.
-                if shear * t.shear < 0.0 {
-                    flips += 1;
-                }
             }
-            largest_normal = largest_normal.max(normal.abs());
-            self.contacts[l] = Some(ContactTrack { state, flips, normal, shear, ..t });
+            if let Some(change) = sliding_change {
+                largest_change = largest_change.max(change);
+            }
+            largest_normal = largest_normal.max(next.normal.abs());
+            self.contacts[l] = Some(next);
         }
         (changing, largest_change <= self.options.tolerance * largest_normal)
     }
@@ -1129,4 +1155,82 @@ pub fn solve_ramped<'w>(
         run.solve(&load.scaled(s as f64 / steps as f64))?;
     }
     Ok(run)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::{ContactState, ContactTrack, FLIP_LIMIT};
+
+    fn sliding(shear: f64) -> ContactTrack {
+        ContactTrack {
+            state: ContactState::Slip,
+            flips: 0,
+            normal: 1.0,
+            shear,
+            shear_at_start: 0.0,
+            shear_deformation_at_start: 0.0,
+        }
+    }
+
+    #[test]
+    fn a_sliding_contact_that_keeps_reversing_keeps_its_direction_after_the_flip_limit() {
+        // Friction 0.5 on a normal force of 1 N: the sliding force is 0.5 N. The trial shear
+        // (1 N) points the other way at every iteration, so each iteration reverses it.
+        let (mu, normal) = (0.5, 1.0);
+        let mut t = sliding(mu * normal);
+        for k in 1..=FLIP_LIMIT {
+            let trial = if k % 2 == 1 { -1.0 } else { 1.0 };
+            let (next, change) = t.next(normal, trial, mu, 0.0, true);
+            assert_eq!(next.state, ContactState::Slip);
+            assert_eq!(next.shear, (mu * normal).copysign(trial), "iteration {k}");
+            assert_eq!(change, Some(2.0 * mu * normal), "iteration {k}");
+            assert_eq!(next.flips, k, "a reversal counts as a flip");
+            t = next;
+        }
+        // At the limit the direction stays, whichever way the trial shear points.
+        let kept = t.shear;
+        for trial in [-1.0, 1.0, -1.0] {
+            let (next, change) = t.next(normal, trial, mu, 0.0, true);
+            assert_eq!((next.state, next.shear), (ContactState::Slip, kept));
+            assert_eq!(change, Some(0.0), "a settled sliding force");
+            t = next;
+        }
+        assert_eq!(t.flips, FLIP_LIMIT);
+    }
+
+    #[test]
+    fn a_contact_cycling_between_states_is_kept_in_its_state_after_the_flip_limit() {
+        // A trial shear just below and just above the friction limit, by turns: stick, slip,
+        // stick, ... until the limit, then it stays where it is.
+        let (mu, normal) = (0.5, 1.0);
+        let mut t = ContactTrack { state: ContactState::Stick, ..sliding(0.0) };
+        for k in 1..=FLIP_LIMIT + 3 {
+            let trial = if t.state == ContactState::Stick { 0.6 } else { 0.4 };
+            let (next, _) = t.next(normal, trial, mu, 0.0, true);
+            if k <= FLIP_LIMIT {
+                assert_ne!(next.state, t.state, "iteration {k} changes the state");
+                assert_eq!(next.flips, k);
+            } else {
+                assert_eq!(next.state, t.state, "iteration {k} keeps the state");
+                assert_eq!(next.flips, FLIP_LIMIT);
+            }
+            t = next;
+        }
+        // A contact not allowed to follow (dynamic-tangent mode, between particles) never moves.
+        let (next, _) =
+            ContactTrack { state: ContactState::Stick, ..sliding(0.0) }.next(-1.0, 9.0, mu, 0.0, false);
+        assert_eq!((next.state, next.flips), (ContactState::Stick, 0));
+    }
+
+    #[test]
+    fn opening_and_closing_need_the_margin() {
+        let t = ContactTrack { state: ContactState::Open, normal: 0.0, ..sliding(0.0) };
+        // A closed contact opens only past -band; an open one closes only past +band.
+        assert_eq!(t.next(0.05, 0.0, 0.5, 0.1, true).0.state, ContactState::Open);
+        assert_eq!(t.next(0.2, 0.0, 0.5, 0.1, true).0.state, ContactState::Stick);
+        let closed = ContactTrack { state: ContactState::Stick, ..t };
+        assert_eq!(closed.next(-0.05, 0.0, 0.5, 0.1, true).0.state, ContactState::Stick);
+        let (opened, _) = closed.next(-0.2, 0.0, 0.5, 0.1, true);
+        assert_eq!((opened.state, opened.normal, opened.shear), (ContactState::Open, 0.0, 0.0));
+    }
 }
