@@ -6,9 +6,10 @@
 use crate::material;
 use crate::pores::{placed, pore_settings, setting_cost, PoreRunKey};
 use crate::recipe::carve_pores;
+use crate::records::Records;
 use crate::run_file::write_text;
 use crate::runner::shard_outcome;
-use crate::runner::{run_jobs, Job};
+use crate::runner::{run_jobs_recorded, Job};
 use crate::spec::{ModulusMethod, ModulusStudy, PoreScale};
 use crate::specimens::LazySpecimen;
 use crate::stats::mean_sd;
@@ -53,19 +54,36 @@ pub fn run(study: &ModulusStudy, opts: &StudyOptions, source: &Path, dir: &Path)
     // Every run is a UCS run: the UCS set-up revision is part of the cache's fingerprint.
     let test = study.test.at(scale);
     let material = material::resolve(scale.material_or(study.material.as_deref()), source)?;
-    let settings = (scale, &study.aspect_ratios, &study.pores, &test, dem_tests::ucs::SETUP_REVISION);
+    // Whether a scale keeps records does not change its runs, so not their fingerprint.
+    let fingerprinted = PoreScale { records: false, ..scale.clone() };
+    let settings =
+        (&fingerprinted, &study.aspect_ratios, &study.pores, &test, dem_tests::ucs::SETUP_REVISION);
     let method = study.method;
     // The dynamic runs keep the fingerprint they had before the static method existed.
-    let fp = match method {
-        ModulusMethod::Dynamic => material::cache_fingerprint(material.as_ref(), &settings),
+    let fingerprint_at = |revision: u32| match method {
+        ModulusMethod::Dynamic => material::cache_fingerprint_at(material.as_ref(), &settings, revision),
         ModulusMethod::Static => {
             let solver = dem_tests::elastic::SOLVER_REVISION;
             let steps = ("first step to window_from", STATIC_LOAD_STEPS);
-            material::cache_fingerprint(material.as_ref(), &(settings, "static", steps, solver))
+            let static_settings = (settings, "static", steps, solver);
+            material::cache_fingerprint_at(material.as_ref(), &static_settings, revision)
         }
     };
+    let fp = fingerprint_at(crate::fingerprint::RESULTS_REVISION);
     let cache = dir.join(format!("cache-{}-{fp}", opts.scale));
     std::fs::create_dir_all(cache.join("specimens")).map_err(|e| e.to_string())?;
+    // Committed records, named as the strength studies' are (a modulus run is compact already).
+    let records = scale.records.then(|| {
+        let name = format!("{}-{}", study.name, opts.scale);
+        Records::new(&opts.records, &name, fingerprint_at, &opts.accept_revisions, ModulusRun::clone)
+    });
+    if let Some(r) = &records {
+        eprintln!("records of finished runs: {}", r.dir.display());
+    }
+    // A run already in the cache or the records needs no specimen and no placement check.
+    let finished = |id: &str| {
+        cache.join("runs").join(format!("{id}.json")).is_file() || records.as_ref().is_some_and(|r| r.has(id))
+    };
     eprintln!(
         "study {} at scale '{}': {} seed(s), specimen {:.1} x {:.1} mm at resolution {}",
         study.name,
@@ -89,7 +107,7 @@ pub fn run(study: &ModulusStudy, opts: &StudyOptions, source: &Path, dir: &Path)
             work: Box::new(move || measure(&*asm.get()?, &[], test, method, seed, (0.0, 0, 0, 0.0))),
         });
         for setting in pore_settings(&study.aspect_ratios, scale, seed)? {
-            if validate {
+            if validate && !finished(&setting.id) {
                 placed(&*lazy.get()?, &setting, &study.pores, source)?;
             }
             let lazy = lazy.clone();
@@ -110,7 +128,7 @@ pub fn run(study: &ModulusStudy, opts: &StudyOptions, source: &Path, dir: &Path)
     }
     let total = jobs.len();
     eprintln!("{total} elastic runs on {} job thread(s); finished runs are reused", opts.jobs);
-    let results = run_jobs(&cache, jobs, opts)?;
+    let results = run_jobs_recorded(&cache, jobs, opts, records.as_ref())?;
     let failed: Vec<String> = results.iter().filter(|r| r.1.is_err()).map(|r| r.0.clone()).collect();
     let runs: Vec<ModulusRun> = results.into_iter().filter_map(|r| r.1.ok()).collect();
     if !opts.summarises() {

@@ -228,4 +228,29 @@ mod tests {
         }
         let _ = std::fs::remove_dir_all(&out);
     }
+
+    #[test]
+    fn the_committed_full_scale_records_give_fig13_without_computing_a_run() {
+        let out = std::env::temp_dir().join(format!("dem-study-fig13-records-{}", std::process::id()));
+        let _ = std::fs::remove_dir_all(&out);
+        let opts = crate::StudyOptions { merge: true, ..crate::StudyOptions::local("full", None, 1) };
+        crate::catalogue::run_named("fig13", &opts, &out).expect("fig13 --scale full from the records");
+        let text = std::fs::read_to_string(out.join("fig13/summary.json")).unwrap();
+        let summary: serde_json::Value = serde_json::from_str(&text).unwrap();
+        let rows = summary["rows"].as_array().unwrap();
+        // 3 aspect ratios x 5 counts x 4 semi-minor axes, each at five seeds.
+        assert_eq!(rows.len(), 60, "{text}");
+        assert_eq!(summary["E0_GPa"]["seeds"], 5);
+        for r in rows {
+            assert_eq!(r["E_over_E0"]["seeds"], 5, "{r}");
+            let (e, density) = (r["E_over_E0"]["mean"].as_f64().unwrap(), r["density"].as_f64().unwrap());
+            assert!(e > 0.3 && e < 1.0, "{r}");
+            // Dilute pores: within 0.05 of Mori-Tanaka, computed here from p and q.
+            if density < 0.05 {
+                let mt = homog::mori_tanaka(r["p"].as_f64().unwrap(), r["q"].as_f64().unwrap()).unwrap();
+                assert!((e - mt).abs() < 0.05, "E/E0 {e} against Mori-Tanaka {mt}: {r}");
+            }
+        }
+        let _ = std::fs::remove_dir_all(&out);
+    }
 }
