@@ -207,16 +207,23 @@ mod tests {
         let _ = std::fs::remove_dir_all(&root);
     }
 
-    #[test]
-    fn the_committed_full_scale_records_give_fig7_without_computing_a_run() {
-        // Merge mode computes nothing: a run missing from the records (or recorded under
-        // other settings, so under another fingerprint) fails the study instead.
-        let out = std::env::temp_dir().join(format!("dem-study-fig7-records-{}", std::process::id()));
+    /// The summary (parsed, and its text) of `study --scale full` in merge mode. Merge mode
+    /// computes nothing: a run missing from the records (or recorded under other settings, so
+    /// under another fingerprint) fails the study instead.
+    fn full_scale_summary_from_records(study: &str) -> (serde_json::Value, String) {
+        let out = std::env::temp_dir().join(format!("dem-study-{study}-records-{}", std::process::id()));
         let _ = std::fs::remove_dir_all(&out);
         let opts = crate::StudyOptions { merge: true, ..crate::StudyOptions::local("full", None, 1) };
-        crate::catalogue::run_named("fig7", &opts, &out).expect("fig7 --scale full from the records");
-        let text = std::fs::read_to_string(out.join("fig7/summary.json")).unwrap();
-        let summary: serde_json::Value = serde_json::from_str(&text).unwrap();
+        crate::catalogue::run_named(study, &opts, &out)
+            .unwrap_or_else(|e| panic!("{study} --scale full from the records: {e}"));
+        let text = std::fs::read_to_string(out.join(study).join("summary.json")).unwrap();
+        let _ = std::fs::remove_dir_all(&out);
+        (serde_json::from_str(&text).unwrap(), text)
+    }
+
+    #[test]
+    fn the_committed_full_scale_records_give_fig7_without_computing_a_run() {
+        let (summary, text) = full_scale_summary_from_records("fig7");
         let points = summary["points"].as_array().unwrap();
         // Five seeds of the intact specimen and of N = 30, b2 = 30 um at three aspect ratios.
         assert_eq!(points.len(), 20, "{text}");
@@ -226,17 +233,11 @@ mod tests {
             assert!(ucs > 500.0 && ucs < 3000.0, "{p}");
             assert!(["A", "B", "C"].contains(&p["mode"].as_str().unwrap()), "{p}");
         }
-        let _ = std::fs::remove_dir_all(&out);
     }
 
     #[test]
     fn the_committed_full_scale_records_give_fig13_without_computing_a_run() {
-        let out = std::env::temp_dir().join(format!("dem-study-fig13-records-{}", std::process::id()));
-        let _ = std::fs::remove_dir_all(&out);
-        let opts = crate::StudyOptions { merge: true, ..crate::StudyOptions::local("full", None, 1) };
-        crate::catalogue::run_named("fig13", &opts, &out).expect("fig13 --scale full from the records");
-        let text = std::fs::read_to_string(out.join("fig13/summary.json")).unwrap();
-        let summary: serde_json::Value = serde_json::from_str(&text).unwrap();
+        let (summary, text) = full_scale_summary_from_records("fig13");
         let rows = summary["rows"].as_array().unwrap();
         // 3 aspect ratios x 5 counts x 4 semi-minor axes, each at five seeds.
         assert_eq!(rows.len(), 60, "{text}");
@@ -251,6 +252,5 @@ mod tests {
                 assert!((e - mt).abs() < 0.05, "E/E0 {e} against Mori-Tanaka {mt}: {r}");
             }
         }
-        let _ = std::fs::remove_dir_all(&out);
     }
 }
