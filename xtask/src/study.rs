@@ -57,6 +57,11 @@ pub struct StudyArgs {
     /// (the figure and summary then say so).
     #[arg(long)]
     accept_revision: Option<u32>,
+    /// Recompute the runs whose committed records predate record version 2 (no cracks, no
+    /// displacement fields); each new record replaces the old one only if it reproduces it
+    /// in every old field.
+    #[arg(long)]
+    upgrade_records: bool,
     /// Slurm job arrays instead of a local run (`--slurm`, see docs/cluster.md).
     #[command(flatten)]
     slurm: SlurmArgs,
@@ -104,6 +109,7 @@ pub fn run(args: StudyArgs) -> CmdResult {
             dem_study::project_root().join(&args.records)
         },
         accept_revisions: args.accept_revision.into_iter().collect(),
+        upgrade_records: args.upgrade_records,
         ..StudyOptions::local(&args.scale, args.seeds, args.jobs)
     };
     let name = match (args.name.as_str(), &args.target) {

@@ -13,6 +13,7 @@ pub const STUDIES: &[(&str, &str)] = &[
     ("fig7", "Fig 7: crack maps for Ar = 1, 0.5, 0.2 at N = 30, p = 0.0212, with the failure mode (studies/fig7.json)"),
     ("fig8", "Fig 8: failure-mode map over 1/Ar and p, regions A/B/C with the seed spread (studies/fig8.json)"),
     ("fig8-shear", "Fig 8 with shear-capable bonds (studies/materials/calibrated-shear.json; studies/fig8-shear.json)"),
+    ("modes-blind", "Unseen full-size runs (seeds 6-9; intact, Ar = 0.5 at N = 10, 30, 50, b2 = 40 um) for the blind check of the mode readings (studies/modes-blind.json, docs/modes.md)"),
     ("modes-low-p", "Failure modes of intact and low-porosity (p < 0.01) 2 x 4 mm specimens, shear-capable bonds (studies/modes-low-p.json)"),
     ("fig9", "Fig 9: stress-strain and crack-count curves per aspect ratio (studies/fig9.json, runs of fig11)"),
     ("fig11", "Fig 11: compressive strength against pore content for Ar = 1, 0.5, 0.2 (studies/fig11.json)"),
@@ -39,8 +40,8 @@ pub fn run_named(name: &str, opts: &StudyOptions, out: &Path) -> CmdResult {
             Ok(())
         }
         "table4" => table4::run(&out.join("table4")),
-        "table1" | "fig5" | "fig5-shear" | "fig7" | "fig8" | "fig8-shear" | "modes-low-p" | "fig9"
-        | "fig11" | "fig12" | "fig13" | "resolution" => {
+        "table1" | "fig5" | "fig5-shear" | "fig7" | "fig8" | "fig8-shear" | "modes-blind" | "modes-low-p"
+        | "fig9" | "fig11" | "fig12" | "fig13" | "resolution" => {
             run_file(&crate::project_root().join(format!("studies/{name}.json")), &opts, out)
         }
         other if Path::new(other).is_file() => run_file(Path::new(other), &opts, out),

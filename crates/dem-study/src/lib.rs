@@ -11,6 +11,7 @@
 pub mod calibration;
 pub mod catalogue;
 pub mod cost;
+pub mod crack_list;
 pub mod failure;
 pub mod fingerprint;
 pub mod input;

@@ -47,6 +47,10 @@ pub struct StudyOptions {
     pub records: PathBuf,
     /// Older results revisions whose records are accepted.
     pub accept_revisions: Vec<u32>,
+    /// Recompute the runs whose committed records lack what this record version keeps (a
+    /// strength run's cracks and displacement fields), replacing each record only if the
+    /// recomputation reproduces it ([`records::Records::upgrading`]).
+    pub upgrade_records: bool,
 }
 
 impl StudyOptions {
@@ -64,6 +68,7 @@ impl StudyOptions {
             tests: None,
             records: crate::project_root().join(records::DEFAULT_DIR),
             accept_revisions: Vec::new(),
+            upgrade_records: false,
         }
     }
 

@@ -10,8 +10,12 @@ use std::sync::atomic::{AtomicUsize, Ordering};
 
 /// Format name of record files.
 pub const RECORD_FORMAT: &str = "ceramdem-record";
-/// Version of the record file format.
-pub const RECORD_VERSION: u32 = 1;
+/// Version of the record file format: 2 keeps a strength run's cracks and displacement
+/// fields; version 1 records (without them) still load.
+pub const RECORD_VERSION: u32 = 2;
+
+/// The oldest record version this build reads.
+pub const OLDEST_RECORD_VERSION: u32 = 1;
 
 /// The folder under the project root that holds the committed records by default.
 pub const DEFAULT_DIR: &str = "studies/results";
@@ -55,6 +59,18 @@ pub struct Records<T> {
     pub compact: fn(&T) -> T,
     /// How many runs were taken from an accepted older revision.
     pub older_used: AtomicUsize,
+    /// With [`Records::upgrading`]: whether a record holds all that this version keeps, and
+    /// the check that a recomputed run reproduces an old record.
+    pub upgrade: Option<Upgrade<T>>,
+}
+
+/// How records written by older code are recomputed in place ([`Records::upgrading`]).
+pub struct Upgrade<T> {
+    /// Whether a record holds everything this version keeps (else it is recomputed).
+    pub complete: fn(&T) -> bool,
+    /// `Ok` if the recomputed run (second) reproduces the old record (first) in every old
+    /// field; the error names the fields that differ.
+    pub same: fn(&T, &T) -> Result<(), String>,
 }
 
 impl<T: Serialize + DeserializeOwned> Records<T> {
@@ -75,7 +91,23 @@ impl<T: Serialize + DeserializeOwned> Records<T> {
             accepted: accept.iter().filter(|&&r| r != current).map(|&r| (r, dir_of(r))).collect(),
             compact,
             older_used: AtomicUsize::new(0),
+            upgrade: None,
         }
+    }
+
+    /// These records, with every record that `complete` finds lacking recomputed: such a run
+    /// counts as missing, and its new record replaces the old one only if `same` finds the
+    /// recomputation equal in every old field (otherwise the old record stays and the run
+    /// fails with the differing fields named).
+    pub fn upgrading(self, complete: fn(&T) -> bool, same: fn(&T, &T) -> Result<(), String>) -> Records<T> {
+        Records { upgrade: Some(Upgrade { complete, same }), ..self }
+    }
+
+    /// Whether the record of `id` is to be recomputed ([`Records::upgrading`]).
+    pub fn needs_upgrade(&self, id: &str) -> bool {
+        self.upgrade.as_ref().is_some_and(|u| {
+            read_record::<T>(&Self::path(&self.dir, id)).is_some_and(|r| !(u.complete)(&r.run))
+        })
     }
 
     fn path(dir: &Path, id: &str) -> PathBuf {
@@ -106,11 +138,17 @@ impl<T: Serialize + DeserializeOwned> Records<T> {
         None
     }
 
-    /// Writes the compact record of `run` unless this revision's record exists already.
+    /// Writes the compact record of `run` unless this revision's record exists already (or,
+    /// upgrading, replaces an incomplete record that `run` reproduces).
     pub fn write(&self, id: &str, run: &T) -> Result<(), String> {
         let path = Self::path(&self.dir, id);
         if path.is_file() {
-            return Ok(());
+            let Some(u) = &self.upgrade else { return Ok(()) };
+            let Some(old) = read_record::<T>(&path) else { return Ok(()) };
+            if (u.complete)(&old.run) {
+                return Ok(());
+            }
+            (u.same)(&old.run, run).map_err(|e| format!("{}: upgrade refused: {e}", path.display()))?;
         }
         std::fs::create_dir_all(&self.dir).map_err(|e| format!("{}: {e}", self.dir.display()))?;
         let record = Record {
@@ -122,11 +160,86 @@ impl<T: Serialize + DeserializeOwned> Records<T> {
     }
 }
 
-/// Reads a record file; `None` if it is missing, damaged or not a record.
+/// Reads a record file of any version from [`OLDEST_RECORD_VERSION`] to [`RECORD_VERSION`];
+/// `None` if it is missing, damaged or not a record.
 pub fn read_record<T: DeserializeOwned>(path: &Path) -> Option<Record<T>> {
     let text = std::fs::read_to_string(path).ok()?;
-    let json = dem_core::files::unseal(path, &text, RECORD_FORMAT, RECORD_VERSION).ok()?;
+    let json = (OLDEST_RECORD_VERSION..=RECORD_VERSION)
+        .rev()
+        .find_map(|v| dem_core::files::unseal(path, &text, RECORD_FORMAT, v).ok())?;
     serde_json::from_str(json).ok()
+}
+
+/// The version of the record file at `path`, if it is a readable record.
+pub fn record_version(path: &Path) -> Option<u32> {
+    let text = std::fs::read_to_string(path).ok()?;
+    (OLDEST_RECORD_VERSION..=RECORD_VERSION)
+        .rev()
+        .find(|&v| dem_core::files::unseal(path, &text, RECORD_FORMAT, v).is_ok())
+}
+
+/// The top-level fields, other than `ignored`, in which the JSON forms of `old` and `new`
+/// differ; a field `old` lacks is not compared (it is new). Numbers compare exactly (the
+/// JSON keeps every bit of an f64).
+pub fn differing_fields<T: Serialize>(old: &T, new: &T, ignored: &[&str]) -> Result<Vec<String>, String> {
+    let (old, new) = (
+        serde_json::to_value(old).map_err(|e| e.to_string())?,
+        serde_json::to_value(new).map_err(|e| e.to_string())?,
+    );
+    let (Some(old), Some(new)) = (old.as_object(), new.as_object()) else {
+        return Err("not a JSON object".into());
+    };
+    Ok(old
+        .iter()
+        .filter(|(k, _)| !ignored.contains(&k.as_str()))
+        .filter(|(k, v)| new.get(k.as_str()) != Some(v))
+        .map(|(k, _)| k.clone())
+        .collect())
+}
+
+/// Fields of a strength record left out of a [`FieldDigest`] when old and upgraded records
+/// are compared: the wall-clock time and what record version 2 added.
+pub const UPGRADE_IGNORED: [&str; 3] = ["seconds", "crack_list", "displacement"];
+
+/// Which fields of a record's run a digest covers, and the digest (FNV-1a 64, hex) of the
+/// run's JSON reduced to them: equal digests over the same fields mean those fields are
+/// equal to the bit.
+#[derive(Debug, Clone, PartialEq, Eq, Serialize, Deserialize)]
+pub struct FieldDigest {
+    /// The top-level fields covered, sorted.
+    pub fields: Vec<String>,
+    /// The digest.
+    pub digest: String,
+}
+
+/// The [`FieldDigest`] of the run in the record at `path`, over `fields` if given (a field
+/// the run lacks is left out), else over every field but [`UPGRADE_IGNORED`].
+pub fn run_digest(path: &Path, fields: Option<&[String]>) -> Option<FieldDigest> {
+    let mut run = read_record::<serde_json::Value>(path)?.run;
+    let map = run.as_object_mut()?;
+    map.retain(|k, _| {
+        !UPGRADE_IGNORED.contains(&k.as_str()) && fields.is_none_or(|f| f.iter().any(|x| x == k))
+    });
+    let mut covered: Vec<String> = map.keys().cloned().collect();
+    covered.sort();
+    Some(FieldDigest {
+        fields: covered,
+        digest: format!("{:016x}", dem_core::files::fnv1a64(run.to_string().as_bytes())),
+    })
+}
+
+/// [`run_digest`] over all fields of every record in `dir`, by record id.
+pub fn run_digests(dir: &Path) -> Result<std::collections::BTreeMap<String, FieldDigest>, String> {
+    let mut out = std::collections::BTreeMap::new();
+    for entry in std::fs::read_dir(dir).map_err(|e| format!("{}: {e}", dir.display()))? {
+        let path = entry.map_err(|e| e.to_string())?.path();
+        let Some(id) = path.file_name().and_then(|n| n.to_str()).and_then(|n| n.strip_suffix(".json")) else {
+            continue;
+        };
+        let digest = run_digest(&path, None).ok_or_else(|| format!("{}: not a record", path.display()))?;
+        out.insert(id.to_string(), digest);
+    }
+    Ok(out)
 }
 
 /// Writes a record sealed (length and checksum in a header line) through a flushed
@@ -204,6 +317,66 @@ mod tests {
         assert!(accepting.has("b"));
         assert_eq!(accepting.read("b"), Some(vec![3]));
         assert_eq!(accepting.older_used.load(Ordering::SeqCst), 1);
+        let _ = std::fs::remove_dir_all(&root);
+    }
+
+    /// Every record of the full-scale strength folder against the digests of its version 1
+    /// records, taken before the upgrade (`studies/results/<folder>.v1-digests.json`, by
+    /// `examples/record_digests.rs`): each record, upgraded or not, equals its old self in
+    /// every old field. Returns how many are upgraded (version 2).
+    fn upgraded_records_against_old_digests(folder: &Path, digests: &Path) -> usize {
+        let text = std::fs::read_to_string(digests).unwrap();
+        let old: std::collections::BTreeMap<String, FieldDigest> = serde_json::from_str(&text).unwrap();
+        let mut upgraded = 0;
+        for (id, digest) in &old {
+            let path = folder.join(format!("{id}.json"));
+            let now = run_digest(&path, Some(&digest.fields)).unwrap_or_else(|| panic!("{id}: no record"));
+            assert_eq!(&now, digest, "{id}: an old field changed");
+            upgraded += usize::from(record_version(&path) == Some(2));
+        }
+        upgraded
+    }
+
+    #[test]
+    fn upgraded_full_scale_records_equal_the_old_ones_in_every_old_field() {
+        let root = crate::project_root().join(DEFAULT_DIR);
+        let folder = root.join("pore-ucs-full-09cf480e5e6a3177");
+        let upgraded = upgraded_records_against_old_digests(
+            &folder,
+            &root.join("pore-ucs-full-09cf480e5e6a3177.v1-digests.json"),
+        );
+        // The fig7 runs are upgraded first; every upgraded record keeps cracks and fields.
+        assert!(upgraded >= 20, "{upgraded} upgraded records");
+        let r: Record<crate::strength_run::StrengthRun> =
+            read_record(&folder.join("s1-ar0.5-n30-b30-d1013070.json")).unwrap();
+        assert!(r.run.is_complete());
+        assert_eq!(r.run.kept_microcracks().unwrap().len() as u64, r.run.cracks.0 + r.run.cracks.1);
+    }
+
+    #[test]
+    fn a_version_1_record_still_loads_without_cracks() {
+        let root = std::env::temp_dir().join(format!("dem-study-v1-record-{}", std::process::id()));
+        std::fs::create_dir_all(&root).unwrap();
+        // A version 1 record as written before records kept cracks (fields of a real one).
+        let run = serde_json::json!({
+            "seed": 1, "aspect_ratio": 0.0, "count": 0, "paper_count": 0, "semi_minor": 0.0,
+            "p": 0.0, "q": 0.0, "youngs_modulus": 3.8e11, "ucs": 2.0e9, "crack_initiation": 1.0e9,
+            "first_break": 9.0e8, "cracks": [10, 0], "curve": [[0.0, 0.0, 0]], "steps": 100,
+            "seconds": 1.0, "specimen": {"min": [0.0, 0.0], "max": [0.002, 0.004]},
+            "mean_radius": 1.1e-5, "pores": [], "microcracks": []
+        });
+        let record = serde_json::json!({
+            "results_revision": crate::fingerprint::RESULTS_REVISION,
+            "code_version": {"package": "0.1.0", "git_commit": "x"}, "run": run
+        });
+        let path = root.join("old.json");
+        let sealed = dem_core::files::seal(RECORD_FORMAT, 1, &record.to_string());
+        std::fs::write(&path, sealed).unwrap();
+        assert_eq!(record_version(&path), Some(1));
+        let r: Record<crate::strength_run::StrengthRun> =
+            read_record(&path).expect("a version 1 record loads");
+        assert_eq!(r.run.ucs, 2.0e9);
+        assert!(r.run.kept_microcracks().is_none() && !r.run.is_complete());
         let _ = std::fs::remove_dir_all(&root);
     }
 

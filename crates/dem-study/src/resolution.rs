@@ -242,6 +242,8 @@ mod tests {
             pores: Vec::new(),
             microcracks: Vec::new(),
             failure: None,
+            crack_list: None,
+            displacement: None,
         }
     }
 

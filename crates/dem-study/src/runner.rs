@@ -109,7 +109,11 @@ pub fn run_jobs_recorded<T: Serialize + DeserializeOwned + Send>(
         .map_err(|e| e.to_string())?;
     let run_one = |job: &Job<T>| -> Outcome<T> {
         let path = path_of(&job.id);
+        // An incomplete record being upgraded counts as missing; so does a cached run that
+        // lacks what the record is to gain.
+        let upgrade = records.and_then(|r| r.upgrade.as_ref().filter(|_| r.needs_upgrade(&job.id)));
         let found = cached::<T>(&path)
+            .filter(|v| upgrade.is_none_or(|u| (u.complete)(v)))
             .inspect(|v| {
                 // A run cached before its scale kept records gets its record now.
                 if let Some(r) = records {
@@ -118,7 +122,7 @@ pub fn run_jobs_recorded<T: Serialize + DeserializeOwned + Send>(
                     }
                 }
             })
-            .or_else(|| records.and_then(|r| r.read(&job.id)));
+            .or_else(|| records.filter(|_| upgrade.is_none()).and_then(|r| r.read(&job.id)));
         if let Some(v) = found {
             done.fetch_add(1, Ordering::SeqCst);
             costs.lock().unwrap_or_else(|e| e.into_inner()).1 -= job.cost;

@@ -15,9 +15,11 @@ use crate::strength_run::{opts_material, StrengthRun, StrengthStudy, UcsTest};
 use crate::StudyOptions;
 use dem_pack::Assembly;
 use dem_plot::plot::{self, Figure, Kind, Series};
+use dem_tests::displacement::{PeakTracker, RECORD_CELL_RADII};
 use dem_tests::modes::Microcrack;
 use dem_tests::session::{Session, SessionOptions};
-use dem_tests::ucs::{run_ucs, UcsRun};
+use dem_tests::ucs::UcsRun;
+use dem_tests::Tick;
 use std::collections::BTreeMap;
 use std::path::Path;
 
@@ -40,15 +42,47 @@ fn measure(
     let report = carve_pores(&mut a, pores).map_err(|e| e.to_string())?;
     let cfg = test.config();
     let mean_radius = a.world.particles().mean_radius();
-    let r = match vtk {
-        None => run_ucs(&a, &cfg).map_err(|e| e.to_string())?,
-        Some(opts) => {
-            let run = UcsRun::new(&a, &cfg).map_err(|e| e.to_string())?;
-            let session = Session::new(run, (), &opts);
-            let (run, (), seconds) = session.run_to_end(&opts, |_, _| {}).map_err(|e| e.to_string())?;
-            run.finish(seconds).0
+    // The positions at the latest new peak, for the displacement fields the record keeps.
+    let mut peak = PeakTracker::default();
+    let mut track = |run: &UcsRun, tick: &Tick| {
+        if tick.new_peak {
+            peak.capture(run.steps, run.world.particles().pos());
         }
     };
+    let run = UcsRun::new(&a, &cfg).map_err(|e| e.to_string())?;
+    let reference = run.reference.clone();
+    let (r, world) = match vtk {
+        None => {
+            let start = std::time::Instant::now();
+            let mut run = run;
+            let mut stepper = dem_core::Stepper::new();
+            while !run.is_done() {
+                let tick = run.step(&mut stepper).map_err(|e| e.to_string())?;
+                track(&run, &tick);
+            }
+            run.finish(start.elapsed().as_secs_f64())
+        }
+        Some(opts) => {
+            let session = Session::new(run, (), &opts);
+            let (run, (), seconds) = session.run_to_end(&opts, track).map_err(|e| e.to_string())?;
+            run.finish(seconds)
+        }
+    };
+    // The first sample of the highest stress: the one a new-peak tick marked.
+    let peak_step = r
+        .samples
+        .iter()
+        .fold(None::<&dem_tests::ucs::UcsSample>, |best, s| match best {
+            Some(b) if b.axial_stress >= s.axial_stress => Some(b),
+            _ => Some(s),
+        })
+        .map_or(0, |s| s.step);
+    let cell = RECORD_CELL_RADII * mean_radius;
+    let displacement =
+        peak.fields(peak_step, r.steps, &a.specimen, cell, &reference, world.particles().pos());
+    if displacement.is_none() {
+        eprintln!("  seed {seed}: the peak's positions were not kept; the run has no displacement fields");
+    }
     // A static check that fails (a fit without a window, an unsolvable specimen) is reported
     // and left out; it does not cost the dynamic run.
     let checked = match static_check.then(|| dem_tests::elastic::static_check(&a, &r)) {
@@ -83,6 +117,8 @@ fn measure(
         pores: pores.to_vec(),
         microcracks: r.cracks.iter().map(Microcrack::from).collect(),
         failure: None,
+        crack_list: None,
+        displacement,
     })
 }
 
@@ -171,6 +207,10 @@ fn collect(
             &opts.accept_revisions,
             StrengthRun::compact,
         )
+    });
+    let records = records.map(|r| match opts.upgrade_records {
+        true => r.upgrading(StrengthRun::is_complete, |old, new| old.same_results_as(new)),
+        false => r,
     });
     if let Some(r) = &records {
         eprintln!("records of finished runs: {}", r.dir.display());

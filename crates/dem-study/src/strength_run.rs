@@ -3,11 +3,13 @@
 //! committed record holds. The driver is [`crate::strength`], the failure modes
 //! [`crate::failure`].
 
+use crate::crack_list::CrackList;
 use crate::material;
 use crate::pores::PoreRunKey;
 use crate::spec::{validate_aspect_ratios, validate_scales, PorePolicy, PoreScale, Problems};
 use crate::StudyOptions;
 use dem_core::Rect;
+use dem_tests::displacement::PeakAndEnd;
 use dem_tests::loading::AdaptiveLoading;
 use dem_tests::modes::{analyse_microcracks, FailureAnalysis, Microcrack, ModeConfig};
 use dem_tests::ucs::UcsConfig;
@@ -199,6 +201,15 @@ pub struct StrengthRun {
     /// place of the list; absent in a full run (computed from `microcracks`).
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub failure: Option<RecordedFailure>,
+    /// Every microcrack, quantised ([`CrackList`]): what a committed record keeps in place
+    /// of `microcracks` from record version 2 on; absent in older records and in a full run.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub crack_list: Option<CrackList>,
+    /// The displacement fields at the peak and at the stop, on a grid of
+    /// [`dem_tests::displacement::RECORD_CELL_RADII`] mean radii; absent in runs computed
+    /// before they were kept.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub displacement: Option<PeakAndEnd>,
 }
 
 /// The failure-mode analysis of a run as a committed record keeps it.
@@ -226,17 +237,53 @@ impl StrengthRun {
         .map_err(|e| e.to_string())
     }
 
-    /// The compact form committed as a record: the crack list replaced by its failure-mode
-    /// analysis, the curve thinned to [`RECORD_CURVE_POINTS`] (peak kept).
+    /// The compact form committed as a record: the crack list quantised ([`CrackList`])
+    /// beside its failure-mode analysis, the curve thinned to [`RECORD_CURVE_POINTS`] (peak
+    /// kept), the displacement fields as they are.
     pub fn compact(&self) -> StrengthRun {
         let failure = self.failure.clone().or_else(|| {
             self.failure_analysis().ok().map(|a| RecordedFailure { features: a.features, mode: a.mode })
         });
+        let crack_list = match self.microcracks.is_empty() {
+            true => self.crack_list.clone(),
+            false => Some(CrackList(self.microcracks.clone())),
+        };
         StrengthRun {
             curve: crate::records::decimate(&self.curve, RECORD_CURVE_POINTS, |p| p.1),
             microcracks: Vec::new(),
             failure,
+            crack_list,
             ..self.clone()
+        }
+    }
+
+    /// The run's microcracks: the full list of a computed run, else the quantised list of a
+    /// record; `None` for a record written before records kept their cracks.
+    pub fn kept_microcracks(&self) -> Option<&[Microcrack]> {
+        if !self.microcracks.is_empty() {
+            return Some(&self.microcracks);
+        }
+        self.crack_list.as_ref().map(|c| c.0.as_slice())
+    }
+
+    /// Whether this run keeps everything a record of this version holds: the cracks and
+    /// the displacement fields.
+    pub fn is_complete(&self) -> bool {
+        self.kept_microcracks().is_some() && self.displacement.is_some()
+    }
+
+    /// Checks that `new`, a recomputed run, equals `self` in every field a record of
+    /// version 1 had (all but the wall-clock `seconds`); the error names the fields that
+    /// differ. Used when old records are upgraded to keep their cracks.
+    pub fn same_results_as(&self, new: &StrengthRun) -> Result<(), String> {
+        let differing = crate::records::differing_fields(
+            &self.compact(),
+            &new.compact(),
+            &["seconds", "crack_list", "displacement"],
+        )?;
+        match differing.is_empty() {
+            true => Ok(()),
+            false => Err(format!("the recomputed run differs in {differing:?}")),
         }
     }
 }

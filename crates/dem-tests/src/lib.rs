@@ -29,6 +29,7 @@
 
 pub mod bending;
 pub mod calibrate;
+pub mod displacement;
 pub mod elastic;
 pub mod error;
 pub mod fit;
