@@ -62,6 +62,9 @@ pub struct StudyArgs {
     /// in every old field.
     #[arg(long)]
     upgrade_records: bool,
+    /// Galleries of crack maps (Figs 5, 7) show each run's mode readings and bands.
+    #[arg(long)]
+    label_modes: bool,
     /// Slurm job arrays instead of a local run (`--slurm`, see docs/cluster.md).
     #[command(flatten)]
     slurm: SlurmArgs,
@@ -110,6 +113,7 @@ pub fn run(args: StudyArgs) -> CmdResult {
         },
         accept_revisions: args.accept_revision.into_iter().collect(),
         upgrade_records: args.upgrade_records,
+        label_modes: args.label_modes,
         ..StudyOptions::local(&args.scale, args.seeds, args.jobs)
     };
     let name = match (args.name.as_str(), &args.target) {

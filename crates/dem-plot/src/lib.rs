@@ -5,6 +5,7 @@
 //! written as SVG and PNG with plotters. Drawing only: the numbers come from the caller.
 
 pub mod crackmap;
+pub mod gallery;
 pub mod plot;
 
 pub use crackmap::{CrackMap, RoseDiagram};

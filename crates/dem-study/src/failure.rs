@@ -7,8 +7,9 @@ use crate::stats::mean_sd;
 use crate::strength_run::{RecordedFailure, StrengthRun, StrengthStudy};
 use crate::StudyOptions;
 use dem_plot::crackmap::{CrackMap, RoseDiagram};
+use dem_plot::gallery::{Gallery, MapPanel};
 use dem_plot::plot::{self, Figure, Kind, Series};
-use dem_tests::modes::{FailureAnalysis, FailureMode, ModeConfig};
+use dem_tests::modes::{BandConfig, BandKind, BandReading, FailureAnalysis, FailureMode, ModeConfig};
 use serde::Serialize;
 use std::collections::BTreeMap;
 use std::path::Path;
@@ -52,6 +53,16 @@ pub struct ModeRow {
     pub mode: String,
     /// Mode name.
     pub mode_label: String,
+    /// The band reading's region letter (`docs/modes.md`); absent for a run without cracks.
+    pub band_mode: Option<String>,
+    /// The band reading's axial fraction `V / (S + V)` of the band lengths.
+    pub band_axial_fraction: Option<f64>,
+    /// Bands found: shear, axial, other.
+    pub bands: Option<[usize; 3]>,
+    /// Share of the microcracks inside the bands.
+    pub in_bands: Option<f64>,
+    /// Whether every band's kind was read from its motion.
+    pub band_kinematic: Option<bool>,
 }
 
 /// A run's failure measures and mode, with the whole analysis when the run has its crack
@@ -59,18 +70,27 @@ pub struct ModeRow {
 struct Analysed {
     failure: RecordedFailure,
     full: Option<FailureAnalysis>,
+    bands: Option<BandReading>,
 }
 
 fn analysed_one(r: &StrengthRun) -> Result<Analysed, String> {
+    let bands = r.kept_microcracks().map(|_| r.band_reading()).transpose()?;
     if let (true, Some(f)) = (r.microcracks.is_empty(), &r.failure) {
-        return Ok(Analysed { failure: f.clone(), full: None });
+        return Ok(Analysed { failure: f.clone(), full: None, bands });
     }
     let a = r.failure_analysis()?;
-    Ok(Analysed { failure: RecordedFailure { features: a.features.clone(), mode: a.mode }, full: Some(a) })
+    Ok(Analysed {
+        failure: RecordedFailure { features: a.features.clone(), mode: a.mode },
+        full: Some(a),
+        bands,
+    })
 }
 
-fn row(r: &StrengthRun, a: &RecordedFailure) -> ModeRow {
+fn row(r: &StrengthRun, an: &Analysed) -> ModeRow {
+    let a = &an.failure;
     let f = &a.features;
+    let b = an.bands.as_ref();
+    let count = |k: BandKind| b.map_or(0, |b| b.bands.iter().filter(|x| x.kind == k).count());
     ModeRow {
         seed: r.key.seed,
         aspect_ratio: r.key.aspect_ratio,
@@ -90,6 +110,11 @@ fn row(r: &StrengthRun, a: &RecordedFailure) -> ModeRow {
         macro_tensile_length_share: f.macro_tensile_length_share,
         mode: a.mode.letter().into(),
         mode_label: a.mode.label().into(),
+        band_mode: b.map(|b| b.mode.letter().into()),
+        band_axial_fraction: b.and_then(|b| b.axial_fraction),
+        bands: b.map(|_| [count(BandKind::Shear), count(BandKind::Axial), count(BandKind::Other)]),
+        in_bands: b.map(|b| b.in_bands),
+        band_kinematic: b.map(|b| b.kinematic),
     }
 }
 
@@ -105,11 +130,11 @@ fn analysed(runs: &[StrengthRun]) -> Result<Vec<(&StrengthRun, Analysed)>, Strin
     Ok(out)
 }
 
-const CSV_HEADER: &str = "seed,aspect_ratio,paper_N,N,b_um,p,ucs_MPa,microcracks,tensile_fraction,macrocracks,in_macrocracks,spanning_deg,shear_band_S,axial_V,axial_fraction,macro_tensile_length_share,mode,mode_label\n";
+const CSV_HEADER: &str = "seed,aspect_ratio,paper_N,N,b_um,p,ucs_MPa,microcracks,tensile_fraction,macrocracks,in_macrocracks,spanning_deg,shear_band_S,axial_V,axial_fraction,macro_tensile_length_share,mode,mode_label,band_mode,band_axial_fraction,bands_shear_axial_other,in_bands\n";
 
 fn csv_line(r: &ModeRow) -> String {
     format!(
-        "{},{},{},{},{:.2},{:.5},{:.1},{},{:.3},{},{:.3},{},{:.3},{:.3},{},{:.3},{},{}\n",
+        "{},{},{},{},{:.2},{:.5},{:.1},{},{:.3},{},{:.3},{},{:.3},{:.3},{},{:.3},{},{},{},{},{},{}\n",
         r.seed,
         r.aspect_ratio,
         r.paper_count,
@@ -127,17 +152,33 @@ fn csv_line(r: &ModeRow) -> String {
         r.axial_fraction.map(|v| format!("{v:.3}")).unwrap_or_default(),
         r.macro_tensile_length_share,
         r.mode,
-        r.mode_label
+        r.mode_label,
+        r.band_mode.as_deref().unwrap_or(""),
+        r.band_axial_fraction.map(|v| format!("{v:.3}")).unwrap_or_default(),
+        r.bands.map(|b| format!("{};{};{}", b[0], b[1], b[2])).unwrap_or_default(),
+        r.in_bands.map(|v| format!("{v:.3}")).unwrap_or_default(),
     )
+}
+
+/// Runs by (macrocrack rule, band reading) mode letters, over the runs with both.
+fn confusion(rows: &[ModeRow]) -> serde_json::Value {
+    let mut m: BTreeMap<String, BTreeMap<String, usize>> = BTreeMap::new();
+    for r in rows {
+        if let Some(b) = &r.band_mode {
+            *m.entry(r.mode.clone()).or_default().entry(b.clone()).or_default() += 1;
+        }
+    }
+    serde_json::json!({"rows": "macrocrack rule", "columns": "band reading", "counts": m})
 }
 
 /// Table 5 in our terms: per aspect ratio and mode, the range of p over the runs with that
 /// mode (all seeds), and the run count.
-fn table5(rows: &[ModeRow]) -> serde_json::Value {
+fn table5(rows: &[ModeRow], mode_of: impl Fn(&ModeRow) -> Option<String>) -> serde_json::Value {
     let mut t: BTreeMap<String, BTreeMap<String, (f64, f64, usize)>> = BTreeMap::new();
     for r in rows {
+        let Some(mode) = mode_of(r) else { continue };
         let ar = if r.paper_count == 0 { "intact".to_string() } else { format!("{}", r.aspect_ratio) };
-        let e = t.entry(ar).or_default().entry(r.mode_label.clone()).or_insert((f64::INFINITY, 0.0, 0));
+        let e = t.entry(ar).or_default().entry(mode).or_insert((f64::INFINITY, 0.0, 0));
         e.0 = e.0.min(r.p);
         e.1 = e.1.max(r.p);
         e.2 += 1;
@@ -156,6 +197,15 @@ fn table5(rows: &[ModeRow]) -> serde_json::Value {
     .unwrap_or_default()
 }
 
+/// The mode name of a region letter.
+fn letter_label(letter: &str) -> &'static str {
+    [FailureMode::BrittleFracture, FailureMode::TensileShearMix, FailureMode::AxialSplitting]
+        .into_iter()
+        .find(|m| m.letter() == letter)
+        .unwrap_or(FailureMode::Undetermined)
+        .label()
+}
+
 fn write_outputs(
     study: &StrengthStudy,
     opts: &StudyOptions,
@@ -170,8 +220,10 @@ fn write_outputs(
         "study": study.name, "scale": opts.scale, "version": env!("CARGO_PKG_VERSION"),
         "material": crate::strength_run::opts_material(study, opts),
         "seeds": rows.iter().map(|r| r.seed).collect::<std::collections::BTreeSet<_>>(),
-        "rule": "docs/modes.md", "settings": ModeConfig::default(),
-        "points": rows, "table5": table5(rows), "extra": extra,
+        "rule": "docs/modes.md", "settings": ModeConfig::default(), "band_settings": BandConfig::default(),
+        "points": rows, "table5": table5(rows, |r| Some(r.mode_label.clone())),
+        "table5_bands": table5(rows, |r| r.band_mode.as_deref().map(|m| letter_label(m).to_string())),
+        "confusion": confusion(rows), "extra": extra,
     });
     crate::provenance::write_summary(dir, summary)?;
     print!("{csv}");
@@ -191,7 +243,7 @@ pub fn crack_maps(
     let mut rows = Vec::new();
     let mut without_cracks = 0;
     for (r, an) in &all {
-        rows.push(row(r, &an.failure));
+        rows.push(row(r, an));
         let Some(a) = &an.full else {
             without_cracks += 1;
             continue;
@@ -231,12 +283,129 @@ pub fn crack_maps(
         dem_plot::report(plot::write_render(&rose, &maps.join(format!("{stem}_rose"))));
     }
     if without_cracks > 0 {
-        eprintln!(
-            "{without_cracks} runs come from committed records, which keep no crack list: their modes \
-             are in the summary, their maps are not drawn (recompute them with a run cache)"
-        );
+        eprintln!("{without_cracks} runs come from committed records: drawn in the galleries only");
     }
+    galleries(study, opts, &all, dir)?;
     write_outputs(study, opts, &rows, serde_json::Value::Null, dir)
+}
+
+/// The galleries of Figs 5 and 7 (`<dir>/<name>-gallery*.png`): rows the settings (intact
+/// first, then by aspect ratio and pore content), columns the seeds; one gallery per
+/// semi-minor axis when a study varies it at one aspect ratio (Fig 5). Unlabelled unless
+/// `opts.label_modes`. Every run must keep its cracks.
+fn galleries(
+    study: &StrengthStudy,
+    opts: &StudyOptions,
+    all: &[(&StrengthRun, Analysed)],
+    dir: &Path,
+) -> Result<(), String> {
+    if let Some((r, _)) = all.iter().find(|(r, _)| r.kept_microcracks().is_none()) {
+        return Err(format!(
+            "the record of {} keeps no crack list (record version 1, written before records kept \
+             cracks), so no gallery can be drawn: recompute it with `cargo xtask study {} --scale {} \
+             --upgrade-records`",
+            r.key.label(),
+            study.name,
+            opts.scale
+        ));
+    }
+    let pored = || all.iter().map(|(r, _)| r).filter(|r| r.key.count > 0);
+    let distinct = |v: Vec<f64>| {
+        let mut v = v;
+        v.sort_by(f64::total_cmp);
+        v.dedup();
+        v
+    };
+    let ars = distinct(pored().map(|r| r.key.aspect_ratio).collect());
+    let bs = distinct(pored().map(|r| r.key.semi_minor).collect());
+    // One gallery per semi-minor axis at a single aspect ratio; else one over all settings.
+    let families: Vec<(String, Option<f64>)> = if ars.len() == 1 && bs.len() > 1 {
+        bs.iter().map(|&b| (format!("-b{:.0}", b * 1e6), Some(b))).collect()
+    } else {
+        vec![(String::new(), None)]
+    };
+    let seeds: Vec<u64> =
+        all.iter().map(|(r, _)| r.key.seed).collect::<std::collections::BTreeSet<_>>().into_iter().collect();
+    for (suffix, b2) in families {
+        // Settings (aspect ratio, count, semi-minor) of this family, intact first.
+        let mut settings: Vec<(f64, usize, f64, f64)> = Vec::new();
+        for (r, _) in all {
+            let k = &r.key;
+            let in_family = k.count == 0 || b2.is_none_or(|b| k.semi_minor == b);
+            let s = if k.count == 0 {
+                (0.0, 0, 0.0, 0.0)
+            } else {
+                (k.aspect_ratio, k.paper_count, k.semi_minor, k.p)
+            };
+            if in_family && !settings.iter().any(|x| (x.0, x.1, x.2) == (s.0, s.1, s.2)) {
+                settings.push(s);
+            }
+        }
+        settings
+            .sort_by(|a, b| (a.1 > 0).cmp(&(b.1 > 0)).then(b.0.total_cmp(&a.0)).then(a.3.total_cmp(&b.3)));
+        let mut panels = Vec::new();
+        for s in &settings {
+            for &seed in &seeds {
+                let found = all.iter().find(|(r, _)| {
+                    let k = &r.key;
+                    k.seed == seed
+                        && if s.1 == 0 {
+                            k.count == 0
+                        } else {
+                            (k.aspect_ratio, k.paper_count, k.semi_minor) == (s.0, s.1, s.2)
+                        }
+                });
+                panels.push(found.map(|(r, an)| MapPanel {
+                    specimen: r.specimen,
+                    pores: &r.pores,
+                    cracks: r.kept_microcracks().unwrap_or(&[]),
+                    label: opts.label_modes.then(|| panel_label(r, an)),
+                    bands: if opts.label_modes {
+                        an.bands.as_ref().map(|b| b.bands.as_slice())
+                    } else {
+                        None
+                    },
+                }));
+            }
+        }
+        let rows = settings
+            .iter()
+            .map(|s| match s.1 {
+                0 => "intact".to_string(),
+                n => format!("Ar = {}, N = {n}\nb2 = {:.0} um\np = {:.4}", s.0, s.2 * 1e6, s.3),
+            })
+            .collect();
+        let gallery = Gallery {
+            title: format!("{}: crack maps at 80 % post-peak ({} scale)", study.title, opts.scale),
+            rows,
+            columns: seeds.iter().map(|s| format!("seed {s}")).collect(),
+            panels,
+            panel_width: 150,
+            footer: match opts.label_modes {
+                true => "tensile cracks red, shear blue; bands: shear green, axial purple, other grey; \
+                         under each map: macrocrack rule | band reading (docs/modes.md)"
+                    .into(),
+                false => "tensile cracks red, shear blue; pores outlined".into(),
+            },
+        };
+        let stem = dir.join(format!(
+            "{}-gallery{suffix}{}",
+            study.name,
+            if opts.label_modes { "-labelled" } else { "" }
+        ));
+        plot::write_render(&gallery, &stem)
+            .map(|files| files.iter().for_each(|f| eprintln!("wrote {}", f.display())))?;
+    }
+    Ok(())
+}
+
+/// The two readings of a run, for a labelled gallery.
+fn panel_label(r: &StrengthRun, an: &Analysed) -> String {
+    let bands = an.bands.as_ref().map_or("-".to_string(), |b| {
+        let f = b.axial_fraction.map_or("-".into(), |f| format!("{f:.2}"));
+        format!("{} f {f}", b.mode.letter())
+    });
+    format!("rule {} | bands {bands}\n{:.0} MPa", an.failure.mode.letter(), r.ucs / 1e6)
 }
 
 /// Critical pore content of a transition for one seed and aspect ratio: with the runs in
@@ -257,7 +426,7 @@ pub fn mode_map(
     dir: &Path,
 ) -> Result<(), String> {
     let all = analysed(runs)?;
-    let rows: Vec<ModeRow> = all.iter().map(|(r, a)| row(r, &a.failure)).collect();
+    let rows: Vec<ModeRow> = all.iter().map(|(r, a)| row(r, a)).collect();
     let seeds: Vec<u64> =
         rows.iter().map(|r| r.seed).collect::<std::collections::BTreeSet<_>>().into_iter().collect();
     let offset = |seed: u64| {

@@ -51,6 +51,9 @@ pub struct StudyOptions {
     /// strength run's cracks and displacement fields), replacing each record only if the
     /// recomputation reproduces it ([`records::Records::upgrading`]).
     pub upgrade_records: bool,
+    /// Crack-map galleries carry each run's mode readings and bands (off: unlabelled, for
+    /// reading by eye first).
+    pub label_modes: bool,
 }
 
 impl StudyOptions {
@@ -69,6 +72,7 @@ impl StudyOptions {
             records: crate::project_root().join(records::DEFAULT_DIR),
             accept_revisions: Vec::new(),
             upgrade_records: false,
+            label_modes: false,
         }
     }
 

@@ -31,6 +31,20 @@ pub struct PoreRunKey {
 }
 
 impl PoreRunKey {
+    /// The run in words: `seed 3, intact` or `seed 3, Ar = 0.5, N = 30, b2 = 30.0 um`.
+    pub fn label(&self) -> String {
+        match self.count {
+            0 => format!("seed {}, intact", self.seed),
+            _ => format!(
+                "seed {}, Ar = {}, N = {}, b2 = {:.1} um",
+                self.seed,
+                self.aspect_ratio,
+                self.paper_count,
+                self.semi_minor * 1e6
+            ),
+        }
+    }
+
     /// The key of seed `seed` and setting `(aspect ratio, count, paper count, semi-minor axis)`
     /// with the pore measures of its carve report.
     pub(super) fn new(

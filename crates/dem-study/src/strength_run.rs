@@ -11,7 +11,10 @@ use crate::StudyOptions;
 use dem_core::Rect;
 use dem_tests::displacement::PeakAndEnd;
 use dem_tests::loading::AdaptiveLoading;
-use dem_tests::modes::{analyse_microcracks, FailureAnalysis, Microcrack, ModeConfig};
+use dem_tests::modes::{
+    analyse_microcracks, failure_increment, read_bands, BandConfig, BandReading, FailureAnalysis, Microcrack,
+    ModeConfig,
+};
 use dem_tests::ucs::UcsConfig;
 use serde::{Deserialize, Serialize};
 use std::collections::BTreeMap;
@@ -264,6 +267,29 @@ impl StrengthRun {
             return Some(&self.microcracks);
         }
         self.crack_list.as_ref().map(|c| c.0.as_slice())
+    }
+
+    /// The band reading of the failure mode (`docs/modes.md`) with the default settings:
+    /// the bands from the kept microcracks, their kinematics from the displacement
+    /// increment between the peak and the stop. An error names the run when it kept no
+    /// cracks (a record of version 1).
+    pub fn band_reading(&self) -> Result<BandReading, String> {
+        let cracks = self.kept_microcracks().ok_or_else(|| {
+            format!(
+                "run {} keeps no crack list (a record written before records kept cracks)",
+                self.key.label()
+            )
+        })?;
+        let motion = self.displacement.as_ref().and_then(|d| failure_increment(&d.peak, &d.end));
+        read_bands(
+            cracks,
+            &self.specimen,
+            &self.pores,
+            self.mean_radius,
+            motion.as_ref(),
+            &BandConfig::default(),
+        )
+        .map_err(|e| format!("run {}: {e}", self.key.label()))
     }
 
     /// Whether this run keeps everything a record of this version holds: the cracks and

@@ -25,6 +25,7 @@
 //! # Ok::<(), Box<dyn std::error::Error>>(())
 //! ```
 
+mod bands;
 mod classify;
 mod cluster;
 mod features;
@@ -33,6 +34,9 @@ mod pca;
 #[cfg(test)]
 mod tests;
 
+pub use bands::{
+    failure_increment, read_bands, Band, BandConfig, BandKind, BandMotion, BandReading, MotionKind,
+};
 pub use classify::{classify, FailureMode};
 pub use cluster::{cluster, Clusters};
 pub use features::{Rose, SpanningCrack, SpecimenFeatures};
