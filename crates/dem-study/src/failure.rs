@@ -522,4 +522,53 @@ mod tests {
         assert_eq!(critical(&seq, TensileShearMix), Some(0.01));
         assert_eq!(critical(&[(0.0, BrittleFracture)], AxialSplitting), None);
     }
+
+    #[test]
+    fn a_gallery_of_records_without_cracks_names_the_run_and_the_command_that_recomputes_it() {
+        let path = crate::project_root().join("studies/fig7.json");
+        let study: StrengthStudy = crate::spec::load(&path).unwrap();
+        // A record of version 1: its failure measures, no crack list.
+        let features = dem_tests::modes::analyse_microcracks(
+            &[],
+            &dem_core::Rect::from_size(2e-3, 4e-3).unwrap(),
+            &[],
+            1e-5,
+            &ModeConfig::default(),
+        )
+        .unwrap();
+        let run = StrengthRun {
+            key: crate::pores::PoreRunKey {
+                seed: 3,
+                aspect_ratio: 0.0,
+                count: 0,
+                paper_count: 0,
+                semi_minor: 0.0,
+                p: 0.0,
+                q: 0.0,
+            },
+            youngs_modulus: None,
+            poisson_ratio: None,
+            static_check: None,
+            ucs: 2e9,
+            crack_initiation: None,
+            first_break: None,
+            cracks: (0, 0),
+            curve: Vec::new(),
+            steps: 0,
+            seconds: 0.0,
+            specimen: dem_core::Rect::from_size(2e-3, 4e-3).unwrap(),
+            mean_radius: 1e-5,
+            pores: Vec::new(),
+            microcracks: Vec::new(),
+            failure: Some(RecordedFailure { features: features.features, mode: features.mode }),
+            crack_list: None,
+            displacement: None,
+        };
+        let dir = std::env::temp_dir().join(format!("dem-study-gallery-v1-{}", std::process::id()));
+        let opts = StudyOptions::local("full", None, 1);
+        let e = crack_maps(&study, &opts, &[run], &dir).unwrap_err();
+        assert!(e.contains("seed 3, intact") && e.contains("keeps no crack list"), "{e}");
+        assert!(e.contains("cargo xtask study fig7 --scale full --upgrade-records"), "{e}");
+        let _ = std::fs::remove_dir_all(&dir);
+    }
 }
