@@ -69,9 +69,10 @@ impl From<NotchShapeArg> for NotchShape {
 pub struct LabArgs {
     /// The test.
     test: TestArg,
-    /// `table2` (the paper's micro-parameters), `calibrated` (`studies/materials/calibrated.json`,
-    /// packed with its genesis material) or a JSON file holding a `Material` or a material set
-    /// (the `set.json` of `cargo xtask calibrate`).
+    /// `table2` (the paper's micro-parameters), the name of a set in `studies/materials/`
+    /// (`calibrated`, `calibrated-f2`, `calibrated-f4`, `calibrated-shear`: packed with its
+    /// genesis material) or a JSON file holding a `Material` or a material set (the
+    /// `set.json` of `cargo xtask calibrate`).
     #[arg(long, default_value = "table2")]
     material: String,
     /// Resolution factor F (1 = paper).

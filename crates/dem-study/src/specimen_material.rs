@@ -29,6 +29,22 @@ pub struct MaterialSet {
 /// The calibrated material set (`studies/materials/calibrated.json`).
 pub const CALIBRATED: &str = "studies/materials/calibrated.json";
 
+/// The folder of the shipped material sets, relative to the project root: each
+/// `<name>.json` in it is the set `<name>` ([`SpecimenMaterial::named`]).
+pub const SHIPPED_DIR: &str = "studies/materials";
+
+/// The names of the shipped material sets, sorted (the stems of [`SHIPPED_DIR`]'s JSON
+/// files).
+pub fn shipped_sets() -> Vec<String> {
+    let mut names: Vec<String> = std::fs::read_dir(crate::project_root().join(SHIPPED_DIR))
+        .into_iter()
+        .flatten()
+        .filter_map(|e| e.ok()?.path().file_name()?.to_str()?.strip_suffix(".json").map(String::from))
+        .collect();
+    names.sort();
+    names
+}
+
 /// A specimen's micro-parameters and the material it is packed and bonded with.
 ///
 /// The serialized form (`material`, `genesis`) is part of the pore studies' cache
@@ -48,16 +64,27 @@ impl SpecimenMaterial {
         SpecimenMaterial { material: Material::table2(), genesis: None }
     }
 
-    /// Reads a material the way `--material` takes it: `table2`, `calibrated`
-    /// ([`CALIBRATED`], with its genesis), or the path of a JSON file holding a `Material` or
-    /// a material set (the `set.json` of `cargo xtask calibrate`). A relative path that does
-    /// not exist from here is read from the workspace root. Every material is validated.
+    /// Reads a material the way `--material` takes it: `table2`, the name of a shipped set
+    /// ([`shipped_sets`]: `calibrated`, `calibrated-f2`, ..., each with its genesis), or the
+    /// path of a JSON file holding a `Material` or a material set (the `set.json` of
+    /// `cargo xtask calibrate`). A relative path that does not exist from here is read from
+    /// the workspace root. An unknown bare name lists the known sets. Every material is
+    /// validated.
     pub fn named(name: &str) -> Result<SpecimenMaterial, String> {
+        let shipped = shipped_sets();
         let (text, path) = match name {
             "table2" => return Ok(SpecimenMaterial::table2()),
-            "calibrated" => {
-                let path = crate::project_root().join(CALIBRATED);
+            set if shipped.iter().any(|s| s == set) => {
+                let path = crate::project_root().join(SHIPPED_DIR).join(format!("{set}.json"));
                 (crate::input::read_input(&path), path.display().to_string())
+            }
+            // A bare word that names no shipped set and no file: say which sets exist.
+            word if !word.contains(['/', '\\', '.']) && !Path::new(word).exists() => {
+                return Err(format!(
+                    "unknown material set {word:?}: the named sets are table2, {} (studies/materials/), \
+                     or give the path of a Material or material-set JSON file",
+                    shipped.join(", ")
+                ));
             }
             path => {
                 let root = crate::project_root().join(path);
@@ -71,7 +98,7 @@ impl SpecimenMaterial {
         };
         let text = text?;
         let set = |s: MaterialSet| SpecimenMaterial { material: s.material, genesis: s.genesis };
-        let this = if name == "calibrated" {
+        let this = if shipped.iter().any(|s| s == name) {
             serde_json::from_str::<MaterialSet>(&text).map(set).map_err(|e| format!("{path}: {e}"))?
         } else {
             match serde_json::from_str::<Material>(&text) {
@@ -125,6 +152,22 @@ mod tests {
         assert!(e.contains("no-such-material.json"), "{e}");
         let e = SpecimenMaterial::named("Cargo.toml").unwrap_err();
         assert!(e.contains("neither a Material nor a material set"), "{e}");
+    }
+
+    #[test]
+    fn every_shipped_set_resolves_by_name_and_an_unknown_name_lists_them() {
+        let sets = shipped_sets();
+        assert!(sets.iter().any(|s| s == "calibrated-f2"), "{sets:?}");
+        for set in &sets {
+            let by_name = SpecimenMaterial::named(set).unwrap();
+            let by_path = SpecimenMaterial::named(&format!("{SHIPPED_DIR}/{set}.json")).unwrap();
+            assert_eq!(by_name, by_path, "{set}");
+        }
+        let e = SpecimenMaterial::named("nonsense").unwrap_err();
+        assert!(
+            e.contains("\"nonsense\"") && e.contains("table2, calibrated,") && e.contains("calibrated-f2"),
+            "{e}"
+        );
     }
 
     #[test]
