@@ -4,8 +4,8 @@
 use std::path::Path;
 
 /// What produced a result: the package version, the git commit of the checkout (`-dirty`
-/// with uncommitted changes; `unknown` outside a git checkout) and the wall time of this
-/// invocation so far.
+/// with uncommitted changes to tracked files outside the committed records; `unknown`
+/// outside a git checkout) and the wall time of this invocation so far.
 pub(crate) fn provenance() -> serde_json::Value {
     let git = |args: &[&str]| {
         std::process::Command::new("git")
@@ -17,7 +17,17 @@ pub(crate) fn provenance() -> serde_json::Value {
             .filter(|o| o.status.success())
             .map(|o| String::from_utf8_lossy(&o.stdout).trim().to_string())
     };
-    let commit = match (git(&["rev-parse", "--short=12", "HEAD"]), git(&["status", "--porcelain", "-uno"])) {
+    // Changes to the committed records are data, not code: a campaign that writes records
+    // into its own checkout stays clean.
+    let status = git(&[
+        "status",
+        "--porcelain",
+        "-uno",
+        "--",
+        ".",
+        &format!(":(exclude){}", crate::records::DEFAULT_DIR),
+    ]);
+    let commit = match (git(&["rev-parse", "--short=12", "HEAD"]), status) {
         (Some(c), Some(changes)) if !changes.is_empty() => format!("{c}-dirty"),
         (Some(c), _) => c,
         _ => "unknown".into(),

@@ -384,19 +384,33 @@ mod tests {
     /// computes nothing: a run missing from the records (or recorded under other settings, so
     /// under another fingerprint) fails the study instead.
     fn full_scale_summary_from_records(study: &str) -> (serde_json::Value, String) {
+        full_scale_outputs_from_records(study, &[]).0
+    }
+
+    /// As [`full_scale_summary_from_records`], also returning which of `files` (names in the
+    /// study's output folder) were written.
+    fn full_scale_outputs_from_records(
+        study: &str,
+        files: &[&str],
+    ) -> ((serde_json::Value, String), Vec<bool>) {
         let out = std::env::temp_dir().join(format!("dem-study-{study}-records-{}", std::process::id()));
         let _ = std::fs::remove_dir_all(&out);
         let opts = crate::StudyOptions { merge: true, ..crate::StudyOptions::local("full", None, 1) };
         crate::catalogue::run_named(study, &opts, &out)
             .unwrap_or_else(|e| panic!("{study} --scale full from the records: {e}"));
         let text = std::fs::read_to_string(out.join(study).join("summary.json")).unwrap();
+        let written = files.iter().map(|f| out.join(study).join(f).is_file()).collect();
         let _ = std::fs::remove_dir_all(&out);
-        (serde_json::from_str(&text).unwrap(), text)
+        ((serde_json::from_str(&text).unwrap(), text), written)
     }
 
     #[test]
-    fn the_committed_full_scale_records_give_fig7_without_computing_a_run() {
-        let (summary, text) = full_scale_summary_from_records("fig7");
+    fn the_committed_full_scale_records_give_fig7_and_its_gallery_without_computing_a_run() {
+        let ((summary, text), written) = full_scale_outputs_from_records("fig7", &["fig7-gallery.png"]);
+        // The gallery is drawn from the records' cracks (where a font lets figures be drawn).
+        if dem_plot::plot::font().is_ok() {
+            assert!(written[0], "no gallery");
+        }
         let points = summary["points"].as_array().unwrap();
         // Five seeds of the intact specimen and of N = 30, b2 = 30 um at three aspect ratios.
         assert_eq!(points.len(), 20, "{text}");
@@ -405,7 +419,16 @@ mod tests {
             let ucs = p["ucs_mpa"].as_f64().unwrap();
             assert!(ucs > 500.0 && ucs < 3000.0, "{p}");
             assert!(["A", "B", "C"].contains(&p["mode"].as_str().unwrap()), "{p}");
+            // Both readings: the band reading of every run's kept cracks.
+            assert!(["A", "B", "C", "-"].contains(&p["band_mode"].as_str().unwrap()), "{p}");
         }
+        let pairs: u64 = summary["confusion"]["counts"]
+            .as_object()
+            .unwrap()
+            .values()
+            .flat_map(|row| row.as_object().unwrap().values().map(|n| n.as_u64().unwrap()))
+            .sum();
+        assert_eq!(pairs, 20, "{text}");
     }
 
     #[test]
