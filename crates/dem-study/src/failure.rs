@@ -376,7 +376,7 @@ fn galleries(
             })
             .collect();
         let gallery = Gallery {
-            title: format!("{}: crack maps at 80 % post-peak ({} scale)", study.title, opts.scale),
+            title: format!("{} ({} scale, at 80 % post-peak)", study.title, opts.scale),
             rows,
             columns: seeds.iter().map(|s| format!("seed {s}")).collect(),
             panels,
@@ -521,6 +521,43 @@ mod tests {
         let seq = [(0.0, BrittleFracture), (0.01, Undetermined), (0.02, AxialSplitting)];
         assert_eq!(critical(&seq, TensileShearMix), Some(0.01));
         assert_eq!(critical(&[(0.0, BrittleFracture)], AxialSplitting), None);
+    }
+
+    /// The blind check of `docs/modes.md`: the two readers' labels of the shuffled maps
+    /// (`docs/blind-check/`), the key, and both readings of the committed records.
+    #[test]
+    fn the_blind_check_agreement_is_the_one_documented() {
+        let root = crate::project_root();
+        let dir = root.join("docs/blind-check");
+        let labels = |file: &str| -> BTreeMap<String, String> {
+            std::fs::read_to_string(dir.join(file))
+                .unwrap()
+                .lines()
+                .filter(|l| l.starts_with("map-"))
+                .map(|l| {
+                    let mut w = l.split_whitespace();
+                    (w.next().unwrap().to_string(), w.next().unwrap().to_string())
+                })
+                .collect()
+        };
+        let (one, two) = (labels("reader-1.txt"), labels("reader-2.txt"));
+        let key: BTreeMap<String, serde_json::Value> =
+            serde_json::from_str(&std::fs::read_to_string(dir.join("key.json")).unwrap()).unwrap();
+        let folder = root.join(crate::records::DEFAULT_DIR).join("pore-ucs-full-09cf480e5e6a3177");
+        let (mut agreed, mut rule, mut bands) = (0, 0, 0);
+        for (map, entry) in &key {
+            let path = folder.join(entry["record"].as_str().unwrap());
+            let run = crate::records::read_record::<StrengthRun>(&path).unwrap().run;
+            assert!(run.key.seed >= 6, "{map}: a seed of the campaign");
+            if one[map] != two[map] {
+                continue;
+            }
+            agreed += 1;
+            rule += usize::from(run.failure.as_ref().unwrap().mode.letter() == one[map]);
+            bands += usize::from(run.band_reading().unwrap().mode.letter() == one[map]);
+        }
+        assert_eq!(key.len(), 16);
+        assert_eq!((agreed, rule, bands), (16, 8, 6), "readers agree, macrocrack rule, band reading");
     }
 
     #[test]
