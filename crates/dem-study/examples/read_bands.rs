@@ -30,7 +30,9 @@ fn main() -> std::process::ExitCode {
             continue;
         }
         match run.band_reading() {
-            Ok(bands) if confusion => *table.entry(old).or_default().entry(bands.mode.letter()).or_default() += 1,
+            Ok(bands) if confusion => {
+                *table.entry(old).or_default().entry(bands.mode.letter()).or_default() += 1
+            }
             Ok(bands) => println!("{}", serde_json::json!({"record": path, "rule": old, "bands": bands})),
             Err(e) => {
                 eprintln!("{path}: {e}");
@@ -40,8 +42,11 @@ fn main() -> std::process::ExitCode {
     }
     if confusion {
         let total: usize = table.values().flat_map(|r| r.values()).sum();
-        println!("{}", serde_json::json!({"rows": "macrocrack rule", "columns": "band reading",
-            "counts": table, "records": total, "without_cracks": without_cracks}));
+        println!(
+            "{}",
+            serde_json::json!({"rows": "macrocrack rule", "columns": "band reading",
+            "counts": table, "records": total, "without_cracks": without_cracks})
+        );
     }
     status
 }

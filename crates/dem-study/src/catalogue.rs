@@ -40,9 +40,9 @@ pub fn run_named(name: &str, opts: &StudyOptions, out: &Path) -> CmdResult {
             Ok(())
         }
         "table4" => table4::run(&out.join("table4")),
-        "table1" | "fig5" | "fig5-shear" | "fig7" | "fig8" | "fig8-shear" | "modes-blind" | "modes-low-p"
-        | "fig9" | "fig11" | "fig12" | "fig13" | "resolution" => {
-            run_file(&crate::project_root().join(format!("studies/{name}.json")), &opts, out)
+        // Every other study of the registry is a shipped study file.
+        listed if STUDIES.iter().any(|s| s.0 == listed) => {
+            run_file(&crate::project_root().join(format!("studies/{listed}.json")), &opts, out)
         }
         other if Path::new(other).is_file() => run_file(Path::new(other), &opts, out),
         other => Err(format!(
@@ -62,30 +62,64 @@ pub enum StudyFile {
     Modulus(spec::ModulusStudy),
 }
 
-/// Reads and checks the study file `file` completely: its kind is told by its fields
-/// (`materials`: a Table 1 study; `plot`: a strength study; otherwise a modulus study).
+/// Reads and checks the study file `file` completely; its `"kind"` says what it is
+/// ([`spec::StudyKind`]).
 pub fn load_file(file: &Path) -> Result<StudyFile, String> {
     parse_study(&crate::input::read_input(file)?, file)
 }
 
+/// The kind of a study file from its fields, for files without `"kind"` (deprecated):
+/// `materials` is a Table 1 study, `plot` a strength study, anything else a modulus study.
+fn inferred_kind(value: &serde_json::Value) -> spec::StudyKind {
+    if value.get("materials").is_some() {
+        spec::StudyKind::Table1
+    } else if value.get("plot").is_some() {
+        spec::StudyKind::Strength
+    } else {
+        spec::StudyKind::Modulus
+    }
+}
+
 /// Parses and checks the text of a study file as [`load_file`] does; `file` names it in
-/// errors, and material files it names are found relative to its folder.
+/// errors, and material files it names are found relative to its folder. A file without
+/// `"kind"` still loads, its kind told from its fields, with a deprecation notice.
 pub fn parse_study(text: &str, file: &Path) -> Result<StudyFile, String> {
     let value: serde_json::Value =
         serde_json::from_str(text).map_err(|e| format!("{}: not valid JSON: {e}", file.display()))?;
-    let has = |k: &str| value.get(k).is_some();
-    Ok(if has("materials") {
-        let study: table1::Table1Study = spec::parse(text, file)?;
-        study.validate(file)?;
-        StudyFile::Table1(study)
-    } else if has("plot") {
-        let study: strength_run::StrengthStudy = spec::parse(text, file)?;
-        study.validate(file)?;
-        StudyFile::Strength(study)
-    } else {
-        let study: spec::ModulusStudy = spec::parse(text, file)?;
-        study.validate(file)?;
-        StudyFile::Modulus(study)
+    let kind = match value.get("kind") {
+        Some(k) => serde_json::from_value::<spec::StudyKind>(k.clone()).map_err(|e| {
+            format!(
+                "{}: field `kind` = {k}: {e} (allowed: \"strength\", \"modulus\", \"table1\")",
+                file.display()
+            )
+        })?,
+        None => {
+            let kind = inferred_kind(&value);
+            eprintln!(
+                "{}: no `kind` field; read as a {} study from its fields (deprecated: add \"kind\": \"{}\")",
+                file.display(),
+                kind.name(),
+                kind.name()
+            );
+            kind
+        }
+    };
+    Ok(match kind {
+        spec::StudyKind::Table1 => {
+            let study: table1::Table1Study = spec::parse(text, file)?;
+            study.validate(file)?;
+            StudyFile::Table1(study)
+        }
+        spec::StudyKind::Strength => {
+            let study: strength_run::StrengthStudy = spec::parse(text, file)?;
+            study.validate(file)?;
+            StudyFile::Strength(study)
+        }
+        spec::StudyKind::Modulus => {
+            let study: spec::ModulusStudy = spec::parse(text, file)?;
+            study.validate(file)?;
+            StudyFile::Modulus(study)
+        }
     })
 }
 
@@ -137,6 +171,31 @@ mod tests {
             }
         }
         assert!(n >= 5, "found {n} study files");
+    }
+
+    #[test]
+    fn a_study_file_says_its_kind_and_one_without_it_still_loads() {
+        let file = crate::project_root().join("studies/fig11.json");
+        let text = std::fs::read_to_string(&file).unwrap();
+        let mut value: serde_json::Value = serde_json::from_str(&text).unwrap();
+        assert_eq!(value["kind"], "strength");
+        // Every shipped file says its kind.
+        for (name, _) in super::STUDIES.iter().filter(|s| s.0 != "table4") {
+            let path = crate::project_root().join(format!("studies/{name}.json"));
+            let v: serde_json::Value = serde_json::from_str(&std::fs::read_to_string(&path).unwrap()).unwrap();
+            assert!(v["kind"].is_string(), "{name} has no kind");
+        }
+        // Without it: the old inference.
+        value.as_object_mut().unwrap().remove("kind");
+        assert!(matches!(super::parse_study(&value.to_string(), &file), Ok(super::StudyFile::Strength(_))));
+        // A wrong kind is refused, naming the field and the allowed kinds.
+        value["kind"] = serde_json::Value::String("elastic".into());
+        let e = super::parse_study(&value.to_string(), &file).err().expect("refused");
+        assert!(e.contains("field `kind`") && e.contains("\"modulus\""), "{e}");
+        // A kind that does not fit the fields: the fields are checked as that kind.
+        value["kind"] = serde_json::Value::String("modulus".into());
+        let e = super::parse_study(&value.to_string(), &file).err().expect("refused");
+        assert!(e.contains("unknown field"), "{e}");
     }
 
     #[test]

@@ -150,10 +150,37 @@ impl ModulusMethod {
     }
 }
 
+/// What a study file describes, named by its `"kind"` field.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "lowercase")]
+pub enum StudyKind {
+    /// UCS runs to 80 % post-peak over pore settings (Figs 5, 7, 8, 9, 11, 12).
+    Strength,
+    /// Elastic runs over pore settings (Fig 13).
+    Modulus,
+    /// Table 1: UCS, three-point bending and SENB per material set.
+    Table1,
+}
+
+impl StudyKind {
+    /// The name used in study files.
+    pub fn name(self) -> &'static str {
+        match self {
+            StudyKind::Strength => "strength",
+            StudyKind::Modulus => "modulus",
+            StudyKind::Table1 => "table1",
+        }
+    }
+}
+
 /// A modulus study (Fig 13).
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct ModulusStudy {
+    /// The study kind (`"kind"` in the file); absent in files written before it was
+    /// required, whose kind is told from their fields.
+    #[serde(default, skip_serializing)]
+    pub kind: Option<crate::spec::StudyKind>,
     /// Study name.
     pub name: String,
     /// Figure title.

@@ -73,6 +73,10 @@ impl UcsTest {
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct StrengthStudy {
+    /// The study kind (`"kind"` in the file); absent in files written before it was
+    /// required, whose kind is told from their fields.
+    #[serde(default, skip_serializing)]
+    pub kind: Option<crate::spec::StudyKind>,
     /// Study name (the figure).
     pub name: String,
     /// Figure title.

@@ -82,6 +82,10 @@ impl BendSpeed {
 #[derive(Debug, Clone, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct Table1Study {
+    /// The study kind (`"kind"` in the file); absent in files written before it was
+    /// required, whose kind is told from their fields.
+    #[serde(default, skip_serializing)]
+    pub kind: Option<crate::spec::StudyKind>,
     /// Study name.
     pub name: String,
     /// Title.
