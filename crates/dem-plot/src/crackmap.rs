@@ -38,6 +38,16 @@ impl CrackMap<'_> {
     }
 }
 
+/// The outline of `pore` as a closed path of `segments` segments, in mm.
+pub(crate) fn outline_mm(pore: &Ellipse, segments: usize) -> Vec<(f64, f64)> {
+    (0..=segments)
+        .map(|k| {
+            let q = pore.boundary_point(k as f64 * std::f64::consts::TAU / segments as f64);
+            (q.x * 1e3, q.y * 1e3)
+        })
+        .collect()
+}
+
 fn e<E: std::error::Error + Send + Sync>(x: DrawingAreaErrorKind<E>) -> String {
     x.to_string()
 }
@@ -91,12 +101,7 @@ impl Render for CrackMap<'_> {
             )])
             .map_err(e)?;
         for p in self.pores {
-            let pts: Vec<(f64, f64)> = (0..=72)
-                .map(|k| {
-                    let q = p.boundary_point(k as f64 * std::f64::consts::TAU / 72.0);
-                    (mm(q.x), mm(q.y))
-                })
-                .collect();
+            let pts = outline_mm(p, 72);
             chart.draw_series([PathElement::new(pts, BLACK.stroke_width(1))]).map_err(e)?;
         }
         let mut in_macro = vec![false; self.cracks.len()];

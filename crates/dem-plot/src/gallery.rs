@@ -139,12 +139,7 @@ where
         )])
         .map_err(e)?;
     for pore in p.pores {
-        let pts: Vec<(f64, f64)> = (0..=48)
-            .map(|k| {
-                let q = pore.boundary_point(k as f64 * std::f64::consts::TAU / 48.0);
-                (mm(q.x), mm(q.y))
-            })
-            .collect();
+        let pts = crate::crackmap::outline_mm(pore, 48);
         chart.draw_series([PathElement::new(pts, RGBColor(60, 60, 60).stroke_width(1))]).map_err(e)?;
     }
     // Tensile first, the rarer shear cracks on top.

@@ -182,7 +182,8 @@ mod tests {
         // Every shipped file says its kind.
         for (name, _) in super::STUDIES.iter().filter(|s| s.0 != "table4") {
             let path = crate::project_root().join(format!("studies/{name}.json"));
-            let v: serde_json::Value = serde_json::from_str(&std::fs::read_to_string(&path).unwrap()).unwrap();
+            let v: serde_json::Value =
+                serde_json::from_str(&std::fs::read_to_string(&path).unwrap()).unwrap();
             assert!(v["kind"].is_string(), "{name} has no kind");
         }
         // Without it: the old inference.

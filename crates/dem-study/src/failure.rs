@@ -573,33 +573,18 @@ mod tests {
             &ModeConfig::default(),
         )
         .unwrap();
+        let key = crate::pores::PoreRunKey {
+            seed: 3,
+            aspect_ratio: 0.0,
+            count: 0,
+            paper_count: 0,
+            semi_minor: 0.0,
+            p: 0.0,
+            q: 0.0,
+        };
         let run = StrengthRun {
-            key: crate::pores::PoreRunKey {
-                seed: 3,
-                aspect_ratio: 0.0,
-                count: 0,
-                paper_count: 0,
-                semi_minor: 0.0,
-                p: 0.0,
-                q: 0.0,
-            },
-            youngs_modulus: None,
-            poisson_ratio: None,
-            static_check: None,
-            ucs: 2e9,
-            crack_initiation: None,
-            first_break: None,
-            cracks: (0, 0),
-            curve: Vec::new(),
-            steps: 0,
-            seconds: 0.0,
-            specimen: dem_core::Rect::from_size(2e-3, 4e-3).unwrap(),
-            mean_radius: 1e-5,
-            pores: Vec::new(),
-            microcracks: Vec::new(),
             failure: Some(RecordedFailure { features: features.features, mode: features.mode }),
-            crack_list: None,
-            displacement: None,
+            ..StrengthRun::bare(key, 2e9)
         };
         let dir = std::env::temp_dir().join(format!("dem-study-gallery-v1-{}", std::process::id()));
         let opts = StudyOptions::local("full", None, 1);

@@ -217,34 +217,16 @@ mod tests {
 
     fn run(seed: u64, count: usize, p: f64, ucs: f64) -> StrengthRun {
         let pored = count > 0;
-        StrengthRun {
-            key: PoreRunKey {
-                seed,
-                aspect_ratio: if pored { 0.5 } else { 0.0 },
-                count,
-                paper_count: count,
-                semi_minor: if pored { 40e-6 } else { 0.0 },
-                p,
-                q: 0.0,
-            },
-            youngs_modulus: None,
-            poisson_ratio: None,
-            static_check: None,
-            ucs,
-            crack_initiation: None,
-            first_break: None,
-            cracks: (0, 0),
-            curve: Vec::new(),
-            steps: 0,
-            seconds: 0.0,
-            specimen: dem_core::Rect::new(dem_core::DVec2::ZERO, dem_core::DVec2::ONE),
-            mean_radius: 1e-5,
-            pores: Vec::new(),
-            microcracks: Vec::new(),
-            failure: None,
-            crack_list: None,
-            displacement: None,
-        }
+        let key = PoreRunKey {
+            seed,
+            aspect_ratio: if pored { 0.5 } else { 0.0 },
+            count,
+            paper_count: count,
+            semi_minor: if pored { 40e-6 } else { 0.0 },
+            p,
+            q: 0.0,
+        };
+        StrengthRun::bare(key, ucs)
     }
 
     fn close(a: f64, b: f64, epsilon: f64) {

@@ -309,11 +309,39 @@ impl StrengthRun {
         let differing = crate::records::differing_fields(
             &self.compact(),
             &new.compact(),
-            &["seconds", "crack_list", "displacement"],
+            &crate::records::UPGRADE_IGNORED,
         )?;
         match differing.is_empty() {
             true => Ok(()),
             false => Err(format!("the recomputed run differs in {differing:?}")),
+        }
+    }
+}
+
+#[cfg(test)]
+impl StrengthRun {
+    /// A run of `key` with strength `ucs` and nothing else measured, on a 2 x 4 mm specimen,
+    /// for tests.
+    pub(crate) fn bare(key: crate::pores::PoreRunKey, ucs: f64) -> StrengthRun {
+        StrengthRun {
+            key,
+            youngs_modulus: None,
+            poisson_ratio: None,
+            static_check: None,
+            ucs,
+            crack_initiation: None,
+            first_break: None,
+            cracks: (0, 0),
+            curve: Vec::new(),
+            steps: 0,
+            seconds: 0.0,
+            specimen: Rect::new(dem_core::DVec2::ZERO, dem_core::DVec2::new(2e-3, 4e-3)),
+            mean_radius: 1e-5,
+            pores: Vec::new(),
+            microcracks: Vec::new(),
+            failure: None,
+            crack_list: None,
+            displacement: None,
         }
     }
 }
