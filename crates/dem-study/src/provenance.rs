@@ -3,6 +3,10 @@
 
 use std::path::Path;
 
+/// The committed records' folder (`records::DEFAULT_DIR`, which a test keeps equal; this
+/// module sits below `records`, so it does not import it): data, left out of the dirt check.
+pub(crate) const RECORDS_DIR: &str = "studies/results";
+
 /// What produced a result: the package version, the git commit of the checkout (`-dirty`
 /// with uncommitted changes to tracked files outside the committed records; `unknown`
 /// outside a git checkout) and the wall time of this invocation so far.
@@ -19,14 +23,7 @@ pub(crate) fn provenance() -> serde_json::Value {
     };
     // Changes to the committed records are data, not code: a campaign that writes records
     // into its own checkout stays clean.
-    let status = git(&[
-        "status",
-        "--porcelain",
-        "-uno",
-        "--",
-        ".",
-        &format!(":(exclude){}", crate::records::DEFAULT_DIR),
-    ]);
+    let status = git(&["status", "--porcelain", "-uno", "--", ".", &format!(":(exclude){RECORDS_DIR}")]);
     let commit = match (git(&["rev-parse", "--short=12", "HEAD"]), status) {
         (Some(c), Some(changes)) if !changes.is_empty() => format!("{c}-dirty"),
         (Some(c), _) => c,

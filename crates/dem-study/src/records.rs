@@ -354,6 +354,11 @@ mod tests {
     }
 
     #[test]
+    fn the_provenance_leaves_the_records_folder_out_of_its_dirt_check() {
+        assert_eq!(crate::provenance::RECORDS_DIR, DEFAULT_DIR);
+    }
+
+    #[test]
     fn a_version_1_record_still_loads_without_cracks() {
         let root = std::env::temp_dir().join(format!("dem-study-v1-record-{}", std::process::id()));
         std::fs::create_dir_all(&root).unwrap();
