@@ -16,6 +16,12 @@ pub enum Kind {
     Line,
     /// A dashed-looking thin line.
     ThinLine,
+    /// A shaded band from `y - y_error` to `y + y_error`, pale, under the lines.
+    Band,
+    /// Open circles, without error bars.
+    OpenMarks,
+    /// Crosses, without error bars.
+    Crosses,
 }
 
 /// One series of a figure.
@@ -155,9 +161,48 @@ where
         .axis_desc_style(("sans-serif", 17))
         .draw()
         .map_err(e)?;
+    // Bands first, so that every line is drawn over them.
+    for s in fig.series.iter().filter(|s| s.kind == Kind::Band) {
+        let c = PALETTE[s.colour % PALETTE.len()];
+        let outline: Vec<(f64, f64)> = s
+            .points
+            .iter()
+            .map(|p| (p.0, p.1 - p.2))
+            .chain(s.points.iter().rev().map(|p| (p.0, p.1 + p.2)))
+            .collect();
+        let drawn =
+            chart.draw_series(std::iter::once(Polygon::new(outline, c.mix(0.18).filled()))).map_err(e)?;
+        if !s.label.is_empty() {
+            drawn
+                .label(&s.label)
+                .legend(move |(x, y)| Rectangle::new([(x, y - 5), (x + 20, y + 5)], c.mix(0.18).filled()));
+        }
+    }
     for s in &fig.series {
         let c = PALETTE[s.colour % PALETTE.len()];
         match s.kind {
+            Kind::Band => {}
+            Kind::OpenMarks | Kind::Crosses => {
+                let open = s.kind == Kind::OpenMarks;
+                let drawn = chart
+                    .draw_series(s.points.iter().map(|p| -> DynElement<'static, DB, (f64, f64)> {
+                        if open {
+                            Circle::new((p.0, p.1), 5, BLACK.stroke_width(2)).into_dyn()
+                        } else {
+                            Cross::new((p.0, p.1), 5, BLACK.stroke_width(2)).into_dyn()
+                        }
+                    }))
+                    .map_err(e)?;
+                if !s.label.is_empty() {
+                    drawn.label(&s.label).legend(move |(x, y)| -> DynElement<'static, DB, (i32, i32)> {
+                        if open {
+                            Circle::new((x + 10, y), 5, BLACK.stroke_width(2)).into_dyn()
+                        } else {
+                            Cross::new((x + 10, y), 5, BLACK.stroke_width(2)).into_dyn()
+                        }
+                    });
+                }
+            }
             Kind::Line | Kind::ThinLine => {
                 let width = if s.kind == Kind::Line { 2 } else { 1 };
                 let drawn = chart
@@ -175,11 +220,12 @@ where
                         PathElement::new(vec![(p.0, p.1 - p.2), (p.0, p.1 + p.2)], c.stroke_width(1))
                     }))
                     .map_err(e)?;
-                chart
+                let drawn = chart
                     .draw_series(s.points.iter().map(|p| Circle::new((p.0, p.1), 5, c.filled())))
-                    .map_err(e)?
-                    .label(&s.label)
-                    .legend(move |(x, y)| Circle::new((x + 10, y), 5, c.filled()));
+                    .map_err(e)?;
+                if !s.label.is_empty() {
+                    drawn.label(&s.label).legend(move |(x, y)| Circle::new((x + 10, y), 5, c.filled()));
+                }
             }
         }
     }

@@ -12,6 +12,7 @@ pub mod calibration;
 pub mod catalogue;
 pub mod cost;
 pub mod crack_list;
+pub mod curves;
 pub mod failure;
 pub mod fingerprint;
 pub mod input;

@@ -437,6 +437,37 @@ mod tests {
     }
 
     #[test]
+    fn the_committed_full_scale_records_give_fig9_and_the_stages_of_every_curve_without_computing_a_run() {
+        let ((summary, text), written) =
+            full_scale_outputs_from_records("fig9", &["fig9_stress_ar0.5.png", "fig9_stages.csv"]);
+        if dem_plot::plot::font().is_ok() {
+            assert!(written[0], "no Fig 9");
+        }
+        assert!(written[1], "no stage table");
+        // fig11's 305 runs, every one with stages in order.
+        assert_eq!(summary["runs"], 305, "{text}");
+        assert_eq!(summary["unread"].as_array().unwrap().len(), 0, "{text}");
+        for row in summary["stages"].as_array().unwrap() {
+            let s = &row["stages"];
+            let at = |k: &str| s[k]["strain"].as_f64().unwrap();
+            assert!(at("linear_end") <= at("softening_onset") && at("softening_onset") <= at("peak"), "{row}");
+            assert!(at("peak") < at("end"), "{row}");
+            let e = s["linear_modulus"].as_f64().unwrap();
+            assert!(e > 1e11 && e < 6e11, "{row}");
+        }
+        // One verdict per claim, each over the three aspect ratios and their 20 settings.
+        let claims = summary["claims"].as_array().unwrap();
+        assert_eq!(claims.len(), 10, "{text}");
+        for c in claims {
+            let per = c["per_aspect_ratio"].as_array().unwrap();
+            assert_eq!(per.len(), 3, "{c}");
+            assert!(per.iter().all(|a| a["settings"] == 20), "{c}");
+        }
+        // Six settings drawn per aspect ratio (the intact specimen and N = 10-50 at b2 = 40 um).
+        assert_eq!(summary["drawn"].as_array().unwrap().len(), 18, "{text}");
+    }
+
+    #[test]
     fn the_committed_full_scale_records_give_fig13_without_computing_a_run() {
         let (summary, text) = full_scale_summary_from_records("fig13");
         let rows = summary["rows"].as_array().unwrap();

@@ -296,66 +296,6 @@ fn collect(
     Ok(Collected { runs, failed, older })
 }
 
-/// Fig 9: per aspect ratio, the stress-strain curves and the crack-count curves of the first
-/// seed at every pore setting beside the intact specimen.
-fn curves(
-    study: &StrengthStudy,
-    opts: &StudyOptions,
-    runs: &[StrengthRun],
-    dir: &Path,
-) -> Result<(), String> {
-    let seed = runs.iter().map(|r| r.key.seed).min().ok_or("no finished runs")?;
-    let intact = runs.iter().find(|r| r.key.count == 0 && r.key.seed == seed);
-    for &ar in &study.aspect_ratios {
-        let mut chosen: Vec<&StrengthRun> = runs
-            .iter()
-            .filter(|r| r.key.seed == seed && r.key.count > 0 && r.key.aspect_ratio == ar)
-            .collect();
-        chosen.sort_by(|a, b| a.key.p.total_cmp(&b.key.p));
-        let all: Vec<&StrengthRun> = intact.into_iter().chain(chosen).collect();
-        let (mut smax, mut emax, mut cmax) = (1.0f64, 1e-4f64, 1.0f64);
-        let (mut stress, mut cracks) = (Vec::new(), Vec::new());
-        for (k, r) in all.iter().enumerate() {
-            let label = if r.key.count == 0 { "intact".to_string() } else { format!("p = {:.4}", r.key.p) };
-            for &(e, s, c) in &r.curve {
-                smax = smax.max(s);
-                emax = emax.max(e);
-                cmax = cmax.max(c as f64);
-            }
-            stress.push(Series {
-                label: label.clone(),
-                points: r.curve.iter().map(|&(e, s, _)| (e * 100.0, s, 0.0)).collect(),
-                kind: Kind::Line,
-                colour: k,
-            });
-            cracks.push(Series {
-                label,
-                points: r.curve.iter().map(|&(e, _, c)| (e * 100.0, c as f64, 0.0)).collect(),
-                kind: Kind::Line,
-                colour: k,
-            });
-        }
-        for (what, series, ylabel, ymax) in [
-            ("stress", stress, "axial stress (MPa)", smax),
-            ("cracks", cracks, "microcracks (broken bonds)", cmax),
-        ] {
-            let fig = Figure {
-                title: format!("Ar = {ar}: {what} vs axial strain ({} scale, seed {seed})", opts.scale),
-                x_label: "axial strain (%)".into(),
-                y_label: ylabel.into(),
-                x_range: (0.0, emax * 100.0 * 1.05),
-                y_range: (0.0, ymax * 1.1),
-                series,
-            };
-            match plot::write(&fig, &dir.join(format!("{}_{what}_ar{ar}", study.name))) {
-                Ok(files) => files.iter().for_each(|f| eprintln!("wrote {}", f.display())),
-                Err(e) => eprintln!("figure skipped: {e}"),
-            }
-        }
-    }
-    Ok(())
-}
-
 /// Writes the study's outputs; `older` says which runs came from an older results
 /// revision's records (`--accept-revision`), for the title and the summary.
 fn summarise(
@@ -366,7 +306,7 @@ fn summarise(
     dir: &Path,
 ) -> Result<(), String> {
     match study.plot.as_str() {
-        "curves" => return curves(study, opts, runs, dir),
+        "curves" => return crate::curves::write(study, opts, runs, dir),
         "crack_maps" => return crate::failure::crack_maps(study, opts, runs, dir),
         "mode_map" => return crate::failure::mode_map(study, opts, runs, dir),
         _ => {}

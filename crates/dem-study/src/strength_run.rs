@@ -106,6 +106,10 @@ pub struct StrengthStudy {
     /// ([`crate::resolution`]); absent: none.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub reference_scale: Option<String>,
+    /// The b2 (um) whose settings a curves study (`"plot": "curves"`, Fig 9) draws beside
+    /// the intact specimen; absent: the first of the scale's `b2_um`.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub curve_b2_um: Option<f64>,
 }
 
 impl StrengthStudy {
@@ -133,6 +137,9 @@ impl StrengthStudy {
                 format!("{r:?}"),
                 &format!("one of {names:?}"),
             );
+        }
+        if let Some(b) = self.curve_b2_um {
+            p.check(b.is_finite() && b > 0.0, "curve_b2_um", b, "> 0 um");
         }
         validate_aspect_ratios(&self.aspect_ratios, &mut p);
         validate_scales(&self.scales, &self.aspect_ratios, &self.pores, &mut p);

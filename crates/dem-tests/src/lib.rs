@@ -38,6 +38,7 @@ pub mod loading;
 pub mod modes;
 pub mod session;
 pub mod specimen;
+pub mod stages;
 pub mod ucs;
 
 pub use error::{LabError, Result};
