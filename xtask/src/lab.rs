@@ -154,6 +154,10 @@ pub struct LabArgs {
     /// Write VTK arrays as ASCII text instead of base64 binary.
     #[arg(long)]
     vtk_ascii: bool,
+    /// UCS: also write `<out>/crackgrowth.gif`, the crack map growing beside the stress-strain
+    /// and crack-count curves, one frame per curve sample from the first cracks on.
+    #[arg(long)]
+    animate: bool,
     /// Checkpoint the whole run every K steps to `<out>/checkpoint.ckpt` (atomic).
     #[arg(long, default_value_t = 0)]
     checkpoint_every: u64,
@@ -310,6 +314,9 @@ pub fn run(a: LabArgs) -> CmdResult {
             let (r, _) = run.finish(seconds);
             let p = r.properties;
             let failure = failure_pictures(&r.cracks, &meta, &out);
+            if a.animate {
+                crack_growth(&r, &meta, &out)?;
+            }
             let beside = if a.static_check { Some(static_beside(&settings, &r)?) } else { None };
             let first_break_step = r.cracks.first().map(|c| c.step);
             let summary = serde_json::json!({
@@ -441,6 +448,37 @@ fn failure_pictures(
     dem_plot::report(plot::write_render(&map, &out.join("crackmap")));
     dem_plot::report(plot::write_render(&rose, &out.join("rose")));
     Some((analysis.mode, analysis.features.axial_fraction))
+}
+
+/// Writes `<out>/crackgrowth.gif` of a finished compression test: its cracks in the order
+/// they formed over its curve, thinned to at most 120 samples as a committed record keeps it.
+fn crack_growth(r: &dem_tests::ucs::UcsResult, meta: &LabMeta, out: &Path) -> CmdResult {
+    let region = meta.region.ok_or("--animate: the checkpoint holds no specimen geometry")?;
+    let micro: Vec<Microcrack> = r.cracks.iter().map(Microcrack::from).collect();
+    let every = r.samples.len().div_ceil(120).max(1);
+    let mut curve: Vec<(f64, f64, u64)> =
+        r.samples.iter().step_by(every).map(|s| (s.axial_strain, s.axial_stress, s.cracks())).collect();
+    // The last sample too, where the thinning skipped it.
+    if let Some(last) = r.samples.last().filter(|_| (r.samples.len() - 1) % every != 0) {
+        curve.push((last.axial_strain, last.axial_stress, last.cracks()));
+    }
+    let s = &meta.settings;
+    let growth = dem_plot::animation::CrackGrowth {
+        title: format!(
+            "UCS, resolution {}, seed {}: {:.0} MPa",
+            s.resolution,
+            s.seed,
+            r.properties.peak_stress / 1e6
+        ),
+        specimen: region,
+        pores: &meta.pore_ellipses,
+        cracks: &micro,
+        curve: &curve,
+    };
+    let path = out.join("crackgrowth.gif");
+    growth.write_gif(&path, dem_study::growth::FRAME_MS).map_err(|e| e.to_string())?;
+    eprintln!("wrote {}", path.display());
+    Ok(())
 }
 
 /// Removes the checkpoint of a finished run (its result is written).

@@ -65,6 +65,11 @@ pub struct StudyArgs {
     /// Galleries of crack maps (Figs 5, 7) show each run's mode readings and bands.
     #[arg(long)]
     label_modes: bool,
+    /// Strength studies: also draw the crack growth of these runs as animated GIFs
+    /// (comma-separated ids, the start of a record's file name: `s1-intact`,
+    /// `s2-ar0.5-n30-b30`), from the records' cracks: nothing is computed for a run on record.
+    #[arg(long, value_name = "IDS")]
+    animate: Option<String>,
     /// Slurm job arrays instead of a local run (`--slurm`, see docs/cluster.md).
     #[command(flatten)]
     slurm: SlurmArgs,
@@ -114,6 +119,10 @@ pub fn run(args: StudyArgs) -> CmdResult {
         accept_revisions: args.accept_revision.into_iter().collect(),
         upgrade_records: args.upgrade_records,
         label_modes: args.label_modes,
+        animate: args
+            .animate
+            .as_deref()
+            .map_or(Vec::new(), |s| s.split(',').map(|n| n.trim().to_string()).collect()),
         ..StudyOptions::local(&args.scale, args.seeds, args.jobs)
     };
     let name = match (args.name.as_str(), &args.target) {

@@ -122,7 +122,10 @@ impl Render for Gallery<'_> {
 }
 
 /// One map into `area`, its coordinates the specimen's in mm.
-fn draw_panel<DB: DrawingBackend>(p: &MapPanel, area: &DrawingArea<DB, Shift>) -> Result<(), String>
+pub(crate) fn draw_panel<DB: DrawingBackend>(
+    p: &MapPanel,
+    area: &DrawingArea<DB, Shift>,
+) -> Result<(), String>
 where
     DB::ErrorType: 'static,
 {

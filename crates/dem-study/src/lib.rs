@@ -15,6 +15,7 @@ pub mod crack_list;
 pub mod curves;
 pub mod failure;
 pub mod fingerprint;
+pub mod growth;
 pub mod input;
 mod json_path;
 pub mod lab;

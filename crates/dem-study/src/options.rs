@@ -54,6 +54,10 @@ pub struct StudyOptions {
     /// Crack-map galleries carry each run's mode readings and bands (off: unlabelled, for
     /// reading by eye first).
     pub label_modes: bool,
+    /// Strength studies: draw the crack growth of these runs (ids as
+    /// [`crate::pores::PoreRunKey::id`] gives them) as animated GIFs, from their records'
+    /// cracks where they have them.
+    pub animate: Vec<String>,
 }
 
 impl StudyOptions {
@@ -73,6 +77,7 @@ impl StudyOptions {
             accept_revisions: Vec::new(),
             upgrade_records: false,
             label_modes: false,
+            animate: Vec::new(),
         }
     }
 

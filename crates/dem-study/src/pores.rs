@@ -31,6 +31,23 @@ pub struct PoreRunKey {
 }
 
 impl PoreRunKey {
+    /// The run's id, the start of its record's file name: `s3-intact` or `s3-ar0.5-n30-b30`
+    /// (b2 in um, the semi-minor axis at Ar = 0.5 of equal content, eq 10).
+    pub fn id(&self) -> String {
+        match self.count {
+            0 => format!("s{}-intact", self.seed),
+            _ => {
+                let b2 = self.semi_minor * 1e6 * (0.5 / self.aspect_ratio).sqrt();
+                let b2 = if (b2 - b2.round()).abs() < 1e-6 {
+                    format!("{}", b2.round())
+                } else {
+                    format!("{b2:.1}")
+                };
+                format!("s{}-ar{}-n{}-b{b2}", self.seed, self.aspect_ratio, self.paper_count)
+            }
+        }
+    }
+
     /// The run in words: `seed 3, intact` or `seed 3, Ar = 0.5, N = 30, b2 = 30.0 um`.
     pub fn label(&self) -> String {
         match self.count {

@@ -450,7 +450,10 @@ mod tests {
         for row in summary["stages"].as_array().unwrap() {
             let s = &row["stages"];
             let at = |k: &str| s[k]["strain"].as_f64().unwrap();
-            assert!(at("linear_end") <= at("softening_onset") && at("softening_onset") <= at("peak"), "{row}");
+            assert!(
+                at("linear_end") <= at("softening_onset") && at("softening_onset") <= at("peak"),
+                "{row}"
+            );
             assert!(at("peak") < at("end"), "{row}");
             let e = s["linear_modulus"].as_f64().unwrap();
             assert!(e > 1e11 && e < 6e11, "{row}");

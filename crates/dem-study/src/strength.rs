@@ -305,6 +305,7 @@ fn summarise(
     older: Option<&str>,
     dir: &Path,
 ) -> Result<(), String> {
+    crate::growth::animate_named(&study.name, opts, runs, dir)?;
     match study.plot.as_str() {
         "curves" => return crate::curves::write(study, opts, runs, dir),
         "crack_maps" => return crate::failure::crack_maps(study, opts, runs, dir),

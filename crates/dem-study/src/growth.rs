@@ -1,0 +1,91 @@
+//! Crack growth you can watch, for the runs of a strength study: each run named in
+//! [`StudyOptions::animate`] drawn as an animated GIF from its kept cracks and curve (a
+//! committed record of version 2 holds both, so nothing is computed).
+
+use crate::strength_run::StrengthRun;
+use crate::StudyOptions;
+use dem_plot::animation::CrackGrowth;
+use std::path::{Path, PathBuf};
+
+/// Milliseconds a frame of a crack-growth animation shows.
+pub const FRAME_MS: u32 = 120;
+
+/// Draws the crack growth of `run` into `path`; the error names the run, and for a record
+/// without cracks the command that recomputes it.
+pub fn animate_run(run: &StrengthRun, scale: &str, study: &str, path: &Path) -> Result<(), String> {
+    let cracks = run.kept_microcracks().ok_or_else(|| {
+        format!(
+            "run {} ({}) keeps no crack list (a record of version 1); recompute it with \
+             `cargo xtask study {study} --scale {scale} --upgrade-records`",
+            run.key.id(),
+            run.key.label()
+        )
+    })?;
+    let curve: Vec<(f64, f64, u64)> = run.curve.iter().map(|&(e, mpa, c)| (e, mpa * 1e6, c)).collect();
+    let title = match run.key.count {
+        0 => format!("{}: intact, UCS {:.0} MPa", run.key.id(), run.ucs / 1e6),
+        _ => format!("{}: p = {:.4}, UCS {:.0} MPa", run.key.id(), run.key.p, run.ucs / 1e6),
+    };
+    let growth = CrackGrowth { title, specimen: run.specimen, pores: &run.pores, cracks, curve: &curve };
+    growth.write_gif(path, FRAME_MS).map_err(|e| format!("run {}: {e}", run.key.id()))
+}
+
+/// Draws every run that `opts.animate` names into `dir/<id>-growth.gif`; returns the files.
+/// An id that no run has fails with the ids there are.
+pub fn animate_named(
+    study: &str,
+    opts: &StudyOptions,
+    runs: &[StrengthRun],
+    dir: &Path,
+) -> Result<Vec<PathBuf>, String> {
+    let mut written = Vec::new();
+    for id in &opts.animate {
+        let Some(run) = runs.iter().find(|r| r.key.id() == *id) else {
+            let mut ids: Vec<String> = runs.iter().map(|r| r.key.id()).collect();
+            ids.sort();
+            let shown = ids.iter().take(8).cloned().collect::<Vec<_>>().join(", ");
+            return Err(format!(
+                "--animate: no run {id:?} in study {study} at scale {}; its {} runs include {shown}",
+                opts.scale,
+                ids.len()
+            ));
+        };
+        let path = dir.join(format!("{id}-growth.gif"));
+        animate_run(run, &opts.scale, study, &path)?;
+        eprintln!("wrote {}", path.display());
+        written.push(path);
+    }
+    Ok(written)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::pores::PoreRunKey;
+
+    fn key(seed: u64, count: usize) -> PoreRunKey {
+        let (ar, b) = if count == 0 { (0.0, 0.0) } else { (0.2, 40e-6 * (0.2f64 / 0.5).sqrt()) };
+        PoreRunKey { seed, aspect_ratio: ar, count, paper_count: count, semi_minor: b, p: 0.01, q: 0.0 }
+    }
+
+    #[test]
+    fn run_ids_are_the_start_of_their_record_names() {
+        assert_eq!(key(3, 0).id(), "s3-intact");
+        // b2 is the Ar = 0.5 semi-minor axis of equal content, not the run's own.
+        assert_eq!(key(2, 30).id(), "s2-ar0.2-n30-b40");
+    }
+
+    #[test]
+    fn a_record_without_cracks_or_an_unknown_id_is_refused_with_the_way_out() {
+        let runs = vec![StrengthRun::bare(key(1, 0), 2e9), StrengthRun::bare(key(2, 30), 1e9)];
+        let opts =
+            StudyOptions { animate: vec!["s2-ar0.2-n30-b40".into()], ..StudyOptions::local("full", None, 1) };
+        let dir = std::env::temp_dir();
+        let err = animate_named("fig9", &opts, &runs, &dir).unwrap_err();
+        assert!(err.contains("s2-ar0.2-n30-b40") && err.contains("--upgrade-records"), "{err}");
+        assert!(err.contains("cargo xtask study fig9 --scale full"), "{err}");
+        let opts = StudyOptions { animate: vec!["s9-intact".into()], ..opts };
+        let err = animate_named("fig9", &opts, &runs, &dir).unwrap_err();
+        assert!(err.contains("no run \"s9-intact\"") && err.contains("s1-intact"), "{err}");
+    }
+}
