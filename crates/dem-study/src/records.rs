@@ -471,6 +471,26 @@ mod tests {
     }
 
     #[test]
+    fn the_crack_growth_of_a_committed_run_is_drawn_from_its_record_without_computing_it() {
+        if dem_plot::plot::font().is_err() {
+            return;
+        }
+        let out = std::env::temp_dir().join(format!("dem-study-animate-records-{}", std::process::id()));
+        let _ = std::fs::remove_dir_all(&out);
+        // Merge mode: a run missing from the records would fail the study, not be computed.
+        let opts = crate::StudyOptions {
+            merge: true,
+            animate: vec!["s4-ar0.5-n50-b40".into()],
+            ..crate::StudyOptions::local("full", None, 1)
+        };
+        crate::catalogue::run_named("fig9", &opts, &out).unwrap_or_else(|e| panic!("fig9 --animate: {e}"));
+        let gif = std::fs::read(out.join("fig9").join("s4-ar0.5-n50-b40-growth.gif")).unwrap();
+        let _ = std::fs::remove_dir_all(&out);
+        assert_eq!(&gif[..6], b"GIF89a");
+        assert!(gif.len() > 100_000, "{} bytes", gif.len());
+    }
+
+    #[test]
     fn the_committed_full_scale_records_give_fig13_without_computing_a_run() {
         let (summary, text) = full_scale_summary_from_records("fig13");
         let rows = summary["rows"].as_array().unwrap();
