@@ -64,7 +64,10 @@ pub fn run(a: CalibrateArgs) -> CmdResult {
         budget: a.budget.unwrap_or(file.budget),
     };
     let tests: BTreeSet<LabTest> = problem.targets.iter().map(|t| t.property.test()).collect();
-    let opts = StudyOptions::local(&a.scale, a.seeds, a.jobs);
+    let opts = StudyOptions {
+        observer: crate::terminal::Terminal::handle(),
+        ..StudyOptions::local(&a.scale, a.seeds, a.jobs)
+    };
     eprintln!(
         "calibrate '{}' at scale '{}' (resolution {}, seeds {:?}): {} target(s), {} free variable(s), budget {}",
         file.name,
@@ -84,7 +87,16 @@ pub fn run(a: CalibrateArgs) -> CmdResult {
     )
     .map_err(|e| e.to_string())?;
     let seconds = t0.elapsed().as_secs_f64();
-    write_outputs(&report, &file, &a.scale, &seeds, seconds, &genesis, &dir)?;
+    write_outputs(
+        &report,
+        &file,
+        &a.scale,
+        &seeds,
+        seconds,
+        &genesis,
+        &dir,
+        &crate::terminal::Terminal::handle(),
+    )?;
     let best = &report.evaluations[report.best];
     println!(
         "{}",

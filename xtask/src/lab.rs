@@ -281,8 +281,8 @@ pub fn run(a: LabArgs) -> CmdResult {
     let test_name = TestKind::from(test).name();
     let (summary, full, meta, seconds) = match test {
         Test::Ucs => {
-            let s = session(a.resume, &opts, &settings, || {
-                let (specimen, meta) = prepare(&settings)?;
+            let s = session(a.resume, &opts, &settings, &crate::terminal::Terminal::handle(), || {
+                let (specimen, meta) = prepare(&settings, &crate::terminal::Terminal::handle())?;
                 let schedule = if a.pores.is_some() {
                     AdaptiveLoading::RECOMMENDED_POROUS
                 } else {
@@ -336,8 +336,8 @@ pub fn run(a: LabArgs) -> CmdResult {
             (summary, serde_json::to_value(&r).map_err(|e| e.to_string())?, meta, seconds)
         }
         Test::ThreePoint | Test::Senb => {
-            let s = session(a.resume, &opts, &settings, || {
-                let (specimen, meta) = prepare(&settings)?;
+            let s = session(a.resume, &opts, &settings, &crate::terminal::Terminal::handle(), || {
+                let (specimen, meta) = prepare(&settings, &crate::terminal::Terminal::handle())?;
                 let mut cfg =
                     if matches!(test, Test::Senb) { BendConfig::senb() } else { BendConfig::default() };
                 cfg.adaptive = AdaptiveLoading::RECOMMENDED_BENDING.with_elastic_factor(a.elastic_factor);
@@ -445,8 +445,8 @@ fn failure_pictures(
         cracks: &micro,
         bins: config.rose_bins,
     };
-    dem_plot::report(plot::write_render(&map, &out.join("crackmap")));
-    dem_plot::report(plot::write_render(&rose, &out.join("rose")));
+    crate::terminal::Terminal::handle().figure(plot::write_render(&map, &out.join("crackmap")));
+    crate::terminal::Terminal::handle().figure(plot::write_render(&rose, &out.join("rose")));
     Some((analysis.mode, analysis.features.axial_fraction))
 }
 
@@ -500,7 +500,7 @@ fn specimen_width(a: &dem_pack::Assembly) -> f64 {
 /// statically over the strain window of `dynamic`'s fit ([`dem_tests::elastic::static_check`]);
 /// a JSON object with both solves and their differences to the dynamic fit.
 fn static_beside(settings: &LabSettings, dynamic: &UcsResult) -> Result<serde_json::Value, String> {
-    let (specimen, _) = prepare(settings)?;
+    let (specimen, _) = prepare(settings, &crate::terminal::Terminal::handle())?;
     let c =
         dem_tests::elastic::static_check(&specimen, dynamic).map_err(|e| format!("--static-check: {e}"))?;
     Ok(serde_json::json!({
@@ -521,7 +521,7 @@ fn static_beside(settings: &LabSettings, dynamic: &UcsResult) -> Result<serde_js
 fn run_elastic(settings: &LabSettings, config: &dem_tests::elastic::StaticUcsConfig) -> CmdResult {
     use dem_static::ContactMode;
     use dem_tests::elastic::{run_static_ucs, StaticUcsConfig};
-    let (specimen, meta) = prepare(settings)?;
+    let (specimen, meta) = prepare(settings, &crate::terminal::Terminal::handle())?;
     let config = *config;
     let active = run_static_ucs(&specimen, &config).map_err(|e| e.to_string())?;
     let tangent =

@@ -21,6 +21,7 @@ mod calibrate;
 mod lab;
 mod pack;
 mod study;
+mod terminal;
 
 use clap::{Parser, Subcommand};
 use std::process::ExitCode;

@@ -123,6 +123,7 @@ pub fn run(args: StudyArgs) -> CmdResult {
             .animate
             .as_deref()
             .map_or(Vec::new(), |s| s.split(',').map(|n| n.trim().to_string()).collect()),
+        observer: crate::terminal::Terminal::handle(),
         ..StudyOptions::local(&args.scale, args.seeds, args.jobs)
     };
     let name = match (args.name.as_str(), &args.target) {

@@ -11,4 +11,6 @@ pub mod gallery;
 pub mod plot;
 
 pub use crackmap::{CrackMap, RoseDiagram};
-pub use plot::{report, write, write_render, y_top, Figure, Kind, Render, Series};
+#[allow(deprecated)]
+pub use plot::report;
+pub use plot::{write, write_render, y_top, Figure, Kind, Render, Series};

@@ -241,12 +241,19 @@ where
     Ok(())
 }
 
-/// Lists the files a figure wrote, or says why it was skipped (stderr).
+/// Lists the files a figure wrote, or says why it was skipped, on standard error.
+#[deprecated(
+    since = "0.3.0",
+    note = "a library does not print: match on the result, or hand it to a dem-study observer (`ObserverHandle::figure`)"
+)]
 pub fn report(result: Result<Vec<std::path::PathBuf>, String>) {
-    match result {
-        Ok(files) => files.iter().for_each(|f| eprintln!("wrote {}", f.display())),
-        Err(e) => eprintln!("figure skipped: {e}"),
-    }
+    use std::io::Write;
+    let mut err = std::io::stderr().lock();
+    // Kept for one release as it was; nothing in the workspace calls it.
+    let _ = match result {
+        Ok(files) => files.iter().try_for_each(|f| writeln!(err, "wrote {}", f.display())),
+        Err(e) => writeln!(err, "figure skipped: {e}"),
+    };
 }
 
 #[cfg(test)]

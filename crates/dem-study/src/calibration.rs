@@ -162,6 +162,7 @@ pub fn write_outputs(
     seconds: f64,
     genesis: &Material,
     dir: &Path,
+    observer: &crate::events::ObserverHandle,
 ) -> Result<(), String> {
     let material = serde_json::to_string_pretty(&report.material).map_err(|e| e.to_string())?;
     write_text(&dir.join("material.json"), &material)?;
@@ -214,9 +215,9 @@ pub fn write_outputs(
         series,
     };
     for f in plot::write(&fig, &dir.join("convergence"))? {
-        eprintln!("wrote {}", f.display());
+        observer.wrote(f);
     }
-    eprintln!("wrote {}", dir.join("material.json").display());
+    observer.wrote(dir.join("material.json"));
     Ok(())
 }
 
@@ -345,6 +346,6 @@ mod tests {
         let s = best.variables["sigma_c"] / truth.bond.tensile_strength;
         let found = format!("moduli x{e}, kratio {k:+}, sigma_c x{s} of the truth\n{}", log.join("\n"));
         assert!((e - 1.0).abs() < 0.03 && k.abs() < 0.1 && (s - 1.0).abs() < 0.08, "{found}");
-        eprintln!("{}", log.join("\n"));
+        opts.observer.note(log.join("\n").to_string());
     }
 }

@@ -1,6 +1,7 @@
 //! The studies by name: the shipped study files in `studies/`, how a study file is told
 //! apart (Table 1, strength, modulus) and checked, and the dispatch to its driver.
 
+use crate::events::ObserverHandle;
 use crate::{modulus, spec, strength, strength_run, table1, table4, CmdResult, StudyOptions};
 use std::path::Path;
 
@@ -28,18 +29,18 @@ pub fn run_named(name: &str, opts: &StudyOptions, out: &Path) -> CmdResult {
     match name {
         "all" => {
             for (study, _) in STUDIES {
-                eprintln!("== study {study}");
+                opts.observer.note(format!("== study {study}"));
                 run_named(study, &opts, out)?;
             }
             Ok(())
         }
         "list" => {
             for (name, what) in STUDIES {
-                println!("{name:<10} {what}");
+                opts.observer.send(crate::events::StudyEvent::Table(format!("{name:<10} {what}")));
             }
             Ok(())
         }
-        "table4" => table4::run(&out.join("table4")),
+        "table4" => table4::run(&out.join("table4"), &opts.observer),
         // Every other study of the registry is a shipped study file.
         listed if STUDIES.iter().any(|s| s.0 == listed) => {
             run_file(&crate::project_root().join(format!("studies/{listed}.json")), &opts, out)
@@ -65,7 +66,12 @@ pub enum StudyFile {
 /// Reads and checks the study file `file` completely; its `"kind"` says what it is
 /// ([`spec::StudyKind`]).
 pub fn load_file(file: &Path) -> Result<StudyFile, String> {
-    parse_study(&crate::input::read_input(file)?, file)
+    load_file_noting(file, &ObserverHandle::default())
+}
+
+/// As [`load_file`], telling `observer` of a deprecated form (a file without `"kind"`).
+pub fn load_file_noting(file: &Path, observer: &ObserverHandle) -> Result<StudyFile, String> {
+    parse_study_noting(&crate::input::read_input(file)?, file, observer)
 }
 
 /// The kind of a study file from its fields, for files without `"kind"` (deprecated):
@@ -84,6 +90,11 @@ fn inferred_kind(value: &serde_json::Value) -> spec::StudyKind {
 /// errors, and material files it names are found relative to its folder. A file without
 /// `"kind"` still loads, its kind told from its fields, with a deprecation notice.
 pub fn parse_study(text: &str, file: &Path) -> Result<StudyFile, String> {
+    parse_study_noting(text, file, &ObserverHandle::default())
+}
+
+/// As [`parse_study`], telling `observer` of a deprecated form (a file without `"kind"`).
+pub fn parse_study_noting(text: &str, file: &Path, observer: &ObserverHandle) -> Result<StudyFile, String> {
     let value: serde_json::Value =
         serde_json::from_str(text).map_err(|e| format!("{}: not valid JSON: {e}", file.display()))?;
     let kind = match value.get("kind") {
@@ -95,12 +106,12 @@ pub fn parse_study(text: &str, file: &Path) -> Result<StudyFile, String> {
         })?,
         None => {
             let kind = inferred_kind(&value);
-            eprintln!(
+            observer.note(format!(
                 "{}: no `kind` field; read as a {} study from its fields (deprecated: add \"kind\": \"{}\")",
                 file.display(),
                 kind.name(),
                 kind.name()
-            );
+            ));
             kind
         }
     };
@@ -125,7 +136,7 @@ pub fn parse_study(text: &str, file: &Path) -> Result<StudyFile, String> {
 
 /// Runs the study defined by `file`, checked completely before anything is packed or run.
 pub fn run_file(file: &Path, opts: &StudyOptions, out: &Path) -> CmdResult {
-    let study = load_file(file)?;
+    let study = load_file_noting(file, &opts.observer)?;
     if opts.sets.is_some() && !matches!(study, StudyFile::Table1(_)) {
         return Err(format!("--sets: {} is not a Table 1 study (it has no material sets)", file.display()));
     }

@@ -314,7 +314,7 @@ pub fn write(
     };
     let text = serde_json::to_string_pretty(&summary).map_err(|e| e.to_string())?;
     write_text(&dir.join("summary.json"), &text)?;
-    eprintln!("wrote {}", dir.join("summary.json").display());
+    opts.observer.wrote(dir.join("summary.json"));
     Ok(())
 }
 
@@ -483,7 +483,7 @@ fn draw_aspect_ratio(
             y_range: (0.0, ymax * 1.1),
             series,
         };
-        plot::report(plot::write(&fig, &dir.join(format!("{}_{what}_ar{ar}", study.name))));
+        opts.observer.figure(plot::write(&fig, &dir.join(format!("{}_{what}_ar{ar}", study.name))));
     }
     Ok(drawn)
 }
@@ -540,7 +540,7 @@ fn claim_figure(
         y_range: (lo - pad, hi + pad),
         series,
     };
-    plot::report(plot::write(&fig, &dir.join(format!("{}_claim_{}", study.name, c.id))));
+    opts.observer.figure(plot::write(&fig, &dir.join(format!("{}_claim_{}", study.name, c.id))));
 }
 
 #[cfg(test)]

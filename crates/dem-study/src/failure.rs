@@ -226,7 +226,7 @@ fn write_outputs(
         "confusion": confusion(rows), "extra": extra,
     });
     crate::provenance::write_summary(dir, summary)?;
-    print!("{csv}");
+    opts.observer.send(crate::events::StudyEvent::Table(csv.to_string()));
     Ok(())
 }
 
@@ -274,16 +274,17 @@ pub fn crack_maps(
             cracks: &r.microcracks,
             analysis: a,
         };
-        dem_plot::report(plot::write_render(&map, &maps.join(&stem)));
+        opts.observer.figure(plot::write_render(&map, &maps.join(&stem)));
         let rose = RoseDiagram {
             title: format!("{title}: {}", a.mode.label()),
             cracks: &r.microcracks,
             bins: a.config.rose_bins,
         };
-        dem_plot::report(plot::write_render(&rose, &maps.join(format!("{stem}_rose"))));
+        opts.observer.figure(plot::write_render(&rose, &maps.join(format!("{stem}_rose"))));
     }
     if without_cracks > 0 {
-        eprintln!("{without_cracks} runs come from committed records: drawn in the galleries only");
+        opts.observer
+            .note(format!("{without_cracks} runs come from committed records: drawn in the galleries only"));
     }
     galleries(study, opts, &all, dir)?;
     write_outputs(study, opts, &rows, serde_json::Value::Null, dir)
@@ -394,7 +395,7 @@ fn galleries(
             if opts.label_modes { "-labelled" } else { "" }
         ));
         plot::write_render(&gallery, &stem)
-            .map(|files| files.iter().for_each(|f| eprintln!("wrote {}", f.display())))?;
+            .map(|files| files.iter().for_each(|f| opts.observer.note(format!("wrote {}", f.display()))))?;
     }
     Ok(())
 }
@@ -498,7 +499,7 @@ pub fn mode_map(
         y_range: (-0.05 * pmax, pmax * 1.15),
         series,
     };
-    dem_plot::report(plot::write(&fig, &dir.join(&study.name)));
+    opts.observer.figure(plot::write(&fig, &dir.join(&study.name)));
     write_outputs(study, opts, &rows, serde_json::json!({ "boundaries": boundaries }), dir)
 }
 

@@ -52,7 +52,7 @@ pub fn animate_named(
         };
         let path = dir.join(format!("{id}-growth.gif"));
         animate_run(run, &opts.scale, study, &path)?;
-        eprintln!("wrote {}", path.display());
+        opts.observer.wrote(path.clone());
         written.push(path);
     }
     Ok(written)

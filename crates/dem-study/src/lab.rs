@@ -131,7 +131,10 @@ pub fn parse_pores(s: &str) -> Result<(usize, f64, f64), String> {
 
 /// Packs (or loads) the specimen of `s` and carves its pores: the lab's use of the
 /// [`SpecimenRecipe`] (pores drawn with the run's seed under the default placement).
-pub fn prepare(s: &LabSettings) -> Result<(Assembly, LabMeta), String> {
+pub fn prepare(
+    s: &LabSettings,
+    observer: &crate::events::ObserverHandle,
+) -> Result<(Assembly, LabMeta), String> {
     let t0 = Instant::now();
     let pores = match &s.pores {
         Some(p) => {
@@ -144,7 +147,7 @@ pub fn prepare(s: &LabSettings) -> Result<(Assembly, LabMeta), String> {
     let made = match &s.specimen {
         Some(path) => {
             let mut asm = Assembly::load(path).map_err(|e| e.to_string())?;
-            eprintln!("loaded {} ({} particles)", path.display(), asm.world.particles().len());
+            observer.note(format!("loaded {} ({} particles)", path.display(), asm.world.particles().len()));
             let drawn = match &pores {
                 Some(recipe) => recipe.place(&asm)?,
                 None => Vec::new(),
@@ -168,37 +171,37 @@ pub fn prepare(s: &LabSettings) -> Result<(Assembly, LabMeta), String> {
                 height: s.size.1.unwrap_or(base.height),
                 ..base
             };
-            eprintln!(
+            observer.note(format!(
                 "packing {:.2} x {:.2} mm at resolution {} (seed {}) ...",
                 spec.width * 1e3,
                 spec.height * 1e3,
                 spec.resolution,
                 spec.seed
-            );
+            ));
             let made = SpecimenRecipe { material, pack: spec, pores }.make()?;
             if s.genesis.is_some() {
-                eprintln!(
+                observer.note(format!(
                     "  packed with the genesis material, then given the set's ({} bonds added)",
                     made.bonds_added
-                );
+                ));
             }
             made
         }
     };
     let Specimen { assembly: specimen, pores: pore_ellipses, carve: carve_report, .. } = made;
     let r = &specimen.report;
-    eprintln!(
+    observer.note(format!(
         "  {} particles, {} bonds, porosity {:.4}, {:.1} s",
         r.particles, r.bonds, r.porosity, r.seconds
-    );
+    ));
     if let Some(r) = &carve_report {
-        eprintln!(
+        observer.note(format!(
             "  carved {} pores: p = {:.4}, q = {:.4}, {} particles removed",
             pore_ellipses.len(),
             r.content,
             r.eccentricity,
             r.removed_particles
-        );
+        ));
     }
     let mean_radius = Some(specimen.world.particles().mean_radius());
     let meta = LabMeta {
@@ -219,6 +222,7 @@ pub fn session<R: LabRun>(
     resume: bool,
     opts: &SessionOptions,
     settings: &LabSettings,
+    observer: &crate::events::ObserverHandle,
     make: impl FnOnce() -> Result<(R, LabMeta), String>,
 ) -> Result<Session<R, LabMeta>, String> {
     let ckpt = opts.checkpoint_path();
@@ -243,11 +247,11 @@ pub fn session<R: LabRun>(
                 differ.join("; ")
             ));
         }
-        eprintln!("resuming from {} at step {}", ckpt.display(), s.run_state().steps());
+        observer.note(format!("resuming from {} at step {}", ckpt.display(), s.run_state().steps()));
         return Ok(s);
     }
     if resume {
-        eprintln!("no checkpoint at {}; starting a fresh run", ckpt.display());
+        observer.note(format!("no checkpoint at {}; starting a fresh run", ckpt.display()));
     }
     let (run, meta) = make()?;
     Ok(Session::new(run, meta, opts))

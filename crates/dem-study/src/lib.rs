@@ -13,6 +13,7 @@ pub mod catalogue;
 pub mod cost;
 pub mod crack_list;
 pub mod curves;
+pub mod events;
 pub mod failure;
 pub mod fingerprint;
 pub mod growth;

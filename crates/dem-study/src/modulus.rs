@@ -78,13 +78,13 @@ pub fn run(study: &ModulusStudy, opts: &StudyOptions, source: &Path, dir: &Path)
         Records::new(&opts.records, &name, fingerprint_at, &opts.accept_revisions, ModulusRun::clone)
     });
     if let Some(r) = &records {
-        eprintln!("records of finished runs: {}", r.dir.display());
+        opts.observer.note(format!("records of finished runs: {}", r.dir.display()));
     }
     // A run already in the cache or the records needs no specimen and no placement check.
     let finished = |id: &str| {
         cache.join("runs").join(format!("{id}.json")).is_file() || records.as_ref().is_some_and(|r| r.has(id))
     };
-    eprintln!(
+    opts.observer.note(format!(
         "study {} at scale '{}': {} seed(s), specimen {:.1} x {:.1} mm at resolution {}",
         study.name,
         opts.scale,
@@ -92,14 +92,15 @@ pub fn run(study: &ModulusStudy, opts: &StudyOptions, source: &Path, dir: &Path)
         scale.specimen.width * 1e3,
         scale.specimen.height * 1e3,
         scale.specimen.resolution
-    );
+    ));
     // A local, unsharded run places every pore setting before the first job (packing each seed's
     // specimen once), so an unplaceable grid stops the study before any run; shards and cluster
     // planning pack nothing up front, and a setting that cannot be placed fails as its run.
     let validate = opts.plan.is_none() && !opts.merge && opts.shard.1 == 1;
     let mut jobs: Vec<Job<ModulusRun>> = Vec::new();
     for &seed in &seeds {
-        let lazy = LazySpecimen::new(scale, material, seed, &cache.join("specimens"));
+        let lazy =
+            LazySpecimen::observed(scale, material, seed, &cache.join("specimens"), opts.observer.clone());
         let asm = lazy.clone();
         jobs.push(Job {
             id: format!("s{seed}-intact"),
@@ -127,16 +128,20 @@ pub fn run(study: &ModulusStudy, opts: &StudyOptions, source: &Path, dir: &Path)
         }
     }
     let total = jobs.len();
-    eprintln!("{total} elastic runs on {} job thread(s); finished runs are reused", opts.jobs);
+    opts.observer.send(crate::events::StudyEvent::RunsPlanned {
+        kind: "elastic".into(),
+        total,
+        jobs: opts.jobs,
+    });
     let results = run_jobs_recorded(&cache, jobs, opts, records.as_ref())?;
     let failed: Vec<String> = results.iter().filter(|r| r.1.is_err()).map(|r| r.0.clone()).collect();
     let runs: Vec<ModulusRun> = results.into_iter().filter_map(|r| r.1.ok()).collect();
     if !opts.summarises() {
         if opts.plan.is_none() {
-            eprintln!(
+            opts.observer.note(format!(
                 "shard {}/{} done; `cargo xtask study merge {}` when every shard has finished",
                 opts.shard.0, opts.shard.1, study.name
-            );
+            ));
         }
         return shard_outcome(&failed, failed.len() + runs.len());
     }
@@ -333,16 +338,16 @@ fn summarise(
     match plot::write(&fig, &dir.join(&study.name)) {
         Ok(files) => {
             for f in files {
-                eprintln!("wrote {}", f.display());
+                opts.observer.wrote(f);
             }
         }
-        Err(e) => eprintln!("figure skipped: {e}"),
+        Err(e) => opts.observer.note(format!("figure skipped: {e}")),
     }
-    eprintln!("wrote {}", dir.join("summary.json").display());
-    println!(
+    opts.observer.wrote(dir.join("summary.json"));
+    opts.observer.send(crate::events::StudyEvent::Table(format!(
         "{}",
         serde_json::json!({"study": study.name, "scale": opts.scale, "runs": runs.len(), "E0_GPa": e0m / 1e9})
-    );
+    )));
     Ok(())
 }
 

@@ -58,6 +58,9 @@ pub struct StudyOptions {
     /// [`crate::pores::PoreRunKey::id`] gives them) as animated GIFs, from their records'
     /// cracks where they have them.
     pub animate: Vec<String>,
+    /// Where progress, files written, tables and notices go ([`crate::events`]); default:
+    /// nowhere.
+    pub observer: crate::events::ObserverHandle,
 }
 
 impl StudyOptions {
@@ -78,6 +81,7 @@ impl StudyOptions {
             upgrade_records: false,
             label_modes: false,
             animate: Vec::new(),
+            observer: crate::events::ObserverHandle::default(),
         }
     }
 

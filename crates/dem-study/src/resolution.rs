@@ -149,12 +149,16 @@ pub fn compare(
     here: (&str, &[StrengthRun]),
     reference: (&str, &[StrengthRun]),
     dir: &Path,
+    observer: &crate::events::ObserverHandle,
 ) -> Result<(), String> {
     let Some(c) = comparison(here, reference) else {
-        eprintln!("no setting was run at both scales '{}' and '{}': no comparison", here.0, reference.0);
+        observer.note(format!(
+            "no setting was run at both scales '{}' and '{}': no comparison",
+            here.0, reference.0
+        ));
         return Ok(());
     };
-    eprintln!(
+    observer.note(format!(
         "UCS/UCS0 at '{}' minus at '{}' over {} settings: mean {:+.3}, s.d. {:.3}, range [{:+.3}, {:+.3}]",
         here.0,
         reference.0,
@@ -163,7 +167,7 @@ pub fn compare(
         c.sd_difference,
         c.range_difference.0,
         c.range_difference.1
-    );
+    ));
     let name = format!("{}_{}_vs_{}", study.name, here.0, reference.0);
     let json = serde_json::json!({
         "comparison": c,
@@ -203,10 +207,7 @@ pub fn compare(
         y_range: (0.0, plot::y_top(&series, 1.0) * 1.1),
         series,
     };
-    match plot::write(&fig, &dir.join(&name)) {
-        Ok(files) => files.iter().for_each(|f| eprintln!("wrote {}", f.display())),
-        Err(e) => eprintln!("figure skipped: {e}"),
-    }
+    observer.figure(plot::write(&fig, &dir.join(&name)));
     Ok(())
 }
 

@@ -5,6 +5,7 @@
 //! (`<id>.failed.txt`) without stopping the others. Shards split the jobs by expected cost
 //! ([`crate::shard`]); each shard writes only its own run files.
 
+use crate::events::StudyEvent;
 use crate::records::Records;
 use serde::{de::DeserializeOwned, Serialize};
 use std::path::{Path, PathBuf};
@@ -96,8 +97,7 @@ pub fn run_jobs_recorded<T: Serialize + DeserializeOwned + Send>(
     // Expected cost computed in this invocation and still to come, for the ETA.
     let costs = Mutex::new((0.0_f64, mine.iter().map(|j| j.cost).sum::<f64>()));
     let start = Instant::now();
-    let log = Mutex::new(());
-    let bar = progress_bar(total);
+    let observer = &opts.observer;
     // One worker per parallel job, each with its own pool of an equal share of the cores for
     // the job's parallel loops: in one shared pool a worker waiting inside its job's loop may
     // steal a whole other job and leave its own suspended until that one ends.
@@ -118,17 +118,24 @@ pub fn run_jobs_recorded<T: Serialize + DeserializeOwned + Send>(
                 // A run cached before its scale kept records gets its record now.
                 if let Some(r) = records {
                     if let Err(e) = r.write(&job.id, v) {
-                        eprintln!("  record of {} not written: {e}", job.id);
+                        observer.note(format!("  record of {} not written: {e}", job.id));
                     }
                 }
             })
             .or_else(|| records.filter(|_| upgrade.is_none()).and_then(|r| r.read(&job.id)));
         if let Some(v) = found {
-            done.fetch_add(1, Ordering::SeqCst);
+            let k = done.fetch_add(1, Ordering::SeqCst) + 1;
             costs.lock().unwrap_or_else(|e| e.into_inner()).1 -= job.cost;
-            if let Some(b) = &bar {
-                b.inc(1);
-            }
+            observer.send(StudyEvent::RunFinished {
+                done: k,
+                total,
+                id: job.id.clone(),
+                ok: true,
+                reused: true,
+                seconds: 0.0,
+                elapsed: start.elapsed().as_secs_f64(),
+                eta: None,
+            });
             return (job.id.clone(), Ok(v));
         }
         if opts.merge {
@@ -166,26 +173,19 @@ pub fn run_jobs_recorded<T: Serialize + DeserializeOwned + Send>(
             *c
         };
         let elapsed = start.elapsed().as_secs_f64();
-        let _guard = log.lock();
-        let status = if outcome.is_ok() { "done" } else { "FAILED" };
-        let line = format!(
-            "  [{k:>3}/{total}] {:<28} {status} in {:>6.1} s   elapsed {:>6.0} s",
-            job.id,
-            t0.elapsed().as_secs_f64(),
-            elapsed
-        );
-        match &bar {
-            Some(b) => {
-                b.println(line);
-                b.inc(1);
-            }
-            // Remaining time from the expected cost still to come at the rate the finished
-            // runs of this invocation went (jobs differ in cost by several times).
-            None => {
-                let eta = if computed > 0.0 { elapsed * remaining.max(0.0) / computed } else { 0.0 };
-                eprintln!("{line}   eta {eta:>6.0} s")
-            }
-        }
+        // Remaining time from the expected cost still to come at the rate the finished runs
+        // of this invocation went (jobs differ in cost by several times).
+        let eta = (computed > 0.0).then(|| elapsed * remaining.max(0.0) / computed);
+        observer.send(StudyEvent::RunFinished {
+            done: k,
+            total,
+            id: job.id.clone(),
+            ok: outcome.is_ok(),
+            reused: false,
+            seconds: t0.elapsed().as_secs_f64(),
+            elapsed,
+            eta,
+        });
         (job.id.clone(), outcome)
     };
     // Largest expected cost first, each worker taking the next job when it is free (longest
@@ -214,26 +214,7 @@ pub fn run_jobs_recorded<T: Serialize + DeserializeOwned + Send>(
                 .unwrap_or_else(|| (job.id.clone(), Err("not run".into())))
         })
         .collect();
-    if let Some(b) = bar {
-        b.finish_and_clear();
-    }
     Ok(results)
-}
-
-/// A progress bar with counts, elapsed time and ETA when stderr is a terminal; `None`
-/// otherwise (then every finished run is logged as a plain line with its ETA).
-fn progress_bar(total: usize) -> Option<indicatif::ProgressBar> {
-    use std::io::IsTerminal;
-    if !std::io::stderr().is_terminal() || total == 0 {
-        return None;
-    }
-    let bar = indicatif::ProgressBar::new(total as u64);
-    let style = indicatif::ProgressStyle::with_template(
-        "  {bar:40.cyan/blue} {pos}/{len} runs   elapsed {elapsed}   eta {eta}",
-    )
-    .ok()?;
-    bar.set_style(style);
-    Some(bar)
 }
 
 /// What a shard reports: success, or the failed runs (the shard is then not complete, and

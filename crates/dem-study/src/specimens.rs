@@ -2,6 +2,7 @@
 //! `<cache>/specimens/seed<k>.json`) and shared by that seed's runs; planning a submission
 //! or running a shard that needs no run of a seed never packs it.
 
+use crate::events::ObserverHandle;
 use crate::recipe::SpecimenRecipe;
 use crate::spec::PoreScale;
 use crate::specimen_material::SpecimenMaterial;
@@ -15,6 +16,7 @@ pub struct LazySpecimen {
     material: Option<SpecimenMaterial>,
     seed: u64,
     dir: PathBuf,
+    observer: ObserverHandle,
     cell: OnceLock<Result<Arc<Assembly>, String>>,
 }
 
@@ -27,11 +29,23 @@ impl LazySpecimen {
         seed: u64,
         dir: &Path,
     ) -> Arc<LazySpecimen> {
+        Self::observed(scale, material, seed, dir, ObserverHandle::default())
+    }
+
+    /// As [`LazySpecimen::new`], telling `observer` when it packs.
+    pub fn observed(
+        scale: &PoreScale,
+        material: Option<SpecimenMaterial>,
+        seed: u64,
+        dir: &Path,
+        observer: ObserverHandle,
+    ) -> Arc<LazySpecimen> {
         Arc::new(LazySpecimen {
             scale: scale.clone(),
             material,
             seed,
             dir: dir.to_path_buf(),
+            observer,
             cell: OnceLock::new(),
         })
     }
@@ -39,7 +53,10 @@ impl LazySpecimen {
     /// Packs or reloads the specimen on the first call; later calls share it.
     pub fn get(&self) -> Result<Arc<Assembly>, String> {
         self.cell
-            .get_or_init(|| specimen(&self.scale, self.material.as_ref(), self.seed, &self.dir).map(Arc::new))
+            .get_or_init(|| {
+                specimen(&self.scale, self.material.as_ref(), self.seed, &self.dir, &self.observer)
+                    .map(Arc::new)
+            })
             .clone()
     }
 }
@@ -51,6 +68,7 @@ fn specimen(
     material: Option<&SpecimenMaterial>,
     seed: u64,
     dir: &Path,
+    observer: &ObserverHandle,
 ) -> Result<Assembly, String> {
     let path = dir.join(format!("seed{seed}.json"));
     if let Ok(a) = Assembly::load(&path) {
@@ -63,16 +81,18 @@ fn specimen(
         seed,
         ..PackSpec::default()
     };
-    eprintln!("  packing specimen seed {seed} ...");
+    observer.note(format!("  packing specimen seed {seed} ..."));
     let recipe = SpecimenRecipe::intact(material.copied().unwrap_or_else(SpecimenMaterial::table2), spec);
     let (a, added) = recipe.pack().map_err(|e| e.to_string())?;
     let r = &a.report;
-    eprintln!(
+    observer.note(format!(
         "  packed {} particles, {} bonds, porosity {:.4} in {:.1} s",
         r.particles, r.bonds, r.porosity, r.seconds
-    );
+    ));
     if material.is_some_and(|m| m.genesis.is_some()) {
-        eprintln!("  packed with the genesis material, then given the study's ({added} bonds added)");
+        observer.note(format!(
+            "  packed with the genesis material, then given the study's ({added} bonds added)"
+        ));
     }
     a.save(&path).map_err(|e| e.to_string())?;
     Ok(a)

@@ -36,6 +36,7 @@ fn measure(
     setting: (u64, f64, usize, usize, f64),
     vtk: Option<SessionOptions>,
     static_check: bool,
+    observer: &crate::events::ObserverHandle,
 ) -> Result<StrengthRun, String> {
     let (seed, aspect_ratio, count, paper_count, semi_minor) = setting;
     let mut a = asm.clone();
@@ -81,14 +82,16 @@ fn measure(
     let displacement =
         peak.fields(peak_step, r.steps, &a.specimen, cell, &reference, world.particles().pos());
     if displacement.is_none() {
-        eprintln!("  seed {seed}: the peak's positions were not kept; the run has no displacement fields");
+        observer.note(format!(
+            "  seed {seed}: the peak's positions were not kept; the run has no displacement fields"
+        ));
     }
     // A static check that fails (a fit without a window, an unsolvable specimen) is reported
     // and left out; it does not cost the dynamic run.
     let checked = match static_check.then(|| dem_tests::elastic::static_check(&a, &r)) {
         Some(Ok(check)) => Some(check),
         Some(Err(e)) => {
-            eprintln!("  static check of seed {seed} skipped: {e}");
+            observer.note(format!("  static check of seed {seed} skipped: {e}"));
             None
         }
         None => None,
@@ -151,10 +154,16 @@ pub fn run(
     }
     summarise(study, opts, &here.runs, here.older.as_deref(), dir)?;
     if let Some(reference) = study.reference_scale.as_deref().filter(|r| *r != opts.scale) {
-        eprintln!("== reference scale '{reference}'");
+        opts.observer.note(format!("== reference scale '{reference}'"));
         let ref_opts = StudyOptions { scale: reference.to_string(), seeds: opts.seeds, ..opts.clone() };
         let there = collect(study, &ref_opts, source, out)?;
-        crate::resolution::compare(study, (&opts.scale, &here.runs), (reference, &there.runs), dir)?;
+        crate::resolution::compare(
+            study,
+            (&opts.scale, &here.runs),
+            (reference, &there.runs),
+            dir,
+            &opts.observer,
+        )?;
         if !there.failed.is_empty() {
             return Err(format!(
                 "{} runs of scale '{reference}' failed: {:?}",
@@ -213,7 +222,7 @@ fn collect(
         false => r,
     });
     if let Some(r) = &records {
-        eprintln!("records of finished runs: {}", r.dir.display());
+        opts.observer.note(format!("records of finished runs: {}", r.dir.display()));
     }
     // A run already in the cache or the records needs no specimen and no placement check.
     let finished = |id: &str| {
@@ -221,7 +230,7 @@ fn collect(
             || records.as_ref().is_some_and(|r| r.has(id))
     };
     std::fs::create_dir_all(runs_dir.join("specimens")).map_err(|e| e.to_string())?;
-    eprintln!(
+    opts.observer.note(format!(
         "study {} at scale '{}': {} seed(s), specimen {:.1} x {:.1} mm at resolution {}; runs in {}",
         study.name,
         opts.scale,
@@ -230,7 +239,7 @@ fn collect(
         scale.specimen.height * 1e3,
         scale.specimen.resolution,
         runs_dir.display()
-    );
+    ));
     // As in `modulus::run`: a local, unsharded run places every setting before the first job.
     let validate = opts.plan.is_none() && !opts.merge && opts.shard.1 == 1;
     // Snapshots of a run go with the run: `<runs dir>/snapshots/<run id>/vtk/`.
@@ -245,15 +254,17 @@ fn collect(
     let mut jobs: Vec<Job<StrengthRun>> = Vec::new();
     let check_intact = scale.static_check;
     for &seed in &seeds {
-        let lazy = LazySpecimen::new(scale, material, seed, &runs_dir.join("specimens"));
+        let lazy =
+            LazySpecimen::observed(scale, material, seed, &runs_dir.join("specimens"), opts.observer.clone());
         let a0 = lazy.clone();
         let id = format!("s{seed}-intact");
         let vtk = vtk_for(&id);
+        let observer = opts.observer.clone();
         jobs.push(Job {
             id,
             cost: setting_cost(scale, EXPECTED_STRAIN, None),
             work: Box::new(move || {
-                measure(&*a0.get()?, &[], test, (seed, 0.0, 0, 0, 0.0), vtk.clone(), check_intact)
+                measure(&*a0.get()?, &[], test, (seed, 0.0, 0, 0, 0.0), vtk.clone(), check_intact, &observer)
             }),
         });
         for setting in pore_settings(&study.aspect_ratios, scale, seed)? {
@@ -271,6 +282,7 @@ fn collect(
             let source = source.to_path_buf();
             let s = setting.clone();
             let vtk = vtk_for(&id);
+            let observer = opts.observer.clone();
             jobs.push(Job {
                 id,
                 cost: setting_cost(scale, EXPECTED_STRAIN, Some(&setting)),
@@ -278,13 +290,13 @@ fn collect(
                     let asm = lazy.get()?;
                     let pores = placed(&asm, &s, &policy, &source)?;
                     let key = (seed, s.aspect_ratio, s.count, s.paper_count, s.semi_minor);
-                    measure(&asm, &pores, test, key, vtk.clone(), false)
+                    measure(&asm, &pores, test, key, vtk.clone(), false, &observer)
                 }),
             });
         }
     }
     let total = jobs.len();
-    eprintln!("{total} UCS runs on {} job thread(s); finished runs are reused", opts.jobs);
+    opts.observer.send(crate::events::StudyEvent::RunsPlanned { kind: "UCS".into(), total, jobs: opts.jobs });
     let results = run_jobs_recorded(&runs_dir, jobs, opts, records.as_ref())?;
     let older = records.as_ref().map_or(0, |r| r.older_used.load(std::sync::atomic::Ordering::SeqCst));
     let older = match opts.accept_revisions.first() {
@@ -373,7 +385,7 @@ fn summarise(
     let ratio_trends = (study.plot == "crack_initiation")
         .then(|| crate::trends::strength_trends(runs, &|r| r.crack_initiation.map(|c| c / r.ucs)));
     for t in &trends.per_aspect_ratio {
-        eprintln!(
+        opts.observer.note(format!(
             "Ar {}: Spearman rho {} over {} settings ({} over {} distinct p); exp(-b p): b = {}",
             t.aspect_ratio,
             t.spearman_settings.map_or("-".into(), |r| format!("{r:+.3}")),
@@ -381,7 +393,7 @@ fn summarise(
             t.spearman_equal_p.map_or("-".into(), |r| format!("{r:+.3}")),
             t.distinct_p,
             t.fit.map_or("-".into(), |f| format!("{:.2} [{:.2}, {:.2}]", f.b, f.b_ci95.0, f.b_ci95.1)),
-        );
+        ));
     }
     let summary = serde_json::json!({
         "study": study.name, "scale": opts.scale, "property": study.plot,
@@ -404,10 +416,7 @@ fn summarise(
         y_range: (0.0, plot::y_top(&series, 1.0) * 1.1),
         series,
     };
-    match plot::write(&fig, &dir.join(&study.name)) {
-        Ok(files) => files.iter().for_each(|f| eprintln!("wrote {}", f.display())),
-        Err(e) => eprintln!("figure skipped: {e}"),
-    }
-    print!("{csv}");
+    opts.observer.figure(plot::write(&fig, &dir.join(&study.name)));
+    opts.observer.send(crate::events::StudyEvent::Table(csv.to_string()));
     Ok(())
 }

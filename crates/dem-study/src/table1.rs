@@ -294,14 +294,14 @@ pub fn run(study: &Table1Study, opts: &StudyOptions, dir: &Path) -> Result<(), S
             }
         }
     }
-    eprintln!(
+    opts.observer.note(format!(
         "study table1 at scale '{}' (resolution {}): {} material set(s) x {} seed(s) x {} tests",
         opts.scale,
         scale.resolution,
         study.materials.len(),
         seeds.len(),
         tests.len()
-    );
+    ));
     let fp = fingerprint(&(scale, &study.ucs, &study.bending));
     let results = run_jobs(&dir.join(format!("cache-{}-{fp}", opts.scale)), jobs, opts)?;
     let failed: Vec<String> = results.iter().filter(|r| r.1.is_err()).map(|r| r.0.clone()).collect();
@@ -373,7 +373,7 @@ pub fn run(study: &Table1Study, opts: &StudyOptions, dir: &Path) -> Result<(), S
     });
     crate::provenance::write_summary(dir, summary)?;
     write_text(&dir.join("table1.md"), &table)?;
-    print!("{table}");
+    opts.observer.send(crate::events::StudyEvent::Table(table.to_string()));
     // Stress-strain curves of the UCS runs.
     let mut series = Vec::new();
     let mut ymax: f64 = 100.0;
@@ -399,11 +399,8 @@ pub fn run(study: &Table1Study, opts: &StudyOptions, dir: &Path) -> Result<(), S
         y_range: (0.0, ymax * 1.1),
         series,
     };
-    match plot::write(&fig, &dir.join("table1_ucs_curves")) {
-        Ok(files) => files.iter().for_each(|f| eprintln!("wrote {}", f.display())),
-        Err(e) => eprintln!("figure skipped: {e}"),
-    }
-    eprintln!("wrote {}", dir.join("summary.json").display());
+    opts.observer.figure(plot::write(&fig, &dir.join("table1_ucs_curves")));
+    opts.observer.wrote(dir.join("summary.json"));
     if failed.is_empty() {
         Ok(())
     } else {

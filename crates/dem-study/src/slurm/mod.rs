@@ -110,7 +110,7 @@ fn label(name: &str) -> Result<String, String> {
 
 /// The release binary the jobs run: this one if it is a release build, else the release
 /// build of this checkout, built now if missing.
-fn release_binary() -> Result<PathBuf, String> {
+fn release_binary(observer: &crate::events::ObserverHandle) -> Result<PathBuf, String> {
     let exe =
         std::env::current_exe().and_then(|p| p.canonicalize()).map_err(|e| format!("own binary: {e}"))?;
     if !cfg!(debug_assertions) {
@@ -121,7 +121,7 @@ fn release_binary() -> Result<PathBuf, String> {
         std::env::var_os("CARGO_TARGET_DIR").map(PathBuf::from).unwrap_or_else(|| root.join("target"));
     let bin = target.join("release").join("xtask");
     if !bin.is_file() {
-        eprintln!("building the release binary {} for the jobs ...", bin.display());
+        observer.note(format!("building the release binary {} for the jobs ...", bin.display()));
         let status = std::process::Command::new("cargo")
             .args(["build", "--release", "-p", "xtask"])
             .current_dir(&root)
@@ -211,7 +211,7 @@ pub fn run(name: &str, args: &SlurmOptions, opts: &StudyOptions, out: &Path) -> 
         sets: opts.sets.clone(),
         tests: opts.tests.clone(),
         out: out.to_path_buf(),
-        binary: release_binary()?,
+        binary: release_binary(&opts.observer)?,
         root: crate::project_root(),
         array_size: n,
         cpus_per_task: args.cpus_per_task,
@@ -243,20 +243,25 @@ pub fn run(name: &str, args: &SlurmOptions, opts: &StudyOptions, out: &Path) -> 
     let missing: Vec<usize> = (0..n).filter(|&i| !shards[i].2.is_empty()).collect();
     let mean = (load.iter().sum::<f64>() / n as f64).max(f64::MIN_POSITIVE);
     let (lo, hi) = load.iter().fold((f64::INFINITY, 0.0f64), |(lo, hi), &c| (lo.min(c), hi.max(c)));
-    eprintln!(
+    opts.observer.note(format!(
         "study {label}: {} runs ({} done) in {n} shards, expected cost per shard {:.2}..{:.2} x the mean; scripts in {}",
         jobs.len(),
         jobs.iter().filter(|j| j.done).count(),
         lo / mean,
         hi / mean,
         dir.display()
-    );
+    ));
     let indices = if args.resubmit_missing { Some(array_ranges(&missing)) } else { None };
     if args.resubmit_missing {
         if missing.is_empty() {
-            println!("# every shard of the {n} is complete; only the merge is left");
+            opts.observer.send(crate::events::StudyEvent::Table(format!(
+                "# every shard of the {n} is complete; only the merge is left"
+            )));
         } else {
-            println!("# shards not complete: {}", indices.as_deref().unwrap_or_default());
+            opts.observer.send(crate::events::StudyEvent::Table(format!(
+                "# shards not complete: {}",
+                indices.as_deref().unwrap_or_default()
+            )));
         }
     }
     // Only the merge is left when resubmitting with nothing missing.
@@ -265,18 +270,21 @@ pub fn run(name: &str, args: &SlurmOptions, opts: &StudyOptions, out: &Path) -> 
         indices.iter().filter(|i| !i.is_empty()).map(|i| format!("--array={i}")).collect();
 
     let Some(sbatch) = sbatch else {
-        println!("# submit with:");
+        opts.observer.send(crate::events::StudyEvent::Table("# submit with:".to_string()));
         if need_array {
             let mut cmd = vec!["jid=$(sbatch --parsable".to_string()];
             cmd.extend(array_opts.iter().cloned());
             cmd.push(format!("{})", shell_quote(&array_sh.to_string_lossy())));
-            println!("{}", cmd.join(" "));
-            println!(
+            opts.observer.send(crate::events::StudyEvent::Table(cmd.join(" ").to_string()));
+            opts.observer.send(crate::events::StudyEvent::Table(format!(
                 "sbatch --parsable --dependency=afterok:${{jid%%;*}} {}",
                 shell_quote(&merge_sh.to_string_lossy())
-            );
+            )));
         } else {
-            println!("sbatch --parsable {}", shell_quote(&merge_sh.to_string_lossy()));
+            opts.observer.send(crate::events::StudyEvent::Table(format!(
+                "sbatch --parsable {}",
+                shell_quote(&merge_sh.to_string_lossy())
+            )));
         }
         return Ok(());
     };
@@ -301,7 +309,7 @@ pub fn run(name: &str, args: &SlurmOptions, opts: &StudyOptions, out: &Path) -> 
             // The earlier merge waits on an array that can no longer succeed.
             if let Some(merge) = last["merge_job"].as_str() {
                 if sbatch::queued(merge).is_some_and(|q| !q.is_empty()) && sbatch::cancel(merge) {
-                    eprintln!("cancelled the earlier merge job {merge}");
+                    opts.observer.note(format!("cancelled the earlier merge job {merge}"));
                 }
             }
         }
@@ -318,12 +326,12 @@ pub fn run(name: &str, args: &SlurmOptions, opts: &StudyOptions, out: &Path) -> 
         &serde_json::to_string_pretty(&history).map_err(|e| e.to_string())?,
     )?;
     match &array_job {
-        Some(a) => {
-            eprintln!("submitted array job {a} (tasks {array} of {n}) and merge job {merge_job} after it")
-        }
-        None => eprintln!("submitted merge job {merge_job}"),
+        Some(a) => opts.observer.note(format!(
+            "submitted array job {a} (tasks {array} of {n}) and merge job {merge_job} after it"
+        )),
+        None => opts.observer.note(format!("submitted merge job {merge_job}")),
     }
-    println!("{record}");
+    opts.observer.send(crate::events::StudyEvent::Table(format!("{record}")));
     Ok(())
 }
 

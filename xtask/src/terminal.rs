@@ -1,0 +1,70 @@
+//! The terminal face of the study library's events: tables on standard output, progress and
+//! notices on standard error, a progress bar over the runs when standard error is a terminal
+//! (plain lines with the remaining time otherwise, as in a CI log).
+
+use dem_study::events::{line, Observer, ObserverHandle, StudyEvent};
+use indicatif::{ProgressBar, ProgressStyle};
+use std::io::IsTerminal;
+use std::sync::Mutex;
+
+/// Renders study events on the terminal.
+#[derive(Default)]
+pub struct Terminal {
+    bar: Mutex<Option<ProgressBar>>,
+}
+
+impl Terminal {
+    /// A handle for [`dem_study::StudyOptions::observer`].
+    pub fn handle() -> ObserverHandle {
+        ObserverHandle::new(Terminal::default())
+    }
+}
+
+impl Observer for Terminal {
+    fn event(&self, event: &StudyEvent) {
+        let mut bar = self.bar.lock().unwrap_or_else(|e| e.into_inner());
+        if let StudyEvent::RunsPlanned { total, .. } = event {
+            if let Some(b) = bar.take() {
+                b.finish_and_clear();
+            }
+            if std::io::stderr().is_terminal() && *total > 0 {
+                let b = ProgressBar::new(*total as u64);
+                if let Ok(style) = ProgressStyle::with_template(
+                    "  {bar:40.cyan/blue} {pos}/{len} runs   elapsed {elapsed}   eta {eta}",
+                ) {
+                    b.set_style(style);
+                }
+                *bar = Some(b);
+            }
+        }
+        let text = line(event);
+        match (event, bar.as_ref()) {
+            (StudyEvent::Table(_), _) => {
+                if let Some(t) = text {
+                    println!("{t}");
+                }
+            }
+            (StudyEvent::RunFinished { done, total, .. }, Some(b)) => {
+                if let Some(t) = text {
+                    // The bar estimates the remaining time itself.
+                    b.println(t.split("   eta").next().unwrap_or(&t));
+                }
+                b.inc(1);
+                if done >= total {
+                    b.finish_and_clear();
+                    *bar = None;
+                }
+            }
+            (_, Some(b)) => {
+                if let Some(t) = text {
+                    b.println(t);
+                }
+            }
+            (_, None) => {
+                if let Some(t) = text {
+                    eprintln!("{t}");
+                }
+            }
+        }
+    }
+}
