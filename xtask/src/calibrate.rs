@@ -82,7 +82,7 @@ pub fn run(a: CalibrateArgs) -> CmdResult {
     let cache = dir.join("cache");
     let report = calibrate(
         &problem,
-        &mut |m| measure(m, &genesis, &tests, &seeds, scale, &file, &cache, &opts),
+        &mut |m| measure(m, &genesis, &tests, &seeds, scale, &file, &cache, &opts).map_err(Into::into),
         &mut |e| eprintln!("{}", describe(e)),
     )
     .map_err(|e| e.to_string())?;

@@ -16,7 +16,7 @@ use dem_tests::bending::{BendConfig, BendRun, NotchShape};
 use dem_tests::loading::AdaptiveLoading;
 use dem_tests::modes::{analyse_microcracks, FailureMode, Microcrack, ModeConfig};
 use dem_tests::session::SessionOptions;
-use dem_tests::ucs::{UcsConfig, UcsResult, UcsRun};
+use dem_tests::ucs::{UcsConfig, UcsRun};
 use dem_tests::Tick;
 use std::path::{Path, PathBuf};
 use std::time::Instant;
@@ -317,7 +317,13 @@ pub fn run(a: LabArgs) -> CmdResult {
             if a.animate {
                 crack_growth(&r, &meta, &out)?;
             }
-            let beside = if a.static_check { Some(static_beside(&settings, &r)?) } else { None };
+            let beside = match a.static_check {
+                true => Some(
+                    dem_study::lab::static_beside(&settings, &r, &crate::terminal::Terminal::handle())
+                        .map_err(|e| format!("--static-check: {e}"))?,
+                ),
+                false => None,
+            };
             let first_break_step = r.cracks.first().map(|c| c.step);
             let summary = serde_json::json!({
                 "test": test_name, "particles": r.particles, "steps": r.steps, "seconds": r.seconds,
@@ -450,33 +456,18 @@ fn failure_pictures(
     Some((analysis.mode, analysis.features.axial_fraction))
 }
 
-/// Writes `<out>/crackgrowth.gif` of a finished compression test: its cracks in the order
-/// they formed over its curve, thinned to at most 120 samples as a committed record keeps it.
+/// Writes `<out>/crackgrowth.gif` of a finished compression test.
 fn crack_growth(r: &dem_tests::ucs::UcsResult, meta: &LabMeta, out: &Path) -> CmdResult {
     let region = meta.region.ok_or("--animate: the checkpoint holds no specimen geometry")?;
-    let micro: Vec<Microcrack> = r.cracks.iter().map(Microcrack::from).collect();
-    let every = r.samples.len().div_ceil(120).max(1);
-    let mut curve: Vec<(f64, f64, u64)> =
-        r.samples.iter().step_by(every).map(|s| (s.axial_strain, s.axial_stress, s.cracks())).collect();
-    // The last sample too, where the thinning skipped it.
-    if let Some(last) = r.samples.last().filter(|_| (r.samples.len() - 1) % every != 0) {
-        curve.push((last.axial_strain, last.axial_stress, last.cracks()));
-    }
     let s = &meta.settings;
-    let growth = dem_plot::animation::CrackGrowth {
-        title: format!(
-            "UCS, resolution {}, seed {}: {:.0} MPa",
-            s.resolution,
-            s.seed,
-            r.properties.peak_stress / 1e6
-        ),
-        specimen: region,
-        pores: &meta.pore_ellipses,
-        cracks: &micro,
-        curve: &curve,
-    };
+    let title = format!(
+        "UCS, resolution {}, seed {}: {:.0} MPa",
+        s.resolution,
+        s.seed,
+        r.properties.peak_stress / 1e6
+    );
     let path = out.join("crackgrowth.gif");
-    growth.write_gif(&path, dem_study::growth::FRAME_MS).map_err(|e| e.to_string())?;
+    dem_study::growth::animate_ucs(r, region, &meta.pore_ellipses, title, &path)?;
     eprintln!("wrote {}", path.display());
     Ok(())
 }
@@ -494,26 +485,6 @@ fn remove_checkpoint(path: &Path) -> CmdResult {
 fn specimen_width(a: &dem_pack::Assembly) -> f64 {
     let (lo, hi) = dem_tests::specimen::extent(&a.world);
     (hi.x - lo.x) * a.world.config().thickness
-}
-
-/// `cargo xtask lab ucs --static-check`: the specimen of `settings` built again and solved
-/// statically over the strain window of `dynamic`'s fit ([`dem_tests::elastic::static_check`]);
-/// a JSON object with both solves and their differences to the dynamic fit.
-fn static_beside(settings: &LabSettings, dynamic: &UcsResult) -> Result<serde_json::Value, String> {
-    let (specimen, _) = prepare(settings, &crate::terminal::Terminal::handle())?;
-    let c =
-        dem_tests::elastic::static_check(&specimen, dynamic).map_err(|e| format!("--static-check: {e}"))?;
-    Ok(serde_json::json!({
-        "window_strain": [c.window_strain.0, c.window_strain.1],
-        "E_GPa": c.youngs_modulus * 1e-9,
-        "nu": c.poisson_ratio,
-        "E_tangent_GPa": c.tangent_youngs_modulus * 1e-9,
-        "nu_tangent": c.tangent_poisson_ratio,
-        "E_difference_percent": c.youngs_modulus_difference_percent(),
-        "nu_difference": c.poisson_ratio_difference(),
-        "active_set_iterations": c.active_set_iterations,
-        "solve_seconds": c.solve_seconds,
-    }))
 }
 
 /// `cargo xtask lab elastic`: the specimen of `settings`, solved statically twice (contacts

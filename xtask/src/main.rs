@@ -71,4 +71,21 @@ fn main() -> ExitCode {
     }
 }
 
-pub use dem_study::CmdResult;
+/// The result of a command: an error is a message for the terminal.
+pub type CmdResult = Result<(), String>;
+
+/// A study-layer error in the command line's words: an option named by its flag, a record
+/// without cracks with the command that recomputes it.
+pub fn flagged(e: dem_study::StudyError) -> String {
+    use dem_study::StudyError as E;
+    match &e {
+        E::InvalidOption { option, value, allowed } => {
+            format!("--{} {value}: {allowed}", option.replace('_', "-"))
+        }
+        E::NoCrackList { study, scale, .. } => {
+            format!("{e}; on the command line: `cargo xtask study {study} --scale {scale} --upgrade-records`")
+        }
+        E::UnknownRun { .. } => format!("--animate: {e}"),
+        _ => e.to_string(),
+    }
+}

@@ -142,9 +142,9 @@ pub fn run(args: StudyArgs) -> CmdResult {
         if opts.merge || args.shard != "0/1" {
             return Err("--slurm makes its own shards and merge job: drop 'merge' and --shard".into());
         }
-        return dem_study::slurm::run(&name, &args.slurm.options(), &opts, &out);
+        return dem_study::slurm::run(&name, &args.slurm.options(), &opts, &out).map_err(crate::flagged);
     }
-    catalogue::run_named(&name, &opts, &out)
+    catalogue::run_named(&name, &opts, &out).map_err(crate::flagged)
 }
 
 /// Slurm options of `cargo xtask study`.

@@ -24,47 +24,28 @@ impl Observer for Terminal {
     fn event(&self, event: &StudyEvent) {
         let mut bar = self.bar.lock().unwrap_or_else(|e| e.into_inner());
         if let StudyEvent::RunsPlanned { total, .. } = event {
-            if let Some(b) = bar.take() {
-                b.finish_and_clear();
-            }
+            bar.take().inspect(ProgressBar::finish_and_clear);
             if std::io::stderr().is_terminal() && *total > 0 {
                 let b = ProgressBar::new(*total as u64);
-                if let Ok(style) = ProgressStyle::with_template(
-                    "  {bar:40.cyan/blue} {pos}/{len} runs   elapsed {elapsed}   eta {eta}",
-                ) {
-                    b.set_style(style);
-                }
+                let style = "  {bar:40.cyan/blue} {pos}/{len} runs   elapsed {elapsed}   eta {eta}";
+                ProgressStyle::with_template(style).into_iter().for_each(|s| b.set_style(s));
                 *bar = Some(b);
             }
         }
         let text = line(event);
-        match (event, bar.as_ref()) {
-            (StudyEvent::Table(_), _) => {
-                if let Some(t) = text {
-                    println!("{t}");
-                }
-            }
-            (StudyEvent::RunFinished { done, total, .. }, Some(b)) => {
-                if let Some(t) = text {
-                    // The bar estimates the remaining time itself.
-                    b.println(t.split("   eta").next().unwrap_or(&t));
-                }
+        match (event, bar.as_ref(), text) {
+            (StudyEvent::Table(_), _, Some(t)) => println!("{t}"),
+            (StudyEvent::RunFinished { done, total, .. }, Some(b), t) => {
+                // The bar estimates the remaining time itself.
+                t.inspect(|t| b.println(t.split("   eta").next().unwrap_or(t)));
                 b.inc(1);
                 if done >= total {
-                    b.finish_and_clear();
-                    *bar = None;
+                    bar.take().inspect(ProgressBar::finish_and_clear);
                 }
             }
-            (_, Some(b)) => {
-                if let Some(t) = text {
-                    b.println(t);
-                }
-            }
-            (_, None) => {
-                if let Some(t) = text {
-                    eprintln!("{t}");
-                }
-            }
+            (_, Some(b), Some(t)) => b.println(t),
+            (_, None, Some(t)) => eprintln!("{t}"),
+            (_, _, None) => {}
         }
     }
 }

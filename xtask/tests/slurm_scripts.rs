@@ -184,9 +184,9 @@ fn bad_slurm_options_are_named() {
     let base = scratch("slurm-bad");
     let study = fixture("shard-modulus.json");
     for (args, needle) in [
-        (vec!["--array-size", "11"], "--array-size 11 exceeds the 10 runs"),
-        (vec!["--array-size", "0"], "--array-size must be >= 1"),
-        (vec!["--time", "2h"], "--time must be a Slurm time limit"),
+        (vec!["--array-size", "11"], "--array-size 11: exceeds the 10 runs"),
+        (vec!["--array-size", "0"], "--array-size 0: >= 1"),
+        (vec!["--time", "2h"], "--time '2h': a Slurm time limit"),
         (vec!["--resubmit-missing"], "no earlier --slurm scripts"),
     ] {
         let out =

@@ -103,7 +103,7 @@ impl CrackGrowth<'_> {
             return Err(AnimationError::ShortCurve(self.curve.len()));
         }
         let draw_err = |reason: String| AnimationError::Draw { path: path.display().to_string(), reason };
-        crate::plot::font().map_err(draw_err)?;
+        crate::plot::font().map_err(|e| draw_err(e.to_string()))?;
         let mut order: Vec<&Microcrack> = self.cracks.iter().collect();
         order.sort_by_key(|c| c.step);
         let shown: Vec<Microcrack> = order.into_iter().cloned().collect();
@@ -119,7 +119,7 @@ impl CrackGrowth<'_> {
         for (k, &i) in frames.iter().enumerate() {
             {
                 let root = BitMapBackend::with_buffer(&mut rgb, (WIDTH, HEIGHT)).into_drawing_area();
-                self.frame(&root, &shown, i).map_err(draw_err)?;
+                self.frame(&root, &shown, i).map_err(|e| draw_err(e.to_string()))?;
                 root.present().map_err(|e| draw_err(e.to_string()))?;
             }
             let indices: Vec<u8> = rgb
@@ -146,7 +146,7 @@ impl CrackGrowth<'_> {
         root: &DrawingArea<DB, Shift>,
         cracks: &[Microcrack],
         i: usize,
-    ) -> Result<(), String>
+    ) -> Result<(), crate::PlotError>
     where
         DB::ErrorType: 'static,
     {

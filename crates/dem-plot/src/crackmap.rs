@@ -60,7 +60,7 @@ impl Render for CrackMap<'_> {
         ((plot_w + 90.0).round() as u32, (plot_h + 150.0) as u32)
     }
 
-    fn render<DB: DrawingBackend>(&self, root: DrawingArea<DB, Shift>) -> Result<(), String>
+    fn render<DB: DrawingBackend>(&self, root: DrawingArea<DB, Shift>) -> Result<(), crate::PlotError>
     where
         DB::ErrorType: 'static,
     {
@@ -192,7 +192,7 @@ impl Render for RoseDiagram<'_> {
         (640, 680)
     }
 
-    fn render<DB: DrawingBackend>(&self, root: DrawingArea<DB, Shift>) -> Result<(), String>
+    fn render<DB: DrawingBackend>(&self, root: DrawingArea<DB, Shift>) -> Result<(), crate::PlotError>
     where
         DB::ErrorType: 'static,
     {

@@ -75,7 +75,7 @@ impl Render for Gallery<'_> {
         (LEFT + w * self.columns.len() as u32 + GAP, TOP + h * self.rows.len() as u32 + BOTTOM)
     }
 
-    fn render<DB: DrawingBackend>(&self, root: DrawingArea<DB, Shift>) -> Result<(), String>
+    fn render<DB: DrawingBackend>(&self, root: DrawingArea<DB, Shift>) -> Result<(), crate::PlotError>
     where
         DB::ErrorType: 'static,
     {
@@ -125,7 +125,7 @@ impl Render for Gallery<'_> {
 pub(crate) fn draw_panel<DB: DrawingBackend>(
     p: &MapPanel,
     area: &DrawingArea<DB, Shift>,
-) -> Result<(), String>
+) -> Result<(), crate::PlotError>
 where
     DB::ErrorType: 'static,
 {

@@ -7,10 +7,12 @@
 
 pub mod animation;
 pub mod crackmap;
+pub mod error;
 pub mod gallery;
 pub mod plot;
 
 pub use crackmap::{CrackMap, RoseDiagram};
+pub use error::PlotError;
 #[allow(deprecated)]
 pub use plot::report;
 pub use plot::{write, write_render, y_top, Figure, Kind, Render, Series};

@@ -64,8 +64,8 @@ const PALETTE: [RGBColor; 6] = [
 ];
 
 /// Registers a sans-serif font once; `Err` says why figures cannot carry text.
-pub fn font() -> Result<(), String> {
-    static FONT: OnceLock<Result<(), String>> = OnceLock::new();
+pub fn font() -> Result<(), crate::PlotError> {
+    static FONT: OnceLock<Result<(), crate::PlotError>> = OnceLock::new();
     FONT.get_or_init(|| {
         let candidates = [
             std::env::var("CERAMDEM_FONT").unwrap_or_default(),
@@ -77,10 +77,12 @@ pub fn font() -> Result<(), String> {
             if let Ok(bytes) = std::fs::read(path) {
                 let bytes: &'static [u8] = Box::leak(bytes.into_boxed_slice());
                 return register_font("sans-serif", FontStyle::Normal, bytes)
-                    .map_err(|_| format!("{path} is not a usable TrueType font"));
+                    .map_err(|_| crate::PlotError::Font(format!("{path} is not a usable TrueType font")));
             }
         }
-        Err("no TrueType font found: install fonts-dejavu-core or set CERAMDEM_FONT".into())
+        Err(crate::PlotError::Font(
+            "no TrueType font found: install fonts-dejavu-core or set CERAMDEM_FONT".into(),
+        ))
     })
     .clone()
 }
@@ -90,7 +92,10 @@ pub trait Render {
     /// Image size in pixels.
     fn size(&self) -> (u32, u32);
     /// Draws onto `root`.
-    fn render<DB: DrawingBackend>(&self, root: DrawingArea<DB, plotters::coord::Shift>) -> Result<(), String>
+    fn render<DB: DrawingBackend>(
+        &self,
+        root: DrawingArea<DB, plotters::coord::Shift>,
+    ) -> Result<(), crate::PlotError>
     where
         DB::ErrorType: 'static;
 }
@@ -99,7 +104,10 @@ impl Render for Figure {
     fn size(&self) -> (u32, u32) {
         (900, 640)
     }
-    fn render<DB: DrawingBackend>(&self, root: DrawingArea<DB, plotters::coord::Shift>) -> Result<(), String>
+    fn render<DB: DrawingBackend>(
+        &self,
+        root: DrawingArea<DB, plotters::coord::Shift>,
+    ) -> Result<(), crate::PlotError>
     where
         DB::ErrorType: 'static,
     {
@@ -120,12 +128,12 @@ pub fn y_top(series: &[Series], floor: f64) -> f64 {
 }
 
 /// Writes `<stem>.svg` and `<stem>.png`; returns the files written.
-pub fn write(fig: &Figure, stem: &Path) -> Result<Vec<std::path::PathBuf>, String> {
+pub fn write(fig: &Figure, stem: &Path) -> Result<Vec<std::path::PathBuf>, crate::PlotError> {
     write_render(fig, stem)
 }
 
 /// Writes any [`Render`] as `<stem>.svg` and `<stem>.png`; returns the files written.
-pub fn write_render<R: Render>(item: &R, stem: &Path) -> Result<Vec<std::path::PathBuf>, String> {
+pub fn write_render<R: Render>(item: &R, stem: &Path) -> Result<Vec<std::path::PathBuf>, crate::PlotError> {
     font()?;
     // Append (not replace) the extension: stems like `fig9_stress_ar0.5` contain dots.
     let with = |ext: &str| {
@@ -140,7 +148,10 @@ pub fn write_render<R: Render>(item: &R, stem: &Path) -> Result<Vec<std::path::P
     Ok(vec![svg, png])
 }
 
-fn draw<DB: DrawingBackend>(fig: &Figure, root: DrawingArea<DB, plotters::coord::Shift>) -> Result<(), String>
+fn draw<DB: DrawingBackend>(
+    fig: &Figure,
+    root: DrawingArea<DB, plotters::coord::Shift>,
+) -> Result<(), crate::PlotError>
 where
     DB::ErrorType: 'static,
 {
@@ -246,7 +257,7 @@ where
     since = "0.3.0",
     note = "a library does not print: match on the result, or hand it to a dem-study observer (`ObserverHandle::figure`)"
 )]
-pub fn report(result: Result<Vec<std::path::PathBuf>, String>) {
+pub fn report<E: std::fmt::Display>(result: Result<Vec<std::path::PathBuf>, E>) {
     use std::io::Write;
     let mut err = std::io::stderr().lock();
     // Kept for one release as it was; nothing in the workspace calls it.

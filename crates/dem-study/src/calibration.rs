@@ -57,21 +57,26 @@ pub struct TargetsFile {
 
 impl TargetsFile {
     /// Reads and checks a targets file; errors name the file.
-    pub fn load(path: &Path) -> Result<TargetsFile, String> {
+    pub fn load(path: &Path) -> Result<TargetsFile, crate::StudyError> {
         TargetsFile::parse(&crate::input::read_input(path)?, path)
     }
 
     /// Parses and checks the text of a targets file as [`TargetsFile::load`] does; `path`
     /// names it in errors.
-    pub fn parse(text: &str, path: &Path) -> Result<TargetsFile, String> {
-        let f: TargetsFile = serde_json::from_str(text).map_err(|e| format!("{}: {e}", path.display()))?;
-        let (start, _) = f.start_material().map_err(|e| format!("{}: {e}", path.display()))?;
+    pub fn parse(text: &str, path: &Path) -> Result<TargetsFile, crate::StudyError> {
+        let f: TargetsFile = serde_json::from_str(text)
+            .map_err(|e| crate::StudyError::Failed(format!("{}: {e}", path.display())))?;
+        let (start, _) =
+            f.start_material().map_err(|e| crate::StudyError::Failed(format!("{}: {e}", path.display())))?;
         for v in &f.free {
-            v.validate(&start).map_err(|e| format!("{}: {e}", path.display()))?;
+            v.validate(&start).map_err(|e| crate::StudyError::Failed(format!("{}: {e}", path.display())))?;
         }
-        targets_from_specs(&f.targets).map_err(|e| format!("{}: {e}", path.display()))?;
+        targets_from_specs(&f.targets)
+            .map_err(|e| crate::StudyError::Failed(format!("{}: {e}", path.display())))?;
         if f.name.is_empty() || !f.name.chars().all(|c| c.is_ascii_alphanumeric() || c == '-' || c == '_') {
-            return Err(format!("{}: name '{}' must be non-empty [A-Za-z0-9_-]", path.display(), f.name));
+            return Err(
+                format!("{}: name '{}' must be non-empty [A-Za-z0-9_-]", path.display(), f.name).into()
+            );
         }
         Ok(f)
     }
@@ -80,15 +85,16 @@ impl TargetsFile {
     /// with: `"table2"` (both Table 2), `"calibrated"` (`studies/materials/calibrated.json`,
     /// packed with its genesis material) or the path of a `Material` JSON file, both as
     /// `--material` of `cargo xtask lab` reads them; an inline material is also its genesis.
-    pub fn start_material(&self) -> Result<(Material, Material), String> {
+    pub fn start_material(&self) -> Result<(Material, Material), crate::StudyError> {
         let (m, genesis) = match &self.start {
             Start::Named(n) => {
-                let m = SpecimenMaterial::named(n).map_err(|e| format!("start: {e}"))?;
+                let m = SpecimenMaterial::named(n)
+                    .map_err(|e| crate::StudyError::Failed(format!("start: {e}")))?;
                 (m.material, m.genesis)
             }
             Start::Inline(m) => (*m, None),
         };
-        m.validate().map_err(|e| format!("start: {e}"))?;
+        m.validate().map_err(|e| crate::StudyError::Failed(format!("start: {e}")))?;
         Ok((m, genesis.unwrap_or(m)))
     }
 }
@@ -109,7 +115,7 @@ pub fn measure(
     file: &TargetsFile,
     cache: &Path,
     opts: &StudyOptions,
-) -> Result<BTreeMap<MacroProperty, f64>, String> {
+) -> Result<BTreeMap<MacroProperty, f64>, crate::StudyError> {
     let set =
         MaterialSet { name: "candidate".into(), note: String::new(), material: *material, genesis: None };
     let mut jobs: Vec<Job<Table1Run>> = Vec::new();
@@ -128,7 +134,7 @@ pub fn measure(
     let results = run_jobs(cache, jobs, opts)?;
     let mut values: BTreeMap<MacroProperty, Vec<f64>> = BTreeMap::new();
     for (id, r) in results {
-        let run = r.map_err(|e| format!("{id}: {e}"))?;
+        let run = r.map_err(|e| crate::StudyError::Failed(format!("{id}: {e}")))?;
         for (key, v) in run.values {
             if let Ok(p) = serde_json::from_value::<MacroProperty>(serde_json::Value::String(key)) {
                 values.entry(p).or_default().push(v * p.unit_to_si());
@@ -163,8 +169,9 @@ pub fn write_outputs(
     genesis: &Material,
     dir: &Path,
     observer: &crate::events::ObserverHandle,
-) -> Result<(), String> {
-    let material = serde_json::to_string_pretty(&report.material).map_err(|e| e.to_string())?;
+) -> Result<(), crate::StudyError> {
+    let material = serde_json::to_string_pretty(&report.material)
+        .map_err(|e| crate::StudyError::Failed(e.to_string()))?;
     write_text(&dir.join("material.json"), &material)?;
     let set = MaterialSet {
         name: "calibrated".into(),
@@ -178,11 +185,17 @@ pub fn write_outputs(
         material: report.material,
         genesis: (*genesis != report.material).then_some(*genesis),
     };
-    write_text(&dir.join("set.json"), &serde_json::to_string_pretty(&set).map_err(|e| e.to_string())?)?;
+    write_text(
+        &dir.join("set.json"),
+        &serde_json::to_string_pretty(&set).map_err(|e| crate::StudyError::Failed(e.to_string()))?,
+    )?;
     let full = serde_json::json!({
         "targets_file": file, "scale": scale, "seeds": seeds, "seconds": seconds, "report": report,
     });
-    write_text(&dir.join("report.json"), &serde_json::to_string_pretty(&full).map_err(|e| e.to_string())?)?;
+    write_text(
+        &dir.join("report.json"),
+        &serde_json::to_string_pretty(&full).map_err(|e| crate::StudyError::Failed(e.to_string()))?,
+    )?;
     let keys: Vec<String> = file.targets.keys().map(|p| p.key().to_string()).collect();
     let mut series: Vec<Series> = keys
         .iter()
@@ -264,13 +277,13 @@ mod tests {
         assert_eq!(f.start_material().unwrap(), (start, genesis));
         std::fs::write(&path, "{\"name\": 1}").unwrap();
         f.start = Start::Named(path.display().to_string());
-        let err = f.start_material().unwrap_err();
+        let err = f.start_material().unwrap_err().to_string();
         assert!(err.contains("set.json") && err.contains("neither a Material nor a material set"), "{err}");
         // A workspace-relative path is found from any directory (tests run in xtask/).
         f.start = Start::Named(crate::specimen_material::CALIBRATED.into());
         assert_eq!(f.start_material().unwrap(), (start, genesis));
         f.start = Start::Named("no-such-material.json".into());
-        assert!(f.start_material().unwrap_err().contains("no-such-material.json"));
+        assert!(f.start_material().unwrap_err().to_string().contains("no-such-material.json"));
         std::fs::remove_dir_all(&dir).ok();
     }
 
@@ -334,7 +347,7 @@ mod tests {
         let mut log = Vec::new();
         let report = calibrate(
             &problem,
-            &mut |m| measure(m, &genesis, &tests, &[1], &scale, &f, &cache, &opts),
+            &mut |m| measure(m, &genesis, &tests, &[1], &scale, &f, &cache, &opts).map_err(Into::into),
             &mut |e| log.push(describe(e)),
         )
         .unwrap();

@@ -49,7 +49,8 @@ pub fn run_named(name: &str, opts: &StudyOptions, out: &Path) -> CmdResult {
         other => Err(format!(
             "unknown study '{other}'; available: {}",
             STUDIES.iter().map(|s| s.0).collect::<Vec<_>>().join(", ")
-        )),
+        )
+        .into()),
     }
 }
 
@@ -65,12 +66,12 @@ pub enum StudyFile {
 
 /// Reads and checks the study file `file` completely; its `"kind"` says what it is
 /// ([`spec::StudyKind`]).
-pub fn load_file(file: &Path) -> Result<StudyFile, String> {
+pub fn load_file(file: &Path) -> Result<StudyFile, crate::StudyError> {
     load_file_noting(file, &ObserverHandle::default())
 }
 
 /// As [`load_file`], telling `observer` of a deprecated form (a file without `"kind"`).
-pub fn load_file_noting(file: &Path, observer: &ObserverHandle) -> Result<StudyFile, String> {
+pub fn load_file_noting(file: &Path, observer: &ObserverHandle) -> Result<StudyFile, crate::StudyError> {
     parse_study_noting(&crate::input::read_input(file)?, file, observer)
 }
 
@@ -89,20 +90,24 @@ fn inferred_kind(value: &serde_json::Value) -> spec::StudyKind {
 /// Parses and checks the text of a study file as [`load_file`] does; `file` names it in
 /// errors, and material files it names are found relative to its folder. A file without
 /// `"kind"` still loads, its kind told from its fields, with a deprecation notice.
-pub fn parse_study(text: &str, file: &Path) -> Result<StudyFile, String> {
+pub fn parse_study(text: &str, file: &Path) -> Result<StudyFile, crate::StudyError> {
     parse_study_noting(text, file, &ObserverHandle::default())
 }
 
 /// As [`parse_study`], telling `observer` of a deprecated form (a file without `"kind"`).
-pub fn parse_study_noting(text: &str, file: &Path, observer: &ObserverHandle) -> Result<StudyFile, String> {
-    let value: serde_json::Value =
-        serde_json::from_str(text).map_err(|e| format!("{}: not valid JSON: {e}", file.display()))?;
+pub fn parse_study_noting(
+    text: &str,
+    file: &Path,
+    observer: &ObserverHandle,
+) -> Result<StudyFile, crate::StudyError> {
+    let value: serde_json::Value = serde_json::from_str(text)
+        .map_err(|e| crate::StudyError::Failed(format!("{}: not valid JSON: {e}", file.display())))?;
     let kind = match value.get("kind") {
         Some(k) => serde_json::from_value::<spec::StudyKind>(k.clone()).map_err(|e| {
-            format!(
+            crate::StudyError::Failed(format!(
                 "{}: field `kind` = {k}: {e} (allowed: \"strength\", \"modulus\", \"table1\")",
                 file.display()
-            )
+            ))
         })?,
         None => {
             let kind = inferred_kind(&value);
@@ -138,10 +143,18 @@ pub fn parse_study_noting(text: &str, file: &Path, observer: &ObserverHandle) ->
 pub fn run_file(file: &Path, opts: &StudyOptions, out: &Path) -> CmdResult {
     let study = load_file_noting(file, &opts.observer)?;
     if opts.sets.is_some() && !matches!(study, StudyFile::Table1(_)) {
-        return Err(format!("--sets: {} is not a Table 1 study (it has no material sets)", file.display()));
+        return Err(crate::StudyError::option(
+            "sets",
+            file.display(),
+            "only for Table 1 studies (this one has no material sets)",
+        ));
     }
     if opts.tests.is_some() && !matches!(study, StudyFile::Table1(_)) {
-        return Err(format!("--tests: {} is not a Table 1 study (it has no lab tests)", file.display()));
+        return Err(crate::StudyError::option(
+            "tests",
+            file.display(),
+            "only for Table 1 studies (this one has no lab tests)",
+        ));
     }
     match study {
         StudyFile::Table1(mut study) => {
@@ -152,7 +165,8 @@ pub fn run_file(file: &Path, opts: &StudyOptions, out: &Path) -> CmdResult {
                         "--sets: no material set '{bad}' in {} (has: {})",
                         file.display(),
                         known.join(", ")
-                    ));
+                    )
+                    .into());
                 }
                 study.materials.retain(|m| names.contains(&m.name));
             }
@@ -202,11 +216,11 @@ mod tests {
         assert!(matches!(super::parse_study(&value.to_string(), &file), Ok(super::StudyFile::Strength(_))));
         // A wrong kind is refused, naming the field and the allowed kinds.
         value["kind"] = serde_json::Value::String("elastic".into());
-        let e = super::parse_study(&value.to_string(), &file).err().expect("refused");
+        let e = super::parse_study(&value.to_string(), &file).err().expect("refused").to_string();
         assert!(e.contains("field `kind`") && e.contains("\"modulus\""), "{e}");
         // A kind that does not fit the fields: the fields are checked as that kind.
         value["kind"] = serde_json::Value::String("modulus".into());
-        let e = super::parse_study(&value.to_string(), &file).err().expect("refused");
+        let e = super::parse_study(&value.to_string(), &file).err().expect("refused").to_string();
         assert!(e.contains("unknown field"), "{e}");
     }
 
@@ -217,7 +231,7 @@ mod tests {
         let text = std::fs::read_to_string(&file).unwrap();
         let mut value: serde_json::Value = serde_json::from_str(&text).unwrap();
         value["material"] = serde_json::Value::String("/dev/zero".into());
-        let e = super::parse_study(&value.to_string(), &file).err().expect("refused");
+        let e = super::parse_study(&value.to_string(), &file).err().expect("refused").to_string();
         assert!(
             e.contains("field `material`") && e.contains("/dev/zero") && e.contains("not a regular file"),
             "{e}"
@@ -225,7 +239,7 @@ mod tests {
         let big = std::env::temp_dir().join(format!("dem-study-big-{}.json", std::process::id()));
         let f = std::fs::File::create(&big).unwrap();
         f.set_len(crate::input::MAX_INPUT_BYTES + 1).unwrap();
-        let e = super::load_file(&big).err().expect("refused");
+        let e = super::load_file(&big).err().expect("refused").to_string();
         assert!(e.contains("at most") && e.contains(&big.display().to_string()), "{e}");
         std::fs::remove_file(&big).ok();
     }

@@ -161,7 +161,8 @@ mod tests {
         let e = serde_json::from_str::<CrackList>(
             r#"{"count":3,"frame":[0,0,1,1],"max_length":1,"columns":"AAAA"}"#,
         )
-        .unwrap_err();
+        .unwrap_err()
+        .to_string();
         assert!(e.to_string().contains("columns"), "{e}");
     }
 }

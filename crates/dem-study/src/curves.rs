@@ -20,9 +20,9 @@ pub fn curve_points(run: &StrengthRun) -> Vec<CurvePoint> {
 }
 
 /// The stages of a run's curve with the default reading; the error names the run.
-pub fn run_stages(run: &StrengthRun) -> Result<CurveStages, String> {
+pub fn run_stages(run: &StrengthRun) -> Result<CurveStages, crate::StudyError> {
     read_stages(&curve_points(run), &StageConfig::default())
-        .map_err(|e| format!("run {}: {e}", run.key.label()))
+        .map_err(|e| crate::StudyError::Failed(format!("run {}: {e}", run.key.label())))
 }
 
 /// One claim of the paper about the curves, measured on every run.
@@ -235,18 +235,21 @@ pub fn write(
     opts: &StudyOptions,
     runs: &[StrengthRun],
     dir: &Path,
-) -> Result<(), String> {
-    let scale = study.scales.get(&opts.scale).ok_or_else(|| format!("no scale {:?}", opts.scale))?;
+) -> Result<(), crate::StudyError> {
+    let scale = study
+        .scales
+        .get(&opts.scale)
+        .ok_or_else(|| crate::StudyError::Failed(format!("no scale {:?}", opts.scale)))?;
     let mut staged: Vec<(&StrengthRun, CurveStages)> = Vec::new();
     let mut unread = Vec::new();
     for r in runs {
         match run_stages(r) {
             Ok(s) => staged.push((r, s)),
-            Err(e) => unread.push(e),
+            Err(e) => unread.push(e.to_string()),
         }
     }
     if staged.is_empty() {
-        return Err(format!("no run has a curve with stages: {unread:?}"));
+        return Err(format!("no run has a curve with stages: {unread:?}").into());
     }
     let claims = CLAIMS.iter().map(|c| verdict(c, &staged)).collect();
     let mut crack_stages = Vec::new();
@@ -312,7 +315,8 @@ pub fn write(
         drawn,
         stages: staged.iter().map(|(r, s)| StageRow { key: r.key.clone(), stages: *s }).collect(),
     };
-    let text = serde_json::to_string_pretty(&summary).map_err(|e| e.to_string())?;
+    let text =
+        serde_json::to_string_pretty(&summary).map_err(|e| crate::StudyError::Failed(e.to_string()))?;
     write_text(&dir.join("summary.json"), &text)?;
     opts.observer.wrote(dir.join("summary.json"));
     Ok(())
@@ -393,9 +397,9 @@ fn draw_aspect_ratio(
     b2_um: f64,
     staged: &[(&StrengthRun, CurveStages)],
     dir: &Path,
-) -> Result<Vec<DrawnCurve>, String> {
-    let semi_minor =
-        dem_defects::equal_content_semi_minor(b2_um * 1e-6, 0.5, ar).map_err(|e| e.to_string())?;
+) -> Result<Vec<DrawnCurve>, crate::StudyError> {
+    let semi_minor = dem_defects::equal_content_semi_minor(b2_um * 1e-6, 0.5, ar)
+        .map_err(|e| crate::StudyError::Failed(e.to_string()))?;
     // Settings: (paper count, runs of the setting); the intact specimen first.
     let mut settings: BTreeMap<usize, Vec<&(&StrengthRun, CurveStages)>> = BTreeMap::new();
     for x in staged {

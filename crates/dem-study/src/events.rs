@@ -105,10 +105,10 @@ impl ObserverHandle {
 
     /// Sends [`StudyEvent::Wrote`] for each file a figure wrote, or
     /// [`StudyEvent::FigureSkipped`] with the reason it was not drawn.
-    pub fn figure(&self, result: Result<Vec<PathBuf>, String>) {
+    pub fn figure(&self, result: Result<Vec<PathBuf>, dem_plot::PlotError>) {
         match result {
             Ok(files) => files.into_iter().for_each(|f| self.wrote(f)),
-            Err(e) => self.send(StudyEvent::FigureSkipped(e)),
+            Err(e) => self.send(StudyEvent::FigureSkipped(e.to_string())),
         }
     }
 }
@@ -159,7 +159,7 @@ mod tests {
         let sink = seen.clone();
         let handle = ObserverHandle::new(move |e: &StudyEvent| sink.lock().unwrap().push(e.clone()));
         handle.note("hello");
-        handle.figure(Err("no font".into()));
+        handle.figure(Err(dem_plot::PlotError::Font("no font".into())));
         handle.figure(Ok(vec![PathBuf::from("a.png")]));
         let seen = seen.lock().unwrap();
         assert_eq!(seen.len(), 3);

@@ -73,7 +73,7 @@ struct Analysed {
     bands: Option<BandReading>,
 }
 
-fn analysed_one(r: &StrengthRun) -> Result<Analysed, String> {
+fn analysed_one(r: &StrengthRun) -> Result<Analysed, crate::StudyError> {
     let bands = r.kept_microcracks().map(|_| r.band_reading()).transpose()?;
     if let (true, Some(f)) = (r.microcracks.is_empty(), &r.failure) {
         return Ok(Analysed { failure: f.clone(), full: None, bands });
@@ -119,7 +119,7 @@ fn row(r: &StrengthRun, an: &Analysed) -> ModeRow {
 }
 
 /// Runs sorted by aspect ratio (intact first), pore content and seed, with their analyses.
-fn analysed(runs: &[StrengthRun]) -> Result<Vec<(&StrengthRun, Analysed)>, String> {
+fn analysed(runs: &[StrengthRun]) -> Result<Vec<(&StrengthRun, Analysed)>, crate::StudyError> {
     let mut out: Vec<(&StrengthRun, Analysed)> =
         runs.iter().map(|r| analysed_one(r).map(|a| (r, a))).collect::<Result<_, _>>()?;
     out.sort_by(|a, b| {
@@ -212,7 +212,7 @@ fn write_outputs(
     rows: &[ModeRow],
     extra: serde_json::Value,
     dir: &Path,
-) -> Result<(), String> {
+) -> Result<(), crate::StudyError> {
     let mut csv = String::from(CSV_HEADER);
     rows.iter().for_each(|r| csv.push_str(&csv_line(r)));
     write_text(&dir.join(format!("{}.csv", study.name)), &csv)?;
@@ -236,9 +236,9 @@ pub fn crack_maps(
     opts: &StudyOptions,
     runs: &[StrengthRun],
     dir: &Path,
-) -> Result<(), String> {
+) -> Result<(), crate::StudyError> {
     let maps = dir.join("maps");
-    std::fs::create_dir_all(&maps).map_err(|e| e.to_string())?;
+    std::fs::create_dir_all(&maps).map_err(|e| crate::StudyError::Failed(e.to_string()))?;
     let all = analysed(runs)?;
     let mut rows = Vec::new();
     let mut without_cracks = 0;
@@ -299,16 +299,13 @@ fn galleries(
     opts: &StudyOptions,
     all: &[(&StrengthRun, Analysed)],
     dir: &Path,
-) -> Result<(), String> {
+) -> Result<(), crate::StudyError> {
     if let Some((r, _)) = all.iter().find(|(r, _)| r.kept_microcracks().is_none()) {
-        return Err(format!(
-            "the record of {} keeps no crack list (record version 1, written before records kept \
-             cracks), so no gallery can be drawn: recompute it with `cargo xtask study {} --scale {} \
-             --upgrade-records`",
-            r.key.label(),
-            study.name,
-            opts.scale
-        ));
+        return Err(crate::StudyError::NoCrackList {
+            run: format!("{} ({})", r.key.id(), r.key.label()),
+            study: study.name.clone(),
+            scale: opts.scale.clone(),
+        });
     }
     let pored = || all.iter().map(|(r, _)| r).filter(|r| r.key.count > 0);
     let distinct = |v: Vec<f64>| {
@@ -425,7 +422,7 @@ pub fn mode_map(
     opts: &StudyOptions,
     runs: &[StrengthRun],
     dir: &Path,
-) -> Result<(), String> {
+) -> Result<(), crate::StudyError> {
     let all = analysed(runs)?;
     let rows: Vec<ModeRow> = all.iter().map(|(r, a)| row(r, a)).collect();
     let seeds: Vec<u64> =
@@ -590,8 +587,14 @@ mod tests {
         let dir = std::env::temp_dir().join(format!("dem-study-gallery-v1-{}", std::process::id()));
         let opts = StudyOptions::local("full", None, 1);
         let e = crack_maps(&study, &opts, &[run], &dir).unwrap_err();
-        assert!(e.contains("seed 3, intact") && e.contains("keeps no crack list"), "{e}");
-        assert!(e.contains("cargo xtask study fig7 --scale full --upgrade-records"), "{e}");
+        // The record, and the study and scale whose upgrade recomputes it (the command line
+        // turns them into the command).
+        assert!(
+            matches!(&e, crate::StudyError::NoCrackList { run, study, scale }
+                if run.contains("seed 3, intact") && study == "fig7" && scale == "full"),
+            "{e}"
+        );
+        assert!(e.to_string().contains("keeps no crack list"), "{e}");
         let _ = std::fs::remove_dir_all(&dir);
     }
 }

@@ -111,7 +111,7 @@ pub struct LabMeta {
 }
 
 /// Reads `--pores N,AR,B_M` (count, aspect ratio b/a, semi-minor axis in metres).
-pub fn parse_pores(s: &str) -> Result<(usize, f64, f64), String> {
+pub fn parse_pores(s: &str) -> Result<(usize, f64, f64), crate::StudyError> {
     let bad = || {
         format!(
             "--pores must be N,AR,B_M: a pore count N >= 1, an aspect ratio b/a AR in (0, 1] and a \
@@ -120,7 +120,7 @@ pub fn parse_pores(s: &str) -> Result<(usize, f64, f64), String> {
     };
     let v: Vec<&str> = s.split(',').collect();
     if v.len() != 3 {
-        return Err(bad());
+        return Err(bad().into());
     }
     Ok((
         v[0].trim().parse().map_err(|_| bad())?,
@@ -134,26 +134,29 @@ pub fn parse_pores(s: &str) -> Result<(usize, f64, f64), String> {
 pub fn prepare(
     s: &LabSettings,
     observer: &crate::events::ObserverHandle,
-) -> Result<(Assembly, LabMeta), String> {
+) -> Result<(Assembly, LabMeta), crate::StudyError> {
     let t0 = Instant::now();
     let pores = match &s.pores {
         Some(p) => {
             let (n, ar, b) = parse_pores(p)?;
-            Some(PoreRecipe::new(PoreSpec::new(n, ar, b).map_err(|e| e.to_string())?, s.seed))
+            Some(PoreRecipe::new(
+                PoreSpec::new(n, ar, b).map_err(|e| crate::StudyError::Failed(e.to_string()))?,
+                s.seed,
+            ))
         }
         None => None,
     };
     let material = SpecimenMaterial { material: s.material, genesis: s.genesis };
     let made = match &s.specimen {
         Some(path) => {
-            let mut asm = Assembly::load(path).map_err(|e| e.to_string())?;
+            let mut asm = Assembly::load(path).map_err(|e| crate::StudyError::Failed(e.to_string()))?;
             observer.note(format!("loaded {} ({} particles)", path.display(), asm.world.particles().len()));
             let drawn = match &pores {
                 Some(recipe) => recipe.place(&asm)?,
                 None => Vec::new(),
             };
             let carve = if pores.is_some() {
-                Some(carve_pores(&mut asm, &drawn).map_err(|e| e.to_string())?)
+                Some(carve_pores(&mut asm, &drawn).map_err(|e| crate::StudyError::Failed(e.to_string()))?)
             } else {
                 None
             };
@@ -223,13 +226,15 @@ pub fn session<R: LabRun>(
     opts: &SessionOptions,
     settings: &LabSettings,
     observer: &crate::events::ObserverHandle,
-    make: impl FnOnce() -> Result<(R, LabMeta), String>,
-) -> Result<Session<R, LabMeta>, String> {
+    make: impl FnOnce() -> Result<(R, LabMeta), crate::StudyError>,
+) -> Result<Session<R, LabMeta>, crate::StudyError> {
     let ckpt = opts.checkpoint_path();
     if resume && ckpt.exists() {
-        let s: Session<R, LabMeta> = Session::resume(opts).map_err(|e| e.to_string())?;
-        let was = serde_json::to_value(&s.meta().settings).map_err(|e| e.to_string())?;
-        let now = serde_json::to_value(settings).map_err(|e| e.to_string())?;
+        let s: Session<R, LabMeta> =
+            Session::resume(opts).map_err(|e| crate::StudyError::Failed(e.to_string()))?;
+        let was =
+            serde_json::to_value(&s.meta().settings).map_err(|e| crate::StudyError::Failed(e.to_string()))?;
+        let now = serde_json::to_value(settings).map_err(|e| crate::StudyError::Failed(e.to_string()))?;
         if was != now {
             let differ: Vec<String> = now
                 .as_object()
@@ -245,7 +250,8 @@ pub fn session<R: LabRun>(
                  without --resume",
                 ckpt.display(),
                 differ.join("; ")
-            ));
+            )
+            .into());
         }
         observer.note(format!("resuming from {} at step {}", ckpt.display(), s.run_state().steps()));
         return Ok(s);
@@ -255,4 +261,27 @@ pub fn session<R: LabRun>(
     }
     let (run, meta) = make()?;
     Ok(Session::new(run, meta, opts))
+}
+
+/// The static check of a lab UCS run: the specimen of `settings` built again and solved
+/// statically over the strain window of `dynamic`'s fit ([`dem_tests::elastic::static_check`]);
+/// a JSON object with both solves and their differences to the dynamic fit (GPa, -).
+pub fn static_beside(
+    settings: &LabSettings,
+    dynamic: &dem_tests::ucs::UcsResult,
+    observer: &crate::events::ObserverHandle,
+) -> Result<serde_json::Value, crate::StudyError> {
+    let (specimen, _) = prepare(settings, observer)?;
+    let c = dem_tests::elastic::static_check(&specimen, dynamic)?;
+    Ok(serde_json::json!({
+        "window_strain": [c.window_strain.0, c.window_strain.1],
+        "E_GPa": c.youngs_modulus * 1e-9,
+        "nu": c.poisson_ratio,
+        "E_tangent_GPa": c.tangent_youngs_modulus * 1e-9,
+        "nu_tangent": c.tangent_poisson_ratio,
+        "E_difference_percent": c.youngs_modulus_difference_percent(),
+        "nu_difference": c.poisson_ratio_difference(),
+        "active_set_iterations": c.active_set_iterations,
+        "solve_seconds": c.solve_seconds,
+    }))
 }

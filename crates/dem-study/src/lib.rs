@@ -13,6 +13,7 @@ pub mod catalogue;
 pub mod cost;
 pub mod crack_list;
 pub mod curves;
+pub mod error;
 pub mod events;
 pub mod failure;
 pub mod fingerprint;
@@ -70,5 +71,7 @@ pub fn started() -> std::time::Instant {
     *START.get_or_init(std::time::Instant::now)
 }
 
-/// Error type of the study entry points: a message for the user.
-pub type CmdResult = Result<(), String>;
+/// The result of the study entry points.
+pub type CmdResult = Result<(), StudyError>;
+
+pub use error::{StudyError, StudyResult};

@@ -13,15 +13,15 @@ use std::path::Path;
 /// first, then as `cargo xtask lab --material` takes it ([`SpecimenMaterial::named`]). `None`
 /// (and Table 2 itself) is `None`: Table 2, so that the studies without the field keep their
 /// fingerprints and caches.
-pub fn resolve(name: Option<&str>, file: &Path) -> Result<Option<SpecimenMaterial>, String> {
+pub fn resolve(name: Option<&str>, file: &Path) -> Result<Option<SpecimenMaterial>, crate::StudyError> {
     let Some(name) = name else { return Ok(None) };
     let beside = file.parent().map(|d| d.join(name)).filter(|p| Path::new(name).is_relative() && p.is_file());
     let spelled = beside.as_ref().and_then(|p| p.to_str()).unwrap_or(name);
     let m = SpecimenMaterial::named(spelled).map_err(|e| {
-        format!(
+        crate::StudyError::Failed(format!(
             "{}: field `material`: {e} (allowed: \"table2\", \"calibrated\" or the path of a Material or material-set JSON file)",
             file.display()
-        )
+        ))
     })?;
     // Table 2 itself is the default: same runs, same cache.
     Ok((m.material != Material::table2() || m.genesis.is_some()).then_some(m))
@@ -81,7 +81,7 @@ mod tests {
     #[test]
     fn a_bad_material_names_the_field_and_the_file() {
         let file = crate::project_root().join("studies/fig11.json");
-        let e = resolve(Some("no-such-material.json"), &file).unwrap_err();
+        let e = resolve(Some("no-such-material.json"), &file).unwrap_err().to_string();
         assert!(e.contains("fig11.json") && e.contains("field `material`"), "{e}");
         assert!(e.contains("no-such-material.json"), "{e}");
     }

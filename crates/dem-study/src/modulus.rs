@@ -43,7 +43,12 @@ pub struct ModulusRun {
 }
 
 /// Runs the study (read from `source`, named in errors) at the chosen scale into `dir`.
-pub fn run(study: &ModulusStudy, opts: &StudyOptions, source: &Path, dir: &Path) -> Result<(), String> {
+pub fn run(
+    study: &ModulusStudy,
+    opts: &StudyOptions,
+    source: &Path,
+    dir: &Path,
+) -> Result<(), crate::StudyError> {
     let scale = study.scales.get(&opts.scale).ok_or_else(|| {
         format!("study {} has no scale '{}' (has: {:?})", study.name, opts.scale, study.scales.keys())
     })?;
@@ -71,7 +76,7 @@ pub fn run(study: &ModulusStudy, opts: &StudyOptions, source: &Path, dir: &Path)
     };
     let fp = fingerprint_at(crate::fingerprint::RESULTS_REVISION);
     let cache = dir.join(format!("cache-{}-{fp}", opts.scale));
-    std::fs::create_dir_all(cache.join("specimens")).map_err(|e| e.to_string())?;
+    std::fs::create_dir_all(cache.join("specimens")).map_err(|e| crate::StudyError::Failed(e.to_string()))?;
     // Committed records, named as the strength studies' are (a modulus run is compact already).
     let records = scale.records.then(|| {
         let name = format!("{}-{}", study.name, opts.scale);
@@ -149,7 +154,7 @@ pub fn run(study: &ModulusStudy, opts: &StudyOptions, source: &Path, dir: &Path)
     if failed.is_empty() {
         Ok(())
     } else {
-        Err(format!("{} of {total} runs failed: {failed:?} (see runs/*.failed.txt)", failed.len()))
+        Err(format!("{} of {total} runs failed: {failed:?} (see runs/*.failed.txt)", failed.len()).into())
     }
 }
 
@@ -168,9 +173,9 @@ fn measure(
     method: ModulusMethod,
     seed: u64,
     setting: (f64, usize, usize, f64),
-) -> Result<ModulusRun, String> {
+) -> Result<ModulusRun, crate::StudyError> {
     let mut a = asm.clone();
-    let report = carve_pores(&mut a, pores).map_err(|e| e.to_string())?;
+    let report = carve_pores(&mut a, pores).map_err(|e| crate::StudyError::Failed(e.to_string()))?;
     let (e, eg, particles, steps, seconds) = match method {
         ModulusMethod::Dynamic => {
             let cfg = UcsConfig {
@@ -181,7 +186,7 @@ fn measure(
                 modulus_window: ModulusWindow::Strain(test.window_from, test.strain),
                 ..UcsConfig::default()
             };
-            let r = run_ucs(&a, &cfg).map_err(|e| e.to_string())?;
+            let r = run_ucs(&a, &cfg).map_err(|e| crate::StudyError::Failed(e.to_string()))?;
             let e = r.properties.youngs_modulus.ok_or("too few samples in the modulus window")?;
             let eg = r.properties.youngs_modulus_gauge.ok_or("too few samples in the modulus window")?;
             (e, eg, r.particles, r.steps, r.seconds)
@@ -195,7 +200,7 @@ fn measure(
                 window: (test.window_from, 1.0),
                 ..StaticUcsConfig::default()
             };
-            let r = run_static_ucs(&a, &cfg).map_err(|e| e.to_string())?;
+            let r = run_static_ucs(&a, &cfg).map_err(|e| crate::StudyError::Failed(e.to_string()))?;
             (r.youngs_modulus, r.youngs_modulus_gauge, r.particles, 0, r.solve_seconds)
         }
     };
@@ -217,7 +222,7 @@ fn summarise(
     scale: &PoreScale,
     runs: &[ModulusRun],
     dir: &Path,
-) -> Result<(), String> {
+) -> Result<(), crate::StudyError> {
     let e0: BTreeMap<u64, f64> =
         runs.iter().filter(|r| r.key.count == 0).map(|r| (r.key.seed, r.youngs_modulus)).collect();
     // Group the pore runs by setting over seeds.

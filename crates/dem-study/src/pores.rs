@@ -114,7 +114,7 @@ pub fn pore_settings(
     aspect_ratios: &[f64],
     scale: &PoreScale,
     seed: u64,
-) -> Result<Vec<PoreSetting>, String> {
+) -> Result<Vec<PoreSetting>, crate::StudyError> {
     let mut out = Vec::new();
     for (ai, &ar) in aspect_ratios.iter().enumerate() {
         for &n in &scale.counts {
@@ -124,7 +124,8 @@ pub fn pore_settings(
                     aspect_ratio: ar,
                     paper_count: n,
                     count: ((n as f64 * scale.count_scale).round() as usize).max(1),
-                    semi_minor: equal_content_semi_minor(b2 * 1e-6, 0.5, ar).map_err(|e| e.to_string())?,
+                    semi_minor: equal_content_semi_minor(b2 * 1e-6, 0.5, ar)
+                        .map_err(|e| crate::StudyError::Failed(e.to_string()))?,
                     pore_seed: seed * 1_000_003 + ai as u64 * 10_007 + n as u64 * 101 + b2 as u64,
                 });
             }
@@ -143,8 +144,8 @@ pub fn place_for(
     pore_seed: u64,
     policy: &PorePolicy,
     r_min: f64,
-) -> Result<Vec<dem_defects::Ellipse>, String> {
-    let spec = PoreSpec::new(count, ar, b).map_err(|e| e.to_string())?;
+) -> Result<Vec<dem_defects::Ellipse>, crate::StudyError> {
+    let spec = PoreSpec::new(count, ar, b).map_err(|e| crate::StudyError::Failed(e.to_string()))?;
     let overlap = policy.overlap.policy(policy.min_gap_radii * r_min);
     PoreRecipe { spec, overlap, boundary: policy.boundary, seed: pore_seed }.place(asm)
 }
@@ -156,11 +157,11 @@ pub fn placed(
     setting: &PoreSetting,
     policy: &PorePolicy,
     source: &Path,
-) -> Result<Vec<dem_defects::Ellipse>, String> {
+) -> Result<Vec<dem_defects::Ellipse>, crate::StudyError> {
     let r_min = asm.world.particles().min_radius();
     let s = setting;
     place_for(asm, s.count, s.aspect_ratio, s.semi_minor, s.pore_seed, policy, r_min).map_err(|e| {
-        format!(
+        crate::StudyError::Failed(format!(
             "{}: the pore grid cannot be placed: setting {} ({} pores of Ar = {}, b = {:.1} um, policy \
              overlap {:?} with gap {} radii, boundary {:?}) in the packed specimen: {e}",
             source.display(),
@@ -171,6 +172,6 @@ pub fn placed(
             policy.overlap.name(),
             policy.min_gap_radii,
             boundary_name(policy.boundary)
-        )
+        ))
     })
 }

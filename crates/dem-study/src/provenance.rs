@@ -37,10 +37,11 @@ pub(crate) fn provenance() -> serde_json::Value {
 }
 
 /// Writes `<dir>/summary.json` atomically with the [`provenance`] under `code_version`.
-pub(crate) fn write_summary(dir: &Path, mut summary: serde_json::Value) -> Result<(), String> {
+pub(crate) fn write_summary(dir: &Path, mut summary: serde_json::Value) -> Result<(), crate::StudyError> {
     if let Some(map) = summary.as_object_mut() {
         map.insert("code_version".into(), provenance());
     }
-    let text = serde_json::to_string_pretty(&summary).map_err(|e| e.to_string())?;
+    let text =
+        serde_json::to_string_pretty(&summary).map_err(|e| crate::StudyError::Failed(e.to_string()))?;
     crate::run_file::write_text(&dir.join("summary.json"), &text)
 }

@@ -31,9 +31,11 @@ impl PoreRecipe {
     }
 
     /// Draws the pores inside the specimen rectangle of `asm`.
-    pub fn place(&self, asm: &Assembly) -> Result<Vec<Ellipse>, String> {
-        let region = Rect::try_new(asm.specimen.min, asm.specimen.max).map_err(|e| e.to_string())?;
-        self.place_in(region, Placement::DEFAULT_MAX_TRIES).map_err(|e| e.to_string())
+    pub fn place(&self, asm: &Assembly) -> Result<Vec<Ellipse>, crate::StudyError> {
+        let region = Rect::try_new(asm.specimen.min, asm.specimen.max)
+            .map_err(|e| crate::StudyError::Failed(e.to_string()))?;
+        self.place_in(region, Placement::DEFAULT_MAX_TRIES)
+            .map_err(|e| crate::StudyError::Failed(e.to_string()))
     }
 
     /// Draws the pores in `region`, with up to `max_tries` candidates per pore.
@@ -84,13 +86,15 @@ impl SpecimenRecipe {
     }
 
     /// Packs the specimen, then places and carves its pores.
-    pub fn make(&self) -> Result<Specimen, String> {
-        let (mut assembly, bonds_added) = self.pack().map_err(|e| e.to_string())?;
+    pub fn make(&self) -> Result<Specimen, crate::StudyError> {
+        let (mut assembly, bonds_added) =
+            self.pack().map_err(|e| crate::StudyError::Failed(e.to_string()))?;
         let (pores, carve) = match &self.pores {
             None => (Vec::new(), None),
             Some(recipe) => {
                 let pores = recipe.place(&assembly)?;
-                let report = carve_pores(&mut assembly, &pores).map_err(|e| e.to_string())?;
+                let report = carve_pores(&mut assembly, &pores)
+                    .map_err(|e| crate::StudyError::Failed(e.to_string()))?;
                 (pores, Some(report))
             }
         };

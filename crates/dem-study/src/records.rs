@@ -70,7 +70,7 @@ pub struct Upgrade<T> {
     pub complete: fn(&T) -> bool,
     /// `Ok` if the recomputed run (second) reproduces the old record (first) in every old
     /// field; the error names the fields that differ.
-    pub same: fn(&T, &T) -> Result<(), String>,
+    pub same: fn(&T, &T) -> Result<(), crate::StudyError>,
 }
 
 impl<T: Serialize + DeserializeOwned> Records<T> {
@@ -99,7 +99,11 @@ impl<T: Serialize + DeserializeOwned> Records<T> {
     /// counts as missing, and its new record replaces the old one only if `same` finds the
     /// recomputation equal in every old field (otherwise the old record stays and the run
     /// fails with the differing fields named).
-    pub fn upgrading(self, complete: fn(&T) -> bool, same: fn(&T, &T) -> Result<(), String>) -> Records<T> {
+    pub fn upgrading(
+        self,
+        complete: fn(&T) -> bool,
+        same: fn(&T, &T) -> Result<(), crate::StudyError>,
+    ) -> Records<T> {
         Records { upgrade: Some(Upgrade { complete, same }), ..self }
     }
 
@@ -140,7 +144,7 @@ impl<T: Serialize + DeserializeOwned> Records<T> {
 
     /// Writes the compact record of `run` unless this revision's record exists already (or,
     /// upgrading, replaces an incomplete record that `run` reproduces).
-    pub fn write(&self, id: &str, run: &T) -> Result<(), String> {
+    pub fn write(&self, id: &str, run: &T) -> Result<(), crate::StudyError> {
         let path = Self::path(&self.dir, id);
         if path.is_file() {
             let Some(u) = &self.upgrade else { return Ok(()) };
@@ -148,9 +152,12 @@ impl<T: Serialize + DeserializeOwned> Records<T> {
             if (u.complete)(&old.run) {
                 return Ok(());
             }
-            (u.same)(&old.run, run).map_err(|e| format!("{}: upgrade refused: {e}", path.display()))?;
+            (u.same)(&old.run, run).map_err(|e| {
+                crate::StudyError::Failed(format!("{}: upgrade refused: {e}", path.display()))
+            })?;
         }
-        std::fs::create_dir_all(&self.dir).map_err(|e| format!("{}: {e}", self.dir.display()))?;
+        std::fs::create_dir_all(&self.dir)
+            .map_err(|e| crate::StudyError::Failed(format!("{}: {e}", self.dir.display())))?;
         let record = Record {
             results_revision: crate::fingerprint::RESULTS_REVISION,
             code_version: CodeVersion::current(),
@@ -181,10 +188,14 @@ pub fn record_version(path: &Path) -> Option<u32> {
 /// The top-level fields, other than `ignored`, in which the JSON forms of `old` and `new`
 /// differ; a field `old` lacks is not compared (it is new). Numbers compare exactly (the
 /// JSON keeps every bit of an f64).
-pub fn differing_fields<T: Serialize>(old: &T, new: &T, ignored: &[&str]) -> Result<Vec<String>, String> {
+pub fn differing_fields<T: Serialize>(
+    old: &T,
+    new: &T,
+    ignored: &[&str],
+) -> Result<Vec<String>, crate::StudyError> {
     let (old, new) = (
-        serde_json::to_value(old).map_err(|e| e.to_string())?,
-        serde_json::to_value(new).map_err(|e| e.to_string())?,
+        serde_json::to_value(old).map_err(|e| crate::StudyError::Failed(e.to_string()))?,
+        serde_json::to_value(new).map_err(|e| crate::StudyError::Failed(e.to_string()))?,
     );
     let (Some(old), Some(new)) = (old.as_object(), new.as_object()) else {
         return Err("not a JSON object".into());
@@ -229,14 +240,17 @@ pub fn run_digest(path: &Path, fields: Option<&[String]>) -> Option<FieldDigest>
 }
 
 /// [`run_digest`] over all fields of every record in `dir`, by record id.
-pub fn run_digests(dir: &Path) -> Result<std::collections::BTreeMap<String, FieldDigest>, String> {
+pub fn run_digests(dir: &Path) -> Result<std::collections::BTreeMap<String, FieldDigest>, crate::StudyError> {
     let mut out = std::collections::BTreeMap::new();
-    for entry in std::fs::read_dir(dir).map_err(|e| format!("{}: {e}", dir.display()))? {
-        let path = entry.map_err(|e| e.to_string())?.path();
+    for entry in
+        std::fs::read_dir(dir).map_err(|e| crate::StudyError::Failed(format!("{}: {e}", dir.display())))?
+    {
+        let path = entry.map_err(|e| crate::StudyError::Failed(e.to_string()))?.path();
         let Some(id) = path.file_name().and_then(|n| n.to_str()).and_then(|n| n.strip_suffix(".json")) else {
             continue;
         };
-        let digest = run_digest(&path, None).ok_or_else(|| format!("{}: not a record", path.display()))?;
+        let digest = run_digest(&path, None)
+            .ok_or_else(|| crate::StudyError::Failed(format!("{}: not a record", path.display())))?;
         out.insert(id.to_string(), digest);
     }
     Ok(out)
@@ -244,10 +258,11 @@ pub fn run_digests(dir: &Path) -> Result<std::collections::BTreeMap<String, Fiel
 
 /// Writes a record sealed (length and checksum in a header line) through a flushed
 /// temporary file and a rename, as run files are.
-fn write_record<T: Serialize>(path: &Path, record: &Record<T>) -> Result<(), String> {
-    let json = serde_json::to_string(record).map_err(|e| e.to_string())?;
+fn write_record<T: Serialize>(path: &Path, record: &Record<T>) -> Result<(), crate::StudyError> {
+    let json = serde_json::to_string(record).map_err(|e| crate::StudyError::Failed(e.to_string()))?;
     let sealed = dem_core::files::seal(RECORD_FORMAT, RECORD_VERSION, &json);
-    dem_core::files::write_atomic_shared(path, sealed.as_bytes()).map_err(|e| e.to_string())
+    dem_core::files::write_atomic_shared(path, sealed.as_bytes())
+        .map_err(|e| crate::StudyError::Failed(e.to_string()))
 }
 
 /// Keeps at most `n` points of a curve, evenly by index, always with the first and last

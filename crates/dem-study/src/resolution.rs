@@ -150,7 +150,7 @@ pub fn compare(
     reference: (&str, &[StrengthRun]),
     dir: &Path,
     observer: &crate::events::ObserverHandle,
-) -> Result<(), String> {
+) -> Result<(), crate::StudyError> {
     let Some(c) = comparison(here, reference) else {
         observer.note(format!(
             "no setting was run at both scales '{}' and '{}': no comparison",
@@ -173,7 +173,7 @@ pub fn compare(
         "comparison": c,
         "static_checks": {here.0: static_checks(here.1), reference.0: static_checks(reference.1)},
     });
-    let text = serde_json::to_string_pretty(&json).map_err(|e| e.to_string())?;
+    let text = serde_json::to_string_pretty(&json).map_err(|e| crate::StudyError::Failed(e.to_string()))?;
     write_text(&dir.join(format!("{name}.json")), &(text + "\n"))?;
     let points = |pick: &dyn Fn(&SettingPair) -> Normalised| -> Vec<(f64, f64, f64)> {
         let mut v: Vec<(f64, f64, f64)> = std::iter::once((0.0, 1.0, 0.0))

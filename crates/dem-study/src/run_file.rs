@@ -20,14 +20,16 @@ pub fn read<T: DeserializeOwned>(path: &Path) -> Option<T> {
 }
 
 /// Writes `run` to `path`, sealed, through a flushed temporary file and a rename.
-pub fn write<T: Serialize>(path: &Path, run: &T) -> Result<(), String> {
-    let json = serde_json::to_string_pretty(run).map_err(|e| e.to_string())?;
-    write_atomic(path, seal(RUN_FORMAT, RUN_VERSION, &json).as_bytes()).map_err(|e| e.to_string())
+pub fn write<T: Serialize>(path: &Path, run: &T) -> Result<(), crate::StudyError> {
+    let json = serde_json::to_string_pretty(run).map_err(|e| crate::StudyError::Failed(e.to_string()))?;
+    write_atomic(path, seal(RUN_FORMAT, RUN_VERSION, &json).as_bytes())
+        .map_err(|e| crate::StudyError::Failed(e.to_string()))
 }
 
 /// Writes `text` to `path` atomically (a flushed temporary file named after the process,
 /// then a rename), so concurrent shards never write into each other's temporary files; the
 /// error names the path.
-pub fn write_text(path: &Path, text: &str) -> Result<(), String> {
-    dem_core::files::write_atomic_shared(path, text.as_bytes()).map_err(|e| e.to_string())
+pub fn write_text(path: &Path, text: &str) -> Result<(), crate::StudyError> {
+    dem_core::files::write_atomic_shared(path, text.as_bytes())
+        .map_err(|e| crate::StudyError::Failed(e.to_string()))
 }

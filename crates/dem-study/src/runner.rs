@@ -21,14 +21,14 @@ pub struct Job<T> {
     /// to balance shards.
     pub cost: f64,
     /// The computation.
-    pub work: Box<dyn Fn() -> Result<T, String> + Send + Sync>,
+    pub work: Box<dyn Fn() -> Result<T, crate::StudyError> + Send + Sync>,
 }
 
 /// The outcome of each job: its id and its result or error message.
 pub type Outcomes<T> = Vec<Outcome<T>>;
 
 /// A job's id and its result or error message.
-pub type Outcome<T> = (String, Result<T, String>);
+pub type Outcome<T> = (String, Result<T, crate::StudyError>);
 
 /// A job as a planner sees it (see [`Plan`]).
 #[derive(Debug, Clone, Serialize)]
@@ -59,7 +59,7 @@ pub fn run_jobs<T: Serialize + DeserializeOwned + Send>(
     dir: &Path,
     jobs: Vec<Job<T>>,
     opts: &crate::StudyOptions,
-) -> Result<Outcomes<T>, String> {
+) -> Result<Outcomes<T>, crate::StudyError> {
     run_jobs_recorded(dir, jobs, opts, None)
 }
 
@@ -71,10 +71,11 @@ pub fn run_jobs_recorded<T: Serialize + DeserializeOwned + Send>(
     jobs: Vec<Job<T>>,
     opts: &crate::StudyOptions,
     records: Option<&Records<T>>,
-) -> Result<Outcomes<T>, String> {
+) -> Result<Outcomes<T>, crate::StudyError> {
     let (threads, shard) = (opts.jobs, if opts.merge { (0, 1) } else { opts.shard });
     let runs = dir.join("runs");
-    std::fs::create_dir_all(&runs).map_err(|e| format!("{}: {e}", runs.display()))?;
+    std::fs::create_dir_all(&runs)
+        .map_err(|e| crate::StudyError::Failed(format!("{}: {e}", runs.display())))?;
     let path_of = |id: &str| -> PathBuf { runs.join(format!("{id}.json")) };
     if let Some(plan) = &opts.plan {
         let list = jobs
@@ -106,7 +107,7 @@ pub fn run_jobs_recorded<T: Serialize + DeserializeOwned + Send>(
     let pools = (0..workers)
         .map(|_| rayon::ThreadPoolBuilder::new().num_threads((cores / workers).max(1)).build())
         .collect::<Result<Vec<_>, _>>()
-        .map_err(|e| e.to_string())?;
+        .map_err(|e| crate::StudyError::Failed(e.to_string()))?;
     let run_one = |job: &Job<T>| -> Outcome<T> {
         let path = path_of(&job.id);
         // An incomplete record being upgraded counts as missing; so does a cached run that
@@ -149,7 +150,7 @@ pub fn run_jobs_recorded<T: Serialize + DeserializeOwned + Send>(
                     .cloned()
                     .or_else(|| p.downcast_ref::<&str>().map(|s| s.to_string()))
                     .unwrap_or_else(|| "unknown panic".into());
-                Err(format!("panicked: {msg}"))
+                Err(format!("panicked: {msg}").into())
             });
         let failure_note = runs.join(format!("{}.failed.txt", job.id));
         let outcome = match outcome {
@@ -161,7 +162,7 @@ pub fn run_jobs_recorded<T: Serialize + DeserializeOwned + Send>(
                     v
                 }),
             Err(e) => {
-                let _ = crate::run_file::write_text(&failure_note, &e);
+                let _ = crate::run_file::write_text(&failure_note, &e.to_string());
                 Err(e)
             }
         };
@@ -219,13 +220,14 @@ pub fn run_jobs_recorded<T: Serialize + DeserializeOwned + Send>(
 
 /// What a shard reports: success, or the failed runs (the shard is then not complete, and
 /// `--resubmit-missing` reruns it).
-pub fn shard_outcome(failed: &[String], total: usize) -> Result<(), String> {
+pub fn shard_outcome(failed: &[String], total: usize) -> Result<(), crate::StudyError> {
     if failed.is_empty() {
         Ok(())
     } else {
         Err(format!(
             "{} of {total} runs of this shard failed: {failed:?} (see runs/*.failed.txt)",
             failed.len()
-        ))
+        )
+        .into())
     }
 }

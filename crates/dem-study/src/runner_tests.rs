@@ -80,8 +80,12 @@ fn a_failing_and_a_panicking_job_are_recorded_and_the_others_finish() {
     assert_eq!(ids, ["good-0", "diverged", "good-1", "panics", "good-2", "good-3"], "job order kept");
     for (id, r) in &out {
         match id.as_str() {
-            "diverged" => assert!(r.as_ref().unwrap_err().contains("runaway particle 7 at step 1234")),
-            "panics" => assert!(r.as_ref().unwrap_err().contains("panicked: index out of bounds")),
+            "diverged" => {
+                assert!(r.as_ref().unwrap_err().to_string().contains("runaway particle 7 at step 1234"))
+            }
+            "panics" => {
+                assert!(r.as_ref().unwrap_err().to_string().contains("panicked: index out of bounds"))
+            }
             _ => assert_eq!(r.as_ref().unwrap().id, *id),
         }
     }
@@ -133,7 +137,7 @@ fn damaged_or_partial_run_files_are_recomputed_never_read_as_done() {
     let second = run_jobs(&dir, jobs(&calls), &opts()).unwrap();
     // Three damaged runs and the two failing jobs are computed again; good-3 is reused.
     assert_eq!(calls.load(Ordering::SeqCst), 5);
-    let ok = |o: &Vec<(String, Result<Run, String>)>| -> Vec<Run> {
+    let ok = |o: &Vec<(String, Result<Run, crate::StudyError>)>| -> Vec<Run> {
         o.iter().filter_map(|(_, r)| r.as_ref().ok().cloned()).collect()
     };
     assert_eq!(ok(&second), ok(&first), "the recomputed runs equal the originals");
@@ -167,7 +171,8 @@ fn jobs_start_dearest_first_and_come_back_in_list_order() {
                         std::thread::sleep(std::time::Duration::from_millis(30 * cost as u64));
                         running.fetch_sub(1, Ordering::SeqCst);
                         Ok(Run { id: format!("job-{k}"), value: cost })
-                    }) as Box<dyn Fn() -> Result<Run, String> + Send + Sync>,
+                    })
+                        as Box<dyn Fn() -> Result<Run, crate::StudyError> + Send + Sync>,
                 }
             })
             .collect::<Vec<_>>()

@@ -205,19 +205,19 @@ pub struct ModulusStudy {
 
 /// Reads and parses a study file. Errors name the file and, for a value of the wrong type or
 /// range (e.g. a negative count) or an unknown field, the field's path.
-pub fn load<T: serde::de::DeserializeOwned>(path: &Path) -> Result<T, String> {
+pub fn load<T: serde::de::DeserializeOwned>(path: &Path) -> Result<T, crate::StudyError> {
     parse(&crate::input::read_input(path)?, path)
 }
 
 /// Parses the text of the input file `path` (named in errors) as [`load`] does.
-pub fn parse<T: serde::de::DeserializeOwned>(text: &str, path: &Path) -> Result<T, String> {
+pub fn parse<T: serde::de::DeserializeOwned>(text: &str, path: &Path) -> Result<T, crate::StudyError> {
     serde_json::from_str(text).map_err(|e| {
         let field = crate::json_path::path_at(text, e.line(), e.column());
-        if field.is_empty() {
+        crate::StudyError::Failed(if field.is_empty() {
             format!("{}: {e}", path.display())
         } else {
             format!("{}: field `{field}`: {e}", path.display())
-        }
+        })
     })
 }
 
@@ -234,11 +234,11 @@ impl Problems {
     }
 
     /// `Ok` if nothing was recorded, else every problem, prefixed with the file.
-    pub fn into_result(self, file: &Path) -> Result<(), String> {
+    pub fn into_result(self, file: &Path) -> Result<(), crate::StudyError> {
         if self.0.is_empty() {
             Ok(())
         } else {
-            Err(format!("{}: {}", file.display(), self.0.join("; ")))
+            Err(format!("{}: {}", file.display(), self.0.join("; ")).into())
         }
     }
 }
@@ -386,14 +386,14 @@ impl ElasticTest {
 
 impl ModulusStudy {
     /// Checks the whole file; the error names the file and every bad field.
-    pub fn validate(&self, file: &Path) -> Result<(), String> {
+    pub fn validate(&self, file: &Path) -> Result<(), crate::StudyError> {
         let mut p = Problems::default();
         validate_aspect_ratios(&self.aspect_ratios, &mut p);
         validate_scales(&self.scales, &self.aspect_ratios, &self.pores, &mut p);
         self.pores.validate(&mut p);
         self.test.validate(&mut p);
         if let Err(e) = crate::material::resolve(self.material.as_deref(), file) {
-            p.0.push(e);
+            p.0.push(e.to_string());
         }
         for (name, scale) in &self.scales {
             if let Err(e) = crate::material::resolve(scale.material.as_deref(), file) {
@@ -431,7 +431,7 @@ mod tests {
         assert_eq!(gap, OverlapPolicy::Reject { min_gap: 3e-6 });
         assert_eq!(PoreOverlap::Allow.policy(3e-6), OverlapPolicy::Allow);
         let bad = r#"{"overlap":"reject","min_gap_radii":2.0,"boundary":"inside"}"#;
-        let e = parse::<PorePolicy>(bad, Path::new("s.json")).unwrap_err();
+        let e = parse::<PorePolicy>(bad, Path::new("s.json")).unwrap_err().to_string();
         assert!(e.contains("s.json") && e.contains("boundary") && e.contains("fully_inside"), "{e}");
     }
 }

@@ -137,6 +137,7 @@ proptest! {
         let file = scratch_file(orig.file_stem().unwrap().to_str().unwrap());
         std::fs::write(&file, serde_json::to_string_pretty(&v).unwrap()).unwrap();
         if let Err(e) = crate::catalogue::load_file(&file) {
+            let e = e.to_string();
             let name = file.display().to_string();
             prop_assert!(e.contains(&name), "the error names the file: {}", e);
             prop_assert!(e.contains("field") || e.contains("not valid JSON") || e.contains("invalid type"),
@@ -154,7 +155,7 @@ proptest! {
         prop_assume!(text[..n].trim() != text.trim());
         let file = scratch_file(&format!("{}-cut", orig.file_stem().unwrap().to_str().unwrap()));
         std::fs::write(&file, &text.as_bytes()[..n]).unwrap();
-        let e = crate::catalogue::load_file(&file).err();
+        let e = crate::catalogue::load_file(&file).err().map(|e| e.to_string());
         prop_assert!(e.as_ref().is_some_and(|e| e.contains(&file.display().to_string())), "{:?}", e);
     }
 

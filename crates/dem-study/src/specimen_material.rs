@@ -70,7 +70,7 @@ impl SpecimenMaterial {
     /// `cargo xtask calibrate`). A relative path that does not exist from here is read from
     /// the workspace root. An unknown bare name lists the known sets. Every material is
     /// validated.
-    pub fn named(name: &str) -> Result<SpecimenMaterial, String> {
+    pub fn named(name: &str) -> Result<SpecimenMaterial, crate::StudyError> {
         let shipped = shipped_sets();
         let (text, path) = match name {
             "table2" => return Ok(SpecimenMaterial::table2()),
@@ -84,7 +84,8 @@ impl SpecimenMaterial {
                     "unknown material set {word:?}: the named sets are table2, {} (studies/materials/), \
                      or give the path of a Material or material-set JSON file",
                     shipped.join(", ")
-                ));
+                )
+                .into());
             }
             path => {
                 let root = crate::project_root().join(path);
@@ -99,7 +100,9 @@ impl SpecimenMaterial {
         let text = text?;
         let set = |s: MaterialSet| SpecimenMaterial { material: s.material, genesis: s.genesis };
         let this = if shipped.iter().any(|s| s == name) {
-            serde_json::from_str::<MaterialSet>(&text).map(set).map_err(|e| format!("{path}: {e}"))?
+            serde_json::from_str::<MaterialSet>(&text)
+                .map(set)
+                .map_err(|e| crate::StudyError::Failed(format!("{path}: {e}")))?
         } else {
             match serde_json::from_str::<Material>(&text) {
                 Ok(material) => SpecimenMaterial { material, genesis: None },
@@ -112,7 +115,7 @@ impl SpecimenMaterial {
             }
         };
         for m in std::iter::once(&this.material).chain(this.genesis.as_ref()) {
-            m.validate().map_err(|e| format!("{path}: {e}"))?;
+            m.validate().map_err(|e| crate::StudyError::Failed(format!("{path}: {e}")))?;
         }
         Ok(this)
     }
@@ -148,9 +151,9 @@ mod tests {
         assert_eq!(cal.genesis, Some(Material::table2()));
         assert_eq!(cal.pack_material(), Material::table2());
         assert_eq!(SpecimenMaterial::named(CALIBRATED).unwrap(), cal);
-        let e = SpecimenMaterial::named("no-such-material.json").unwrap_err();
+        let e = SpecimenMaterial::named("no-such-material.json").unwrap_err().to_string();
         assert!(e.contains("no-such-material.json"), "{e}");
-        let e = SpecimenMaterial::named("Cargo.toml").unwrap_err();
+        let e = SpecimenMaterial::named("Cargo.toml").unwrap_err().to_string();
         assert!(e.contains("neither a Material nor a material set"), "{e}");
     }
 
@@ -163,7 +166,7 @@ mod tests {
             let by_path = SpecimenMaterial::named(&format!("{SHIPPED_DIR}/{set}.json")).unwrap();
             assert_eq!(by_name, by_path, "{set}");
         }
-        let e = SpecimenMaterial::named("nonsense").unwrap_err();
+        let e = SpecimenMaterial::named("nonsense").unwrap_err().to_string();
         assert!(
             e.contains("\"nonsense\"") && e.contains("table2, calibrated,") && e.contains("calibrated-f2"),
             "{e}"

@@ -17,7 +17,7 @@ pub struct LazySpecimen {
     seed: u64,
     dir: PathBuf,
     observer: ObserverHandle,
-    cell: OnceLock<Result<Arc<Assembly>, String>>,
+    cell: OnceLock<Result<Arc<Assembly>, Arc<crate::StudyError>>>,
 }
 
 impl LazySpecimen {
@@ -51,13 +51,16 @@ impl LazySpecimen {
     }
 
     /// Packs or reloads the specimen on the first call; later calls share it.
-    pub fn get(&self) -> Result<Arc<Assembly>, String> {
+    pub fn get(&self) -> Result<Arc<Assembly>, crate::StudyError> {
         self.cell
             .get_or_init(|| {
                 specimen(&self.scale, self.material.as_ref(), self.seed, &self.dir, &self.observer)
                     .map(Arc::new)
+                    .map_err(Arc::new)
             })
             .clone()
+            // Every run of the seed sees the packing's failure, in words.
+            .map_err(|e| crate::StudyError::Failed(e.to_string()))
     }
 }
 
@@ -69,7 +72,7 @@ fn specimen(
     seed: u64,
     dir: &Path,
     observer: &ObserverHandle,
-) -> Result<Assembly, String> {
+) -> Result<Assembly, crate::StudyError> {
     let path = dir.join(format!("seed{seed}.json"));
     if let Ok(a) = Assembly::load(&path) {
         return Ok(a);
@@ -83,7 +86,7 @@ fn specimen(
     };
     observer.note(format!("  packing specimen seed {seed} ..."));
     let recipe = SpecimenRecipe::intact(material.copied().unwrap_or_else(SpecimenMaterial::table2), spec);
-    let (a, added) = recipe.pack().map_err(|e| e.to_string())?;
+    let (a, added) = recipe.pack().map_err(|e| crate::StudyError::Failed(e.to_string()))?;
     let r = &a.report;
     observer.note(format!(
         "  packed {} particles, {} bonds, porosity {:.4} in {:.1} s",
@@ -94,7 +97,7 @@ fn specimen(
             "  packed with the genesis material, then given the study's ({added} bonds added)"
         ));
     }
-    a.save(&path).map_err(|e| e.to_string())?;
+    a.save(&path).map_err(|e| crate::StudyError::Failed(e.to_string()))?;
     Ok(a)
 }
 

@@ -37,10 +37,10 @@ fn measure(
     vtk: Option<SessionOptions>,
     static_check: bool,
     observer: &crate::events::ObserverHandle,
-) -> Result<StrengthRun, String> {
+) -> Result<StrengthRun, crate::StudyError> {
     let (seed, aspect_ratio, count, paper_count, semi_minor) = setting;
     let mut a = asm.clone();
-    let report = carve_pores(&mut a, pores).map_err(|e| e.to_string())?;
+    let report = carve_pores(&mut a, pores).map_err(|e| crate::StudyError::Failed(e.to_string()))?;
     let cfg = test.config();
     let mean_radius = a.world.particles().mean_radius();
     // The positions at the latest new peak, for the displacement fields the record keeps.
@@ -50,7 +50,7 @@ fn measure(
             peak.capture(run.steps, run.world.particles().pos());
         }
     };
-    let run = UcsRun::new(&a, &cfg).map_err(|e| e.to_string())?;
+    let run = UcsRun::new(&a, &cfg).map_err(|e| crate::StudyError::Failed(e.to_string()))?;
     let reference = run.reference.clone();
     let (r, world) = match vtk {
         None => {
@@ -58,14 +58,15 @@ fn measure(
             let mut run = run;
             let mut stepper = dem_core::Stepper::new();
             while !run.is_done() {
-                let tick = run.step(&mut stepper).map_err(|e| e.to_string())?;
+                let tick = run.step(&mut stepper).map_err(|e| crate::StudyError::Failed(e.to_string()))?;
                 track(&run, &tick);
             }
             run.finish(start.elapsed().as_secs_f64())
         }
         Some(opts) => {
             let session = Session::new(run, (), &opts);
-            let (run, (), seconds) = session.run_to_end(&opts, track).map_err(|e| e.to_string())?;
+            let (run, (), seconds) =
+                session.run_to_end(&opts, track).map_err(|e| crate::StudyError::Failed(e.to_string()))?;
             run.finish(seconds)
         }
     };
@@ -145,8 +146,8 @@ pub fn run(
     source: &Path,
     out: &Path,
     dir: &Path,
-) -> Result<(), String> {
-    std::fs::create_dir_all(dir).map_err(|e| e.to_string())?;
+) -> Result<(), crate::StudyError> {
+    std::fs::create_dir_all(dir).map_err(|e| crate::StudyError::Failed(e.to_string()))?;
     let here = collect(study, opts, source, out)?;
     let total = here.failed.len() + here.runs.len();
     if !opts.summarises() {
@@ -169,13 +170,14 @@ pub fn run(
                 "{} runs of scale '{reference}' failed: {:?}",
                 there.failed.len(),
                 there.failed
-            ));
+            )
+            .into());
         }
     }
     if here.failed.is_empty() {
         Ok(())
     } else {
-        Err(format!("{} of {total} runs failed: {:?}", here.failed.len(), here.failed))
+        Err(format!("{} of {total} runs failed: {:?}", here.failed.len(), here.failed).into())
     }
 }
 
@@ -185,11 +187,10 @@ fn collect(
     opts: &StudyOptions,
     source: &Path,
     out: &Path,
-) -> Result<Collected, String> {
-    let scale = study
-        .scales
-        .get(&opts.scale)
-        .ok_or_else(|| format!("study {} has no scale '{}'", study.name, opts.scale))?;
+) -> Result<Collected, crate::StudyError> {
+    let scale = study.scales.get(&opts.scale).ok_or_else(|| {
+        crate::StudyError::Failed(format!("study {} has no scale '{}'", study.name, opts.scale))
+    })?;
     let seeds: Vec<u64> = match opts.seeds {
         Some(k) => (1..=k as u64).collect(),
         None => scale.seeds.clone(),
@@ -229,7 +230,8 @@ fn collect(
         runs_dir.join("runs").join(format!("{id}.json")).is_file()
             || records.as_ref().is_some_and(|r| r.has(id))
     };
-    std::fs::create_dir_all(runs_dir.join("specimens")).map_err(|e| e.to_string())?;
+    std::fs::create_dir_all(runs_dir.join("specimens"))
+        .map_err(|e| crate::StudyError::Failed(e.to_string()))?;
     opts.observer.note(format!(
         "study {} at scale '{}': {} seed(s), specimen {:.1} x {:.1} mm at resolution {}; runs in {}",
         study.name,
@@ -316,7 +318,7 @@ fn summarise(
     runs: &[StrengthRun],
     older: Option<&str>,
     dir: &Path,
-) -> Result<(), String> {
+) -> Result<(), crate::StudyError> {
     crate::growth::animate_named(&study.name, opts, runs, dir)?;
     match study.plot.as_str() {
         "curves" => return crate::curves::write(study, opts, runs, dir),

@@ -114,7 +114,7 @@ pub struct StrengthStudy {
 
 impl StrengthStudy {
     /// Checks the whole file; the error names the file and every bad field.
-    pub fn validate(&self, file: &Path) -> Result<(), String> {
+    pub fn validate(&self, file: &Path) -> Result<(), crate::StudyError> {
         let mut p = Problems::default();
         p.check(
             matches!(self.plot.as_str(), "ucs" | "crack_initiation" | "curves" | "crack_maps" | "mode_map"),
@@ -162,7 +162,7 @@ impl StrengthStudy {
             p.check((0.0..=0.05).contains(&d), "test.damage_allowance", d, "in [0, 0.05]");
         }
         if let Err(e) = material::resolve(self.material.as_deref(), file) {
-            p.0.push(e);
+            p.0.push(e.to_string());
         }
         for (name, scale) in &self.scales {
             if let Err(e) = material::resolve(scale.material.as_deref(), file) {
@@ -240,7 +240,7 @@ pub const RECORD_CURVE_POINTS: usize = 120;
 
 impl StrengthRun {
     /// The failure analysis of this run's crack list (`docs/modes.md`).
-    pub fn failure_analysis(&self) -> Result<FailureAnalysis, String> {
+    pub fn failure_analysis(&self) -> Result<FailureAnalysis, crate::StudyError> {
         analyse_microcracks(
             &self.microcracks,
             &self.specimen,
@@ -248,7 +248,7 @@ impl StrengthRun {
             self.mean_radius,
             &ModeConfig::default(),
         )
-        .map_err(|e| e.to_string())
+        .map_err(|e| crate::StudyError::Failed(e.to_string()))
     }
 
     /// The compact form committed as a record: the crack list quantised ([`CrackList`])
@@ -284,7 +284,7 @@ impl StrengthRun {
     /// the bands from the kept microcracks, their kinematics from the displacement
     /// increment between the peak and the stop. An error names the run when it kept no
     /// cracks (a record of version 1).
-    pub fn band_reading(&self) -> Result<BandReading, String> {
+    pub fn band_reading(&self) -> Result<BandReading, crate::StudyError> {
         let cracks = self.kept_microcracks().ok_or_else(|| {
             format!(
                 "run {} keeps no crack list (a record written before records kept cracks)",
@@ -300,7 +300,7 @@ impl StrengthRun {
             motion.as_ref(),
             &BandConfig::default(),
         )
-        .map_err(|e| format!("run {}: {e}", self.key.label()))
+        .map_err(|e| crate::StudyError::Failed(format!("run {}: {e}", self.key.label())))
     }
 
     /// Whether this run keeps everything a record of this version holds: the cracks and
@@ -312,7 +312,7 @@ impl StrengthRun {
     /// Checks that `new`, a recomputed run, equals `self` in every field a record of
     /// version 1 had (all but the wall-clock `seconds`); the error names the fields that
     /// differ. Used when old records are upgraded to keep their cracks.
-    pub fn same_results_as(&self, new: &StrengthRun) -> Result<(), String> {
+    pub fn same_results_as(&self, new: &StrengthRun) -> Result<(), crate::StudyError> {
         let differing = crate::records::differing_fields(
             &self.compact(),
             &new.compact(),
@@ -320,7 +320,7 @@ impl StrengthRun {
         )?;
         match differing.is_empty() {
             true => Ok(()),
-            false => Err(format!("the recomputed run differs in {differing:?}")),
+            false => Err(format!("the recomputed run differs in {differing:?}").into()),
         }
     }
 }
@@ -385,7 +385,7 @@ mod tests {
         assert_eq!(study.test.config().platen_friction, 0.7);
         for bad in [-0.1, f64::NAN] {
             study.test.platen_friction = Some(bad);
-            let e = study.validate(&path).unwrap_err();
+            let e = study.validate(&path).unwrap_err().to_string();
             assert!(e.contains("test.platen_friction"), "{e}");
         }
     }
@@ -411,7 +411,7 @@ mod tests {
         assert!(study.validate(&path).is_ok());
         for bad in [0.0, -0.1, f64::NAN] {
             study.scales.get_mut("quick").unwrap().platen_speed = Some(bad);
-            let e = study.validate(&path).unwrap_err();
+            let e = study.validate(&path).unwrap_err().to_string();
             assert!(e.contains("scales.quick.platen_speed"), "{e}");
         }
     }
@@ -423,7 +423,7 @@ mod tests {
         study.reference_scale = Some("quick".into());
         assert!(study.validate(&path).is_ok());
         study.reference_scale = Some("huge".into());
-        let e = study.validate(&path).unwrap_err();
+        let e = study.validate(&path).unwrap_err().to_string();
         assert!(e.contains("field `reference_scale` = \"huge\"") && e.contains("\"quick\""), "{e}");
     }
 
@@ -436,7 +436,7 @@ mod tests {
         study.material = Some("calibrated".into());
         assert!(study.validate(&path).is_ok());
         study.material = Some("studies/materials/nothing-here.json".into());
-        let e = study.validate(&path).unwrap_err();
+        let e = study.validate(&path).unwrap_err().to_string();
         assert!(e.contains("field `material`") && e.contains("nothing-here.json"), "{e}");
     }
 
@@ -455,7 +455,7 @@ mod tests {
         );
         for bad in [-0.1, 0.2, f64::NAN] {
             study.test.damage_allowance = Some(bad);
-            let e = study.validate(&path).unwrap_err();
+            let e = study.validate(&path).unwrap_err().to_string();
             assert!(e.contains("test.damage_allowance"), "{e}");
         }
     }

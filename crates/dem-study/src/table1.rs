@@ -104,7 +104,7 @@ pub struct Table1Study {
 
 impl Table1Study {
     /// Checks the whole file; the error names the file and every bad field.
-    pub fn validate(&self, file: &Path) -> Result<(), String> {
+    pub fn validate(&self, file: &Path) -> Result<(), crate::StudyError> {
         let mut p = crate::spec::Problems::default();
         p.check(!self.scales.is_empty(), "scales", "{}", "at least one scale");
         for (name, s) in &self.scales {
@@ -173,18 +173,18 @@ pub fn one(
     ucs: UcsSpeed,
     bending: BendSpeed,
     genesis: Option<Material>,
-) -> Result<Table1Run, String> {
+) -> Result<Table1Run, crate::StudyError> {
     let base = if test == TestKind::Ucs { PackSpec::default() } else { PackSpec::beam() };
     let spec = PackSpec { resolution: f, seed, ..base };
     let (specimen, _) = SpecimenRecipe::intact(SpecimenMaterial { material: set.material, genesis }, spec)
         .pack()
-        .map_err(|e| format!("{}: {e}", set.name))?;
+        .map_err(|e| crate::StudyError::Failed(format!("{}: {e}", set.name)))?;
     let mut values = BTreeMap::new();
     let mut mode = None;
     let (particles, steps, seconds, curve) = match test {
         TestKind::Ucs => {
             let cfg = ucs.config();
-            let r = run_ucs(&specimen, &cfg).map_err(|e| e.to_string())?;
+            let r = run_ucs(&specimen, &cfg).map_err(|e| crate::StudyError::Failed(e.to_string()))?;
             let p = r.properties;
             if let Some(e) = p.youngs_modulus {
                 values.insert("E_GPa".into(), e / 1e9);
@@ -202,7 +202,7 @@ pub fn one(
             values.insert("cracks_shear".into(), s as f64);
             let mean_radius = specimen.world.particles().mean_radius();
             let a = analyse(&r.cracks, &specimen.specimen, &[], mean_radius, &ModeConfig::default())
-                .map_err(|e| e.to_string())?;
+                .map_err(|e| crate::StudyError::Failed(e.to_string()))?;
             if let Some(f) = a.features.axial_fraction {
                 values.insert("axial_fraction".into(), f);
             }
@@ -219,7 +219,7 @@ pub fn one(
                 _ => BendConfig::default(),
             };
             let cfg = bending.config(base);
-            let r = run_bend(&specimen, &cfg).map_err(|e| e.to_string())?;
+            let r = run_bend(&specimen, &cfg).map_err(|e| crate::StudyError::Failed(e.to_string()))?;
             if test == TestKind::Senb {
                 values.insert("KIC_MPa_sqrt_m".into(), r.fracture_toughness.unwrap_or(f64::NAN) / 1e6);
             } else if test == TestKind::SharpSenb {
@@ -235,10 +235,14 @@ pub fn one(
 
 /// The tests to run: all of [`TestKind::ALL`], or those in `only`, in the order of
 /// [`TestKind::ALL`].
-pub(crate) fn selected_tests(only: Option<&[TestKind]>) -> Result<Vec<TestKind>, String> {
+pub(crate) fn selected_tests(only: Option<&[TestKind]>) -> Result<Vec<TestKind>, crate::StudyError> {
     let Some(chosen) = only else { return Ok(TestKind::ALL.to_vec()) };
     if chosen.is_empty() {
-        return Err(format!("--tests: name at least one test (allowed: {})", TestKind::names()));
+        return Err(crate::StudyError::option(
+            "tests",
+            "none",
+            format!("at least one of {}", TestKind::names()),
+        ));
     }
     Ok(TestKind::ALL.into_iter().filter(|t| chosen.contains(t)).collect())
 }
@@ -267,15 +271,19 @@ pub fn test_cost(test: TestKind, f: f64) -> f64 {
 }
 
 /// Runs the study into `dir`.
-pub fn run(study: &Table1Study, opts: &StudyOptions, dir: &Path) -> Result<(), String> {
-    let scale =
-        study.scales.get(&opts.scale).ok_or_else(|| format!("study table1 has no scale '{}'", opts.scale))?;
+pub fn run(study: &Table1Study, opts: &StudyOptions, dir: &Path) -> Result<(), crate::StudyError> {
+    let scale = study
+        .scales
+        .get(&opts.scale)
+        .ok_or_else(|| crate::StudyError::Failed(format!("study table1 has no scale '{}'", opts.scale)))?;
     let seeds: Vec<u64> = match opts.seeds {
         Some(k) => (1..=k as u64).collect(),
         None => scale.seeds.clone(),
     };
     for m in &study.materials {
-        m.material.validate().map_err(|e| format!("material set '{}': {e}", m.name))?;
+        m.material
+            .validate()
+            .map_err(|e| crate::StudyError::Failed(format!("material set '{}': {e}", m.name)))?;
     }
     let tests = selected_tests(opts.tests.as_deref())?;
     // Each run's id carries a fingerprint of its material set, and the cache directory one of
@@ -404,7 +412,7 @@ pub fn run(study: &Table1Study, opts: &StudyOptions, dir: &Path) -> Result<(), S
     if failed.is_empty() {
         Ok(())
     } else {
-        Err(format!("{} runs failed: {failed:?} (see runs/*.failed.txt)", failed.len()))
+        Err(format!("{} runs failed: {failed:?} (see runs/*.failed.txt)", failed.len()).into())
     }
 }
 
@@ -420,7 +428,7 @@ mod tests {
             selected_tests(Some(&only)).unwrap(),
             vec![TestKind::ThreePointBending, TestKind::SharpSenb]
         );
-        assert!(selected_tests(Some(&[])).unwrap_err().contains("at least one"));
+        assert!(selected_tests(Some(&[])).unwrap_err().to_string().contains("at least one"));
     }
 
     #[test]

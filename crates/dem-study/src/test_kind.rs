@@ -51,12 +51,16 @@ impl TestKind {
 
     /// Reads the comma-separated list of `--tests` (e.g. `3pb,senb`); the error names an
     /// unknown test and the allowed ones.
-    pub fn parse_list(list: &str) -> Result<Vec<TestKind>, String> {
+    pub fn parse_list(list: &str) -> Result<Vec<TestKind>, crate::StudyError> {
         list.split(',')
             .map(str::trim)
             .map(|n| {
-                TestKind::from_name(n)
-                    .ok_or_else(|| format!("--tests: unknown test '{n}' (allowed: {})", TestKind::names()))
+                TestKind::from_name(n).ok_or_else(|| {
+                    crate::StudyError::Failed(format!(
+                        "--tests: unknown test '{n}' (allowed: {})",
+                        TestKind::names()
+                    ))
+                })
             })
             .collect()
     }
@@ -105,7 +109,7 @@ mod tests {
             TestKind::parse_list("senb-crack, 3pb").unwrap(),
             vec![TestKind::SharpSenb, TestKind::ThreePointBending]
         );
-        let e = TestKind::parse_list("3pb,sent").unwrap_err();
+        let e = TestKind::parse_list("3pb,sent").unwrap_err().to_string();
         assert_eq!(e, "--tests: unknown test 'sent' (allowed: ucs, 3pb, senb, senb-crack)");
     }
 }

@@ -105,10 +105,21 @@ fn pack_component(cells: &[Option<DVec2>], pick: impl Fn(DVec2) -> f64) -> Strin
     base64::engine::general_purpose::STANDARD.encode(bytes)
 }
 
-fn unpack_component(text: &str, n: usize) -> Result<Vec<Option<f64>>, String> {
-    let bytes = base64::engine::general_purpose::STANDARD.decode(text).map_err(|e| e.to_string())?;
+/// Why a packed displacement column does not decode.
+#[derive(Debug, thiserror::Error)]
+enum GridDecodeError {
+    /// Not base64.
+    #[error("not base64: {0}")]
+    Base64(#[from] base64::DecodeError),
+    /// Not one value per cell.
+    #[error("{bytes} bytes for {cells} cells (expected {})", 4 * cells)]
+    Length { bytes: usize, cells: usize },
+}
+
+fn unpack_component(text: &str, n: usize) -> Result<Vec<Option<f64>>, GridDecodeError> {
+    let bytes = base64::engine::general_purpose::STANDARD.decode(text)?;
     if bytes.len() != 4 * n {
-        return Err(format!("{} bytes for {n} cells (expected {})", bytes.len(), 4 * n));
+        return Err(GridDecodeError::Length { bytes: bytes.len(), cells: n });
     }
     Ok(bytes
         .chunks_exact(4)

@@ -51,37 +51,50 @@ impl SlurmOptions {
     pub fn validate(&self) -> CmdResult {
         if let Some(t) = &self.time {
             if !valid_time(t) {
-                return Err(format!(
-                    "--time must be a Slurm time limit such as 02:00:00 or 1-12:00:00, got '{t}'"
+                return Err(crate::StudyError::option(
+                    "time",
+                    format!("'{t}'"),
+                    "a Slurm time limit such as 02:00:00 or 1-12:00:00",
                 ));
             }
         }
         if let Some(p) = &self.partition {
             if p.is_empty() || !p.bytes().all(|b| b.is_ascii_alphanumeric() || b"_.,-".contains(&b)) {
-                return Err(format!(
-                    "--partition must be a partition name (letters, digits, _ . , -), got '{p}'"
+                return Err(crate::StudyError::option(
+                    "partition",
+                    format!("'{p}'"),
+                    "a partition name (letters, digits, _ . , -)",
                 ));
             }
         }
         if self.cpus_per_task == 0 {
-            return Err("--cpus-per-task must be >= 1, got 0".into());
+            return Err(crate::StudyError::option("cpus_per_task", 0, ">= 1"));
         }
         if self.array_size == Some(0) {
-            return Err("--array-size must be >= 1, got 0".into());
+            return Err(crate::StudyError::option("array_size", 0, ">= 1"));
         }
         Ok(())
     }
 }
 
 /// The job list of a study, recorded by running its driver in plan mode (nothing computed).
-fn plan(name: &str, opts: &StudyOptions, out: &Path) -> Result<(PathBuf, Vec<PlannedJob>), String> {
+fn plan(
+    name: &str,
+    opts: &StudyOptions,
+    out: &Path,
+) -> Result<(PathBuf, Vec<PlannedJob>), crate::StudyError> {
     if matches!(name, "all" | "list") {
-        return Err(format!("--slurm takes one study, not '{name}'; submit the studies one by one"));
+        return Err(crate::StudyError::option(
+            "slurm",
+            format!("study '{name}'"),
+            "one study at a time: submit the studies one by one",
+        ));
     }
     if name == "table4" {
         return Err(format!(
-            "study '{name}' has no runs to distribute (it is computed directly): run it without --slurm"
-        ));
+            "study '{name}' has no runs to distribute (it is computed directly): run it locally"
+        )
+        .into());
     }
     let plan = Plan::default();
     let o = StudyOptions { plan: Some(plan.clone()), ..opts.clone() };
@@ -91,13 +104,14 @@ fn plan(name: &str, opts: &StudyOptions, out: &Path) -> Result<(PathBuf, Vec<Pla
         1 => Ok(lists.remove(0)),
         0 => Err(format!(
             "study '{name}' has no runs to distribute (it is computed directly): run it without --slurm"
-        )),
-        k => Err(format!("study '{name}' has {k} separate run sets; submit them one by one")),
+        )
+        .into()),
+        k => Err(format!("study '{name}' has {k} separate run sets; submit them one by one").into()),
     }
 }
 
 /// The study's name: the command-line name, or the `name` field of a study file.
-fn label(name: &str) -> Result<String, String> {
+fn label(name: &str) -> Result<String, crate::StudyError> {
     if !Path::new(name).is_file() {
         return Ok(name.to_string());
     }
@@ -105,14 +119,15 @@ fn label(name: &str) -> Result<String, String> {
     v["name"]
         .as_str()
         .map(str::to_string)
-        .ok_or_else(|| format!("{name}: field 'name' missing or not a string"))
+        .ok_or_else(|| crate::StudyError::Failed(format!("{name}: field 'name' missing or not a string")))
 }
 
 /// The release binary the jobs run: this one if it is a release build, else the release
 /// build of this checkout, built now if missing.
-fn release_binary(observer: &crate::events::ObserverHandle) -> Result<PathBuf, String> {
-    let exe =
-        std::env::current_exe().and_then(|p| p.canonicalize()).map_err(|e| format!("own binary: {e}"))?;
+fn release_binary(observer: &crate::events::ObserverHandle) -> Result<PathBuf, crate::StudyError> {
+    let exe = std::env::current_exe()
+        .and_then(|p| p.canonicalize())
+        .map_err(|e| crate::StudyError::Failed(format!("own binary: {e}")))?;
     if !cfg!(debug_assertions) {
         return Ok(exe);
     }
@@ -126,12 +141,13 @@ fn release_binary(observer: &crate::events::ObserverHandle) -> Result<PathBuf, S
             .args(["build", "--release", "-p", "xtask"])
             .current_dir(&root)
             .status()
-            .map_err(|e| format!("cargo build --release -p xtask: {e}"))?;
+            .map_err(|e| crate::StudyError::Failed(format!("cargo build --release -p xtask: {e}")))?;
         if !status.success() || !bin.is_file() {
             return Err(format!(
                 "cargo build --release -p xtask failed ({status}); the jobs need {}",
                 bin.display()
-            ));
+            )
+            .into());
         }
     }
     Ok(bin)
@@ -144,24 +160,30 @@ fn array_size(
     recorded: Option<usize>,
     runs: usize,
     study: &str,
-) -> Result<usize, String> {
+) -> Result<usize, crate::StudyError> {
     let n = match (args.array_size, recorded) {
         (Some(n), Some(r)) if args.resubmit_missing && n != r => {
             return Err(format!(
                 "--array-size {n} differs from the {r} shards submitted before; --resubmit-missing keeps {r}"
-            ))
+            )
+            .into())
         }
         (Some(n), _) => n,
         (None, Some(r)) if args.resubmit_missing => r,
         (None, _) if args.resubmit_missing => {
             return Err(format!(
                 "--resubmit-missing: study {study} has no earlier --slurm scripts to resubmit"
-            ))
+            )
+            .into())
         }
         (None, _) => runs.clamp(1, DEFAULT_ARRAY_SIZE),
     };
     if n > runs {
-        return Err(format!("--array-size {n} exceeds the {runs} runs of study {study}; use at most {runs}"));
+        return Err(crate::StudyError::option(
+            "array_size",
+            n,
+            format!("exceeds the {runs} runs of study {study}; at most {runs}"),
+        ));
     }
     Ok(n)
 }
@@ -188,7 +210,8 @@ pub fn run(name: &str, args: &SlurmOptions, opts: &StudyOptions, out: &Path) -> 
     let (_, jobs) = plan(name, opts, out)?;
     let label = label(name)?;
     let dir = out.join(&label).join("slurm");
-    std::fs::create_dir_all(dir.join("logs")).map_err(|e| format!("{}: {e}", dir.display()))?;
+    std::fs::create_dir_all(dir.join("logs"))
+        .map_err(|e| crate::StudyError::Failed(format!("{}: {e}", dir.display())))?;
     let shards_file = dir.join("shards.json");
     let recorded = std::fs::read_to_string(&shards_file)
         .ok()
@@ -199,7 +222,11 @@ pub fn run(name: &str, args: &SlurmOptions, opts: &StudyOptions, out: &Path) -> 
     let costs: Vec<(&str, f64)> = jobs.iter().map(|j| (j.id.as_str(), j.cost)).collect();
     let (owner, load) = (shard::assign(&costs, n), shard::loads(&costs, n));
     let study = if Path::new(name).is_file() {
-        Path::new(name).canonicalize().map_err(|e| format!("{name}: {e}"))?.to_string_lossy().into_owned()
+        Path::new(name)
+            .canonicalize()
+            .map_err(|e| crate::StudyError::Failed(format!("{name}: {e}")))?
+            .to_string_lossy()
+            .into_owned()
     } else {
         name.to_string()
     };
@@ -238,7 +265,7 @@ pub fn run(name: &str, args: &SlurmOptions, opts: &StudyOptions, out: &Path) -> 
     });
     crate::run_file::write_text(
         &shards_file,
-        &serde_json::to_string_pretty(&table).map_err(|e| e.to_string())?,
+        &serde_json::to_string_pretty(&table).map_err(|e| crate::StudyError::Failed(e.to_string()))?,
     )?;
     let missing: Vec<usize> = (0..n).filter(|&i| !shards[i].2.is_empty()).collect();
     let mean = (load.iter().sum::<f64>() / n as f64).max(f64::MIN_POSITIVE);
@@ -303,7 +330,7 @@ pub fn run(name: &str, args: &SlurmOptions, opts: &StudyOptions, out: &Path) -> 
                         "array job {array} still has {} task(s) queued or running ({}); wait for them or `scancel {array}` before --resubmit-missing",
                         busy.len(),
                         busy.join(" ")
-                    ));
+                    ).into());
                 }
             }
             // The earlier merge waits on an array that can no longer succeed.
@@ -323,7 +350,7 @@ pub fn run(name: &str, args: &SlurmOptions, opts: &StudyOptions, out: &Path) -> 
     history.push(record.clone());
     crate::run_file::write_text(
         &history_file,
-        &serde_json::to_string_pretty(&history).map_err(|e| e.to_string())?,
+        &serde_json::to_string_pretty(&history).map_err(|e| crate::StudyError::Failed(e.to_string()))?,
     )?;
     match &array_job {
         Some(a) => opts.observer.note(format!(
@@ -340,7 +367,7 @@ fn write_script(path: &Path, text: &str) -> CmdResult {
     use std::os::unix::fs::PermissionsExt;
     crate::run_file::write_text(path, text)?;
     std::fs::set_permissions(path, std::fs::Permissions::from_mode(0o755))
-        .map_err(|e| format!("{}: {e}", path.display()))
+        .map_err(|e| crate::StudyError::Failed(format!("{}: {e}", path.display())))
 }
 
 #[cfg(test)]
@@ -356,31 +383,31 @@ mod tests {
             assert!(!valid_time(t), "{t}");
         }
         let bad = SlurmOptions { slurm: true, time: Some("2h".into()), ..SlurmOptions::default() };
-        assert!(bad.validate().unwrap_err().contains("--time"));
+        assert!(bad.validate().unwrap_err().to_string().contains("option time"));
         let bad = SlurmOptions { slurm: true, cpus_per_task: 0, ..SlurmOptions::default() };
-        assert!(bad.validate().unwrap_err().contains("--cpus-per-task"));
+        assert!(bad.validate().unwrap_err().to_string().contains("option cpus_per_task"));
         let bad = SlurmOptions {
             slurm: true,
             cpus_per_task: 1,
             partition: Some("a b".into()),
             ..SlurmOptions::default()
         };
-        assert!(bad.validate().unwrap_err().contains("--partition"));
+        assert!(bad.validate().unwrap_err().to_string().contains("option partition"));
     }
 
     #[test]
     fn array_size_defaults_caps_and_keeps_the_recorded_one() {
         let args = SlurmOptions { slurm: true, cpus_per_task: 1, ..SlurmOptions::default() };
-        assert_eq!(array_size(&args, None, 5, "s"), Ok(5));
-        assert_eq!(array_size(&args, None, 500, "s"), Ok(DEFAULT_ARRAY_SIZE));
+        assert_eq!(array_size(&args, None, 5, "s").unwrap(), 5);
+        assert_eq!(array_size(&args, None, 500, "s").unwrap(), DEFAULT_ARRAY_SIZE);
         let big = SlurmOptions { array_size: Some(9), ..args };
-        assert!(array_size(&big, None, 5, "s").unwrap_err().contains("exceeds the 5 runs"));
+        assert!(array_size(&big, None, 5, "s").unwrap_err().to_string().contains("exceeds the 5 runs"));
         let re =
             SlurmOptions { slurm: true, cpus_per_task: 1, resubmit_missing: true, ..SlurmOptions::default() };
-        assert_eq!(array_size(&re, Some(3), 10, "s"), Ok(3));
-        assert!(array_size(&re, None, 10, "s").unwrap_err().contains("no earlier"));
+        assert_eq!(array_size(&re, Some(3), 10, "s").unwrap(), 3);
+        assert!(array_size(&re, None, 10, "s").unwrap_err().to_string().contains("no earlier"));
         let re4 = SlurmOptions { array_size: Some(4), ..re };
-        assert!(array_size(&re4, Some(3), 10, "s").unwrap_err().contains("keeps 3"));
+        assert!(array_size(&re4, Some(3), 10, "s").unwrap_err().to_string().contains("keeps 3"));
     }
 
     #[test]

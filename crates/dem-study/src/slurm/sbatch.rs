@@ -16,25 +16,25 @@ fn is_executable(p: &Path) -> bool {
 }
 
 /// `sbatch` from this process's PATH, or an error saying what to do without it.
-pub fn require_sbatch() -> Result<PathBuf, String> {
+pub fn require_sbatch() -> Result<PathBuf, crate::StudyError> {
     let path = std::env::var_os("PATH");
     find_on_path("sbatch", path.as_deref()).ok_or_else(|| {
-        format!(
+        crate::StudyError::from(format!(
             "--submit needs Slurm's `sbatch`, which is not on PATH ({}); on the cluster's login node load Slurm \
              (e.g. `module load slurm`), or drop --submit to only write the scripts and print the sbatch commands",
             path.map(|p| p.to_string_lossy().into_owned()).unwrap_or_else(|| "PATH is unset".into())
-        )
+        ))
     })
 }
 
 /// Runs `sbatch --parsable <args> <script>` and returns the job id (without a `;cluster`).
-pub fn submit(sbatch: &Path, args: &[String], script: &Path) -> Result<String, String> {
+pub fn submit(sbatch: &Path, args: &[String], script: &Path) -> Result<String, crate::StudyError> {
     let out = Command::new(sbatch)
         .arg("--parsable")
         .args(args)
         .arg(script)
         .output()
-        .map_err(|e| format!("{}: {e}", sbatch.display()))?;
+        .map_err(|e| crate::StudyError::Failed(format!("{}: {e}", sbatch.display())))?;
     let stdout = String::from_utf8_lossy(&out.stdout);
     if !out.status.success() {
         return Err(format!(
@@ -43,9 +43,11 @@ pub fn submit(sbatch: &Path, args: &[String], script: &Path) -> Result<String, S
             script.display(),
             out.status,
             String::from_utf8_lossy(&out.stderr).trim()
-        ));
+        )
+        .into());
     }
-    parse_job_id(&stdout).ok_or_else(|| format!("sbatch printed no job id: '{}'", stdout.trim()))
+    parse_job_id(&stdout)
+        .ok_or_else(|| crate::StudyError::Failed(format!("sbatch printed no job id: '{}'", stdout.trim())))
 }
 
 /// The job id of `sbatch --parsable` output (`<id>` or `<id>;<cluster>`).
@@ -100,7 +102,7 @@ mod tests {
         assert_eq!(find_on_path("sbatch", Some(dir.as_os_str())), Some(fake.clone()));
         assert_eq!(find_on_path("sbatch", Some(OsStr::new("/nonexistent-dir"))), None);
         assert_eq!(find_on_path("sbatch", None), None);
-        assert_eq!(submit(&fake, &["--array=1,3".into()], Path::new("x.sh")).as_deref(), Ok("42"));
+        assert_eq!(submit(&fake, &["--array=1,3".into()], Path::new("x.sh")).unwrap(), "42");
         std::fs::remove_dir_all(&dir).ok();
     }
 }

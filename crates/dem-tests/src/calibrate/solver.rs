@@ -86,7 +86,11 @@ pub struct CalibrationReport {
 
 /// Measures the macro-properties of a material: returns SI values for (at least) every
 /// target's property, or an error message.
-pub type Measure<'a> = dyn FnMut(&Material) -> std::result::Result<BTreeMap<MacroProperty, f64>, String> + 'a;
+pub type Measure<'a> =
+    dyn FnMut(&Material) -> std::result::Result<BTreeMap<MacroProperty, f64>, MeasureError> + 'a;
+
+/// Why a measurement failed: any error of the caller's (a lab test, a study's run).
+pub type MeasureError = Box<dyn std::error::Error + Send + Sync>;
 
 /// Prior sensitivities `d ln(y) / d ln(x)` (or `d y / d ln(x)` for nu, `d ln y / d phi` for
 /// the friction angle) of a macro-property to one micro-parameter, from the scaling of the
@@ -182,7 +186,8 @@ pub fn calibrate(
             v.apply(&mut m, start, v.from_coordinate(x));
         }
         let names = variables.iter().map(|v| (v.name.clone(), v.value(&m))).collect();
-        let outcome = m.validate().map_err(|e| e.to_string()).and_then(|_| measure(&m));
+        let outcome =
+            m.validate().map_err(|e| e.to_string()).and_then(|_| measure(&m).map_err(|e| e.to_string()));
         let (measured, residuals, cost, error, r) = match outcome {
             Ok(values) => {
                 let mut r = Vec::with_capacity(targets.len());
@@ -525,7 +530,7 @@ mod tests {
             &mut |m| {
                 calls += 1;
                 if calls == 2 {
-                    Err("simulated engine fault".to_string())
+                    Err("simulated engine fault".into())
                 } else {
                     Ok(model(m))
                 }

@@ -1,6 +1,8 @@
-//! The workspace's layout rules, read from the sources: no import cycle between the modules
+//! The workspace's tidiness rules, read from the sources: no import cycle between the modules
 //! of a crate (a module that imports a module which imports it back, directly or through
-//! others), crates depending only on the layers below them, and a thin command line.
+//! others), crates depending only on the layers below them, a thin command line, and library
+//! crates that neither print nor return errors as bare strings (their callers decide what to
+//! show, and match on typed errors).
 
 use std::collections::{BTreeMap, BTreeSet};
 use std::path::{Path, PathBuf};
@@ -212,5 +214,118 @@ fn the_command_line_stays_thin() {
     assert!(
         lines <= 1500,
         "xtask/src has {lines} lines; the runner parses arguments and prints, the library does the work"
+    );
+}
+
+/// The files of `src` that only tests compile: those declared `#[cfg(test)] mod name;`.
+fn test_only_files(src: &Path, files: &[PathBuf]) -> BTreeSet<PathBuf> {
+    let mut out = BTreeSet::new();
+    for file in files {
+        let text = std::fs::read_to_string(file).unwrap();
+        let lines: Vec<&str> = text.lines().map(str::trim).collect();
+        for w in lines.windows(2) {
+            if w[0] == "#[cfg(test)]" {
+                if let Some(name) = w[1].strip_prefix("mod ").and_then(|r| r.strip_suffix(';')) {
+                    let dir = file.parent().unwrap_or(src);
+                    out.insert(dir.join(format!("{name}.rs")));
+                    out.insert(dir.join(name).join("mod.rs"));
+                }
+            }
+        }
+    }
+    out
+}
+
+/// The library crates' sources without tests and comments: (file, line number, line).
+fn library_code() -> Vec<(PathBuf, usize, String)> {
+    let mut out = Vec::new();
+    for entry in std::fs::read_dir(root().join("crates")).unwrap() {
+        let src = entry.unwrap().path().join("src");
+        if !src.is_dir() {
+            continue;
+        }
+        let mut files = Vec::new();
+        rust_files(&src, &mut files);
+        let tests = test_only_files(&src, &files);
+        for file in files.iter().filter(|f| !tests.contains(*f)) {
+            let code = code_without_tests(&std::fs::read_to_string(file).unwrap());
+            out.extend(code.lines().enumerate().map(|(i, l)| (file.clone(), i + 1, l.to_string())));
+        }
+    }
+    out
+}
+
+/// Lines of library code that break a rule, as `file: line`.
+fn offences(rule: impl Fn(&str) -> bool) -> Vec<String> {
+    library_code()
+        .into_iter()
+        .filter(|(_, _, line)| rule(line))
+        .map(|(f, _, line)| format!("{}: {}", f.strip_prefix(root()).unwrap_or(&f).display(), line.trim()))
+        .collect()
+}
+
+/// Whether a line prints (a library hands its messages to its caller instead).
+fn prints(line: &str) -> bool {
+    ["println!(", "eprintln!(", "print!(", "eprint!(", "dbg!("].iter().any(|m| {
+        line.match_indices(m).any(|(i, _)| !line[..i].ends_with(|c: char| c.is_alphanumeric() || c == '_'))
+    })
+}
+
+/// Whether a line names a result whose error is a bare `String`.
+fn string_error(line: &str) -> bool {
+    line.match_indices("Result<").any(|(i, _)| {
+        // The type up to its closing bracket, brackets counted.
+        let mut depth = 0usize;
+        let ty: String = line[i + "Result".len()..]
+            .chars()
+            .take_while(|&c| {
+                match c {
+                    '<' => depth += 1,
+                    '>' => depth = depth.saturating_sub(1),
+                    _ => {}
+                }
+                !(c == '>' && depth == 0)
+            })
+            .collect();
+        ty.trim_end().ends_with(", String") && !ty.contains("PyResult")
+    })
+}
+
+#[test]
+fn the_rules_see_what_they_are_about() {
+    assert!(prints("    eprintln!(\"wrote {}\", p);") && prints("println!(\"x\")") && prints("dbg!(x)"));
+    assert!(!prints("    observer.note(format!(\"x\"));") && !prints("writeln!(out, \"x\")"));
+    assert!(string_error("pub fn f() -> Result<(), String> {"));
+    assert!(string_error("fn g() -> std::result::Result<Vec<(u8, u8)>, String>"));
+    assert!(!string_error("fn h() -> Result<String, StudyError> {") && !string_error("PyResult<String>"));
+    assert!(!string_error("fn k() -> Result<Vec<String>> {"));
+    let code =
+        code_without_tests("fn a() {}\n#[cfg(test)]\nmod tests {\n    fn b() { println!(\"x\"); }\n}\n");
+    assert!(!prints(&code), "{code}");
+}
+
+#[test]
+fn library_crates_print_nothing() {
+    let found = offences(prints);
+    assert!(
+        found.is_empty(),
+        "library code prints (send an event or return the text instead):\n{}",
+        found.join("\n")
+    );
+}
+
+/// `String` errors left in place on purpose: `dem-core`'s API is a product, and a new error
+/// type in a public signature breaks the code that depends on it.
+const KEPT_STRING_ERRORS: &[&str] =
+    &["crates/dem-core/src/vtk/polydata.rs: pub fn check(&self) -> Result<(), String> {"];
+
+#[test]
+fn library_errors_are_typed() {
+    let found: Vec<String> =
+        offences(string_error).into_iter().filter(|o| !KEPT_STRING_ERRORS.contains(&o.as_str())).collect();
+    assert!(
+        found.is_empty(),
+        "library code returns errors as bare strings (use the crate's thiserror type):\n{}",
+        found.join("\n")
     );
 }
