@@ -283,11 +283,7 @@ pub fn run(a: LabArgs) -> CmdResult {
         Test::Ucs => {
             let s = session(a.resume, &opts, &settings, &crate::terminal::Terminal::handle(), || {
                 let (specimen, meta) = prepare(&settings, &crate::terminal::Terminal::handle())?;
-                let schedule = if a.pores.is_some() {
-                    AdaptiveLoading::RECOMMENDED_POROUS
-                } else {
-                    AdaptiveLoading::RECOMMENDED
-                };
+                let schedule = AdaptiveLoading::recommended_ucs(a.pores.is_some());
                 let mut cfg = UcsConfig {
                     adaptive: schedule.with_elastic_factor(a.elastic_factor),
                     ..UcsConfig::default()

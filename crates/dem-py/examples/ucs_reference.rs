@@ -29,7 +29,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         let placed = place(&pores, &Placement::new(specimen.specimen), u(7)?)?;
         carve(&mut specimen.world, &placed, specimen.specimen.area())?;
     }
-    let adaptive = if count > 0 { AdaptiveLoading::RECOMMENDED_POROUS } else { AdaptiveLoading::RECOMMENDED };
+    let adaptive = AdaptiveLoading::recommended_ucs(count > 0);
     let result = run_ucs(&specimen, &UcsConfig { adaptive, ..UcsConfig::default() })?;
     println!("{}", serde_json::to_string(&result)?);
     Ok(())

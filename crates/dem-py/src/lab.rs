@@ -136,7 +136,7 @@ fn ucs_config(
     max_steps: u64,
     local_damping: f64,
 ) -> PyResult<UcsConfig> {
-    let schedule = if has_pores { AdaptiveLoading::RECOMMENDED_POROUS } else { AdaptiveLoading::RECOMMENDED };
+    let schedule = AdaptiveLoading::recommended_ucs(has_pores);
     let mut adaptive = schedule.with_elastic_factor(elastic_factor);
     adaptive.damage_allowance = damage_allowance;
     let modulus_window = match modulus_window {

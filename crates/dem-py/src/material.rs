@@ -9,13 +9,8 @@ use pyo3::exceptions::{PyTypeError, PyValueError};
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
 
-/// The shipped material sets by name, as JSON (the files of `studies/materials/`).
-const SHIPPED: [(&str, &str); 4] = [
-    ("calibrated", include_str!("../../../studies/materials/calibrated.json")),
-    ("calibrated-f2", include_str!("../../../studies/materials/calibrated-f2.json")),
-    ("calibrated-f4", include_str!("../../../studies/materials/calibrated-f4.json")),
-    ("calibrated-shear", include_str!("../../../studies/materials/calibrated-shear.json")),
-];
+/// The shipped material sets by name, as JSON: the study library's compiled-in list.
+use dem_study::specimen_material::SHIPPED_SETS as SHIPPED;
 
 /// Applies `kwargs` to `target` one attribute at a time (each setter validates); unknown
 /// names raise `TypeError` as `dataclasses.replace` does.

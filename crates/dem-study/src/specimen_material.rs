@@ -33,16 +33,19 @@ pub const CALIBRATED: &str = "studies/materials/calibrated.json";
 /// `<name>.json` in it is the set `<name>` ([`SpecimenMaterial::named`]).
 pub const SHIPPED_DIR: &str = "studies/materials";
 
-/// The names of the shipped material sets, sorted (the stems of [`SHIPPED_DIR`]'s JSON
-/// files).
+/// The shipped material sets by name, compiled in (the files of [`SHIPPED_DIR`], sorted), so
+/// that a name resolves without the checkout: in an installed Python package, say. A test
+/// keeps the list equal to the folder.
+pub const SHIPPED_SETS: [(&str, &str); 4] = [
+    ("calibrated", include_str!("../../../studies/materials/calibrated.json")),
+    ("calibrated-f2", include_str!("../../../studies/materials/calibrated-f2.json")),
+    ("calibrated-f4", include_str!("../../../studies/materials/calibrated-f4.json")),
+    ("calibrated-shear", include_str!("../../../studies/materials/calibrated-shear.json")),
+];
+
+/// The names of the shipped material sets, sorted ([`SHIPPED_SETS`]).
 pub fn shipped_sets() -> Vec<String> {
-    let mut names: Vec<String> = std::fs::read_dir(crate::project_root().join(SHIPPED_DIR))
-        .into_iter()
-        .flatten()
-        .filter_map(|e| e.ok()?.path().file_name()?.to_str()?.strip_suffix(".json").map(String::from))
-        .collect();
-    names.sort();
-    names
+    SHIPPED_SETS.iter().map(|(name, _)| name.to_string()).collect()
 }
 
 /// A specimen's micro-parameters and the material it is packed and bonded with.
@@ -75,8 +78,8 @@ impl SpecimenMaterial {
         let (text, path) = match name {
             "table2" => return Ok(SpecimenMaterial::table2()),
             set if shipped.iter().any(|s| s == set) => {
-                let path = crate::project_root().join(SHIPPED_DIR).join(format!("{set}.json"));
-                (crate::input::read_input(&path), path.display().to_string())
+                let text = SHIPPED_SETS.iter().find(|(n, _)| *n == set).map(|(_, t)| t.to_string());
+                (text.ok_or_else(|| crate::StudyError::from(set)), format!("{SHIPPED_DIR}/{set}.json"))
             }
             // A bare word that names no shipped set and no file: say which sets exist.
             word if !word.contains(['/', '\\', '.']) && !Path::new(word).exists() => {
@@ -155,6 +158,22 @@ mod tests {
         assert!(e.contains("no-such-material.json"), "{e}");
         let e = SpecimenMaterial::named("Cargo.toml").unwrap_err().to_string();
         assert!(e.contains("neither a Material nor a material set"), "{e}");
+    }
+
+    #[test]
+    fn the_compiled_in_sets_are_the_files_of_the_materials_folder() {
+        let mut files: Vec<(String, String)> = std::fs::read_dir(crate::project_root().join(SHIPPED_DIR))
+            .unwrap()
+            .filter_map(|e| {
+                let path = e.ok()?.path();
+                let name = path.file_name()?.to_str()?.strip_suffix(".json")?.to_string();
+                Some((name, std::fs::read_to_string(&path).ok()?))
+            })
+            .collect();
+        files.sort();
+        let compiled: Vec<(String, String)> =
+            SHIPPED_SETS.iter().map(|(n, t)| (n.to_string(), t.to_string())).collect();
+        assert_eq!(compiled, files, "add the new set of studies/materials/ to SHIPPED_SETS");
     }
 
     #[test]

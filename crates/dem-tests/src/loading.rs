@@ -79,6 +79,17 @@ impl AdaptiveLoading {
     pub const RECOMMENDED_POROUS: AdaptiveLoading =
         AdaptiveLoading { elastic_factor: 4.0, ..AdaptiveLoading::RECOMMENDED };
 
+    /// The validated UCS schedule of a specimen: [`AdaptiveLoading::RECOMMENDED_POROUS`] with
+    /// pores, [`AdaptiveLoading::RECOMMENDED`] without (the one choice the lab command, the
+    /// Python module and the studies share).
+    pub const fn recommended_ucs(porous: bool) -> AdaptiveLoading {
+        if porous {
+            AdaptiveLoading::RECOMMENDED_POROUS
+        } else {
+            AdaptiveLoading::RECOMMENDED
+        }
+    }
+
     /// The setting validated for bending (3PB, SENB) at the default pin speed (x16 until the
     /// first break, i.e. 0.8 m/s at 0.05 m/s, then a rewind to 80 % of the load at the first
     /// break and a slowdown over 500 steps): the first break comes at 92-100 % of the peak
