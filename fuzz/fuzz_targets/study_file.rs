@@ -14,6 +14,6 @@ fuzz_target!(|data: &[u8]| {
         Ok(StudyFile::Table1(s)) => drop(serde_json::to_string(&s).expect("serialises")),
         Ok(StudyFile::Strength(s)) => drop(serde_json::to_string(&s).expect("serialises")),
         Ok(StudyFile::Modulus(s)) => drop(serde_json::to_string(&s).expect("serialises")),
-        Err(e) => assert!(e.contains("fuzz-input.json"), "the error names the file: {e}"),
+        Err(e) => assert!(e.to_string().contains("fuzz-input.json"), "the error names the file: {e}"),
     }
 });

@@ -14,6 +14,6 @@ fuzz_target!(|data: &[u8]| {
             let (start, genesis) = f.start_material().expect("checked at load");
             assert!(start.validate().is_ok() && genesis.validate().is_ok());
         }
-        Err(e) => assert!(e.contains("fuzz-input.json"), "the error names the file: {e}"),
+        Err(e) => assert!(e.to_string().contains("fuzz-input.json"), "the error names the file: {e}"),
     }
 });

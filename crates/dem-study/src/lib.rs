@@ -54,9 +54,22 @@ pub use specimen_material::SpecimenMaterial;
 
 use std::path::PathBuf;
 
-/// The workspace checkout this crate was built in: where `studies/` and the committed
-/// records live.
+/// The environment variable that names the data root (the folder holding `studies/`) in
+/// place of the checkout the crate was built in.
+pub const DATA_ROOT_VAR: &str = "CERAMDEM_ROOT";
+
+/// Where `studies/` and the committed records live: the folder named by
+/// [`DATA_ROOT_VAR`] when it is set and not empty, else the workspace checkout this crate
+/// was built in.
 pub fn project_root() -> PathBuf {
+    match std::env::var_os(DATA_ROOT_VAR).filter(|v| !v.is_empty()) {
+        Some(root) => PathBuf::from(root),
+        None => checkout_root(),
+    }
+}
+
+/// The workspace checkout this crate was built in.
+pub fn checkout_root() -> PathBuf {
     PathBuf::from(env!("CARGO_MANIFEST_DIR"))
         .parent()
         .and_then(|p| p.parent())

@@ -14,7 +14,7 @@ pub(crate) fn provenance() -> serde_json::Value {
     let git = |args: &[&str]| {
         std::process::Command::new("git")
             .arg("-C")
-            .arg(crate::project_root())
+            .arg(crate::checkout_root())
             .args(args)
             .output()
             .ok()

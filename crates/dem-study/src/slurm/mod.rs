@@ -131,7 +131,7 @@ fn release_binary(observer: &crate::events::ObserverHandle) -> Result<PathBuf, c
     if !cfg!(debug_assertions) {
         return Ok(exe);
     }
-    let root = crate::project_root();
+    let root = crate::checkout_root();
     let target =
         std::env::var_os("CARGO_TARGET_DIR").map(PathBuf::from).unwrap_or_else(|| root.join("target"));
     let bin = target.join("release").join("xtask");
@@ -239,7 +239,7 @@ pub fn run(name: &str, args: &SlurmOptions, opts: &StudyOptions, out: &Path) -> 
         tests: opts.tests.clone(),
         out: out.to_path_buf(),
         binary: release_binary(&opts.observer)?,
-        root: crate::project_root(),
+        root: crate::checkout_root(),
         array_size: n,
         cpus_per_task: args.cpus_per_task,
         partition: args.partition.clone(),
