@@ -329,3 +329,21 @@ fn library_errors_are_typed() {
         found.join("\n")
     );
 }
+
+#[test]
+fn the_citation_names_the_workspace_version() {
+    let manifest = std::fs::read_to_string(root().join("Cargo.toml")).unwrap();
+    let version = manifest
+        .split("[workspace.package]")
+        .nth(1)
+        .and_then(|t| t.lines().find_map(|l| l.strip_prefix("version = ")))
+        .expect("a workspace version")
+        .trim()
+        .trim_matches('"')
+        .to_string();
+    let citation = std::fs::read_to_string(root().join("CITATION.cff")).unwrap();
+    assert!(
+        citation.lines().any(|l| l.trim() == format!("version: \"{version}\"")),
+        "CITATION.cff does not name version {version}"
+    );
+}
