@@ -225,23 +225,21 @@ fn summarise(
 ) -> Result<(), crate::StudyError> {
     let e0: BTreeMap<u64, f64> =
         runs.iter().filter(|r| r.key.count == 0).map(|r| (r.key.seed, r.youngs_modulus)).collect();
-    // Group the pore runs by setting over seeds.
-    let mut groups: BTreeMap<(String, usize, String), Vec<&ModulusRun>> = BTreeMap::new();
+    // Group the pore runs by setting over seeds: the exact aspect ratio, count and semi-minor
+    // axis (positive floats order as their bits do).
+    let mut groups: BTreeMap<(u64, usize, u64), Vec<&ModulusRun>> = BTreeMap::new();
     for r in runs.iter().filter(|r| r.key.count > 0 && e0.contains_key(&r.key.seed)) {
         groups
-            .entry((
-                format!("{}", r.key.aspect_ratio),
-                r.key.paper_count,
-                format!("{:.1}", r.key.semi_minor * 1e6),
-            ))
+            .entry((r.key.aspect_ratio.to_bits(), r.key.paper_count, r.key.semi_minor.to_bits()))
             .or_default()
             .push(r);
     }
     let mut csv = String::from(
         "aspect_ratio,paper_N,N,b_um,p,q,density,E_over_E0_mean,E_over_E0_sd,seeds,mori_tanaka,self_consistent,non_interaction,differential\n",
     );
-    let mut rows = Vec::new();
-    for ((ar, n, b), g) in &groups {
+    let mut rows: Vec<ModulusRow> = Vec::new();
+    for ((_, n, _), g) in &groups {
+        let (ar, b) = (g[0].key.aspect_ratio, format!("{:.1}", g[0].key.semi_minor * 1e6));
         let ratio: Vec<f64> = g.iter().map(|r| r.youngs_modulus / e0[&r.key.seed]).collect();
         let (m, sd) = mean_sd(&ratio);
         let (p, q) = (g[0].key.p, g[0].key.q);
@@ -255,12 +253,20 @@ fn summarise(
             g[0].key.count,
             g.len()
         ));
-        rows.push(serde_json::json!({
-            "aspect_ratio": g[0].key.aspect_ratio, "paper_N": n, "N": g[0].key.count, "b_um": g[0].key.semi_minor * 1e6,
-            "p": p, "q": q, "density": density,
-            "E_over_E0": {"mean": m, "sd": sd, "seeds": g.len()},
-            "mori_tanaka": mt, "self_consistent": sc, "non_interaction": ni, "differential": df,
-        }));
+        rows.push(ModulusRow {
+            e_over_e0: SeedStats { mean: m, sd, seeds: g.len() },
+            count: g[0].key.count,
+            aspect_ratio: ar,
+            b_um: g[0].key.semi_minor * 1e6,
+            density,
+            differential: df,
+            mori_tanaka: mt,
+            non_interaction: ni,
+            p,
+            paper_count: *n,
+            q,
+            self_consistent: sc,
+        });
     }
     let e0s: Vec<f64> = e0.values().copied().collect();
     let (e0m, e0sd) = mean_sd(&e0s);
@@ -273,12 +279,12 @@ fn summarise(
         "E0_GPa": {"mean": e0m / 1e9, "sd": e0sd / 1e9, "seeds": e0s.len()},
         "modulus": "platen-strain secant-free fit over the strain window of the elastic test",
         "claims": scheme_claims(&rows),
-        "rows": rows,
+        "rows": serde_json::to_value(&rows)?,
     });
     crate::provenance::write_summary(dir, summary)?;
     write_text(&dir.join(format!("{}.csv", study.name)), &csv)?;
 
-    let dmax = rows.iter().filter_map(|r| r["density"].as_f64()).fold(0.05, f64::max) * 1.1;
+    let dmax = rows.iter().map(|r| r.density).filter(|d| d.is_finite()).fold(0.05, f64::max) * 1.1;
     let mut series = Vec::new();
     let curve = |label: &str, f: &dyn Fn(f64) -> Option<f64>, colour, kind| Series {
         label: label.into(),
@@ -321,14 +327,8 @@ fn summarise(
         ));
         let pts: Vec<(f64, f64, f64)> = rows
             .iter()
-            .filter(|row| row["aspect_ratio"].as_f64() == Some(ar))
-            .map(|row| {
-                (
-                    row["density"].as_f64().unwrap(),
-                    row["E_over_E0"]["mean"].as_f64().unwrap(),
-                    row["E_over_E0"]["sd"].as_f64().unwrap(),
-                )
-            })
+            .filter(|row| row.aspect_ratio == ar)
+            .map(|row| (row.density, row.e_over_e0.mean, row.e_over_e0.sd))
             .collect();
         series.push(Series { label: format!("DEM, Ar = {ar}"), points: pts, kind: Kind::Points, colour: k });
     }
@@ -356,6 +356,50 @@ fn summarise(
     Ok(())
 }
 
+/// The seed mean, standard deviation and number of seeds of a measure.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+pub struct SeedStats {
+    /// Mean over the seeds.
+    pub mean: f64,
+    /// Standard deviation over the seeds.
+    pub sd: f64,
+    /// Seeds.
+    pub seeds: usize,
+}
+
+/// One setting of a modulus study (Fig 13): a row of its CSV and of `summary.json`'s `rows`,
+/// the fields in the order the JSON lists them (sorted by name).
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct ModulusRow {
+    /// E / E0 over the seeds, each pore run against the intact run of its seed.
+    #[serde(rename = "E_over_E0")]
+    pub e_over_e0: SeedStats,
+    /// Pores placed.
+    #[serde(rename = "N")]
+    pub count: usize,
+    /// Aspect ratio.
+    pub aspect_ratio: f64,
+    /// Semi-minor axis (um).
+    pub b_um: f64,
+    /// Pore density 3p + q.
+    pub density: f64,
+    /// The differential scheme's E/E0 (NaN, written null, where it has none).
+    pub differential: f64,
+    /// Mori-Tanaka's E/E0 (eq 14).
+    pub mori_tanaka: f64,
+    /// The non-interaction approximation's E/E0.
+    pub non_interaction: f64,
+    /// Pore content p (eq 9).
+    pub p: f64,
+    /// Table 4's count.
+    #[serde(rename = "paper_N")]
+    pub paper_count: usize,
+    /// Eccentricity q (eq 13).
+    pub q: f64,
+    /// The self-consistent scheme's E/E0 (eq 15).
+    pub self_consistent: f64,
+}
+
 /// Pore density below which the paper calls DEM "close to" Mori-Tanaka and self-consistent,
 /// and above which "somewhat below" Mori-Tanaka (Fig 13's discussion).
 const CLAIM_DENSITIES: (f64, f64) = (0.1, 0.2);
@@ -363,15 +407,15 @@ const CLAIM_DENSITIES: (f64, f64) = (0.1, 0.2);
 /// The paper's Fig 13 claims in numbers, per aspect ratio: at densities below 0.1 the mean
 /// and largest |E/E0 - scheme| for Mori-Tanaka and self-consistent; at densities of 0.2 and
 /// more the mean E/E0 - Mori-Tanaka and how many settings lie below it.
-fn scheme_claims(rows: &[serde_json::Value]) -> serde_json::Value {
-    let mut by_ar: BTreeMap<String, Vec<&serde_json::Value>> = BTreeMap::new();
+fn scheme_claims(rows: &[ModulusRow]) -> serde_json::Value {
+    // Keyed by the aspect ratio as the JSON names it.
+    let mut by_ar: BTreeMap<String, Vec<&ModulusRow>> = BTreeMap::new();
     for r in rows {
-        by_ar.entry(format!("{}", r["aspect_ratio"].as_f64().unwrap_or(f64::NAN))).or_default().push(r);
+        by_ar.entry(format!("{}", r.aspect_ratio)).or_default().push(r);
     }
-    let f = |r: &serde_json::Value, k: &str| r[k].as_f64().unwrap_or(f64::NAN);
-    let e = |r: &serde_json::Value| r["E_over_E0"]["mean"].as_f64().unwrap_or(f64::NAN);
-    let deviation = |set: &[&serde_json::Value], scheme: &str| {
-        let d: Vec<f64> = set.iter().map(|r| e(r) - f(r, scheme)).filter(|x| x.is_finite()).collect();
+    let deviation = |set: &[&ModulusRow], scheme: fn(&ModulusRow) -> f64| {
+        let d: Vec<f64> =
+            set.iter().map(|r| r.e_over_e0.mean - scheme(r)).filter(|x| x.is_finite()).collect();
         if d.is_empty() {
             return serde_json::Value::Null;
         }
@@ -382,11 +426,13 @@ fn scheme_claims(rows: &[serde_json::Value]) -> serde_json::Value {
     let out: serde_json::Map<String, serde_json::Value> = by_ar
         .into_iter()
         .map(|(ar, set)| {
-            let low: Vec<&serde_json::Value> = set.iter().copied().filter(|r| f(r, "density") < CLAIM_DENSITIES.0).collect();
-            let high: Vec<&serde_json::Value> = set.iter().copied().filter(|r| f(r, "density") >= CLAIM_DENSITIES.1).collect();
+            let low: Vec<&ModulusRow> = set.iter().copied().filter(|r| r.density < CLAIM_DENSITIES.0).collect();
+            let high: Vec<&ModulusRow> = set.iter().copied().filter(|r| r.density >= CLAIM_DENSITIES.1).collect();
+            let scheme = |f: fn(&ModulusRow) -> f64| f;
+            let (mt, sc, df) = (scheme(|r| r.mori_tanaka), scheme(|r| r.self_consistent), scheme(|r| r.differential));
             let claims = serde_json::json!({
-                "low_density": {"below": CLAIM_DENSITIES.0, "mori_tanaka": deviation(&low, "mori_tanaka"), "self_consistent": deviation(&low, "self_consistent")},
-                "high_density": {"from": CLAIM_DENSITIES.1, "mori_tanaka": deviation(&high, "mori_tanaka"), "differential": deviation(&high, "differential")},
+                "low_density": {"below": CLAIM_DENSITIES.0, "mori_tanaka": deviation(&low, mt), "self_consistent": deviation(&low, sc)},
+                "high_density": {"from": CLAIM_DENSITIES.1, "mori_tanaka": deviation(&high, mt), "differential": deviation(&high, df)},
             });
             (ar, claims)
         })
@@ -400,9 +446,19 @@ mod tests {
 
     #[test]
     fn the_claims_split_the_settings_at_the_paper_densities() {
-        let row = |density: f64, e: f64, mt: f64| {
-            serde_json::json!({"aspect_ratio": 0.5, "density": density, "E_over_E0": {"mean": e},
-                "mori_tanaka": mt, "self_consistent": 1.0 - density, "differential": mt - 0.01})
+        let row = |density: f64, e: f64, mt: f64| super::ModulusRow {
+            e_over_e0: super::SeedStats { mean: e, sd: 0.0, seeds: 1 },
+            count: 1,
+            aspect_ratio: 0.5,
+            b_um: 30.0,
+            density,
+            differential: mt - 0.01,
+            mori_tanaka: mt,
+            non_interaction: f64::NAN,
+            p: 0.0,
+            paper_count: 1,
+            q: 0.0,
+            self_consistent: 1.0 - density,
         };
         // Two low settings (0.02 above and 0.01 below MT), one between, two high below MT.
         let rows = [
