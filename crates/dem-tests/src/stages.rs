@@ -272,17 +272,13 @@ pub fn read_stages(curve: &[CurvePoint], cfg: &StageConfig) -> Result<CurveStage
     })
 }
 
-/// Least-squares line `stress = slope * strain + intercept` through at least three points.
+/// Least-squares line `stress = slope * strain + intercept` through at least three points
+/// ([`crate::fit::slope`], with the intercept through the means).
 fn fit_line(points: &[&CurvePoint]) -> Option<(f64, f64)> {
-    if points.len() < 3 {
-        return None;
-    }
-    let n = points.len() as f64;
-    let mx = points.iter().map(|p| p.strain).sum::<f64>() / n;
-    let my = points.iter().map(|p| p.stress).sum::<f64>() / n;
-    let sxx: f64 = points.iter().map(|p| (p.strain - mx).powi(2)).sum();
-    let sxy: f64 = points.iter().map(|p| (p.strain - mx) * (p.stress - my)).sum();
-    (sxx > 0.0).then(|| (sxy / sxx, my - sxy / sxx * mx))
+    let (x, y): (Vec<f64>, Vec<f64>) = points.iter().map(|p| (p.strain, p.stress)).unzip();
+    let slope = crate::fit::slope(&x, &y)?;
+    let n = x.len() as f64;
+    Some((slope, y.iter().sum::<f64>() / n - slope * x.iter().sum::<f64>() / n))
 }
 
 #[cfg(test)]
