@@ -49,6 +49,9 @@ pub struct StudyArgs {
     /// Snapshots at peak, 80 % post-peak and end of each failure run computed now.
     #[arg(long)]
     vtk_events: bool,
+    /// Sensitivity studies: compute or read only these levels (comma-separated names).
+    #[arg(long)]
+    levels: Option<String>,
     /// Folder of the committed run records of scales with `"records": true` (relative to
     /// the project root unless absolute).
     #[arg(long, default_value = records::DEFAULT_DIR)]
@@ -111,6 +114,7 @@ pub fn run(args: StudyArgs) -> CmdResult {
         vtk: VtkRequest { every: args.vtk_every, events: args.vtk_events || args.vtk_every > 0 },
         sets: args.sets.as_ref().map(|s| s.split(',').map(|n| n.trim().to_string()).collect()),
         tests: args.tests.as_deref().map(TestKind::parse_list).transpose()?,
+        levels: args.levels.as_ref().map(|s| s.split(',').map(|n| n.trim().to_string()).collect()),
         records: if args.records.is_absolute() {
             args.records.clone()
         } else {

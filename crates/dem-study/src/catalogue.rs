@@ -2,7 +2,7 @@
 //! apart (Table 1, strength, modulus) and checked, and the dispatch to its driver.
 
 use crate::events::ObserverHandle;
-use crate::{modulus, spec, strength, strength_run, table1, table4, CmdResult, StudyOptions};
+use crate::{modulus, sensitivity, spec, strength, strength_run, table1, table4, CmdResult, StudyOptions};
 use std::path::Path;
 
 /// The studies available now, with one line each.
@@ -20,6 +20,7 @@ pub const STUDIES: &[(&str, &str)] = &[
     ("fig11", "Fig 11: compressive strength against pore content for Ar = 1, 0.5, 0.2 (studies/fig11.json)"),
     ("fig12", "Fig 12: crack-initiation stress against pore content (studies/fig12.json, runs of fig11)"),
     ("resolution", "UCS/UCS0 at the paper's resolution F = 1 beside F = 2, Ar = 0.5, b2 = 40 um, five seeds; E and nu checked statically (`--scale paper`; studies/resolution.json, its F = 2 runs those of fig11 `full`)"),
+    ("modes-sensitivity", "How the failure mode moves with settings the paper does not state: platen friction, bond cohesion, moment factor, speed, damping, resolution (studies/modes-sensitivity.json, docs/modes.md)"),
     ("fig13", "Fig 13: E/E0 against pore density 3p+q beside Mori-Tanaka and self-consistent (studies/fig13.json)"),
 ];
 
@@ -55,6 +56,7 @@ pub fn run_named(name: &str, opts: &StudyOptions, out: &Path) -> CmdResult {
 }
 
 /// A study file, parsed and checked.
+#[non_exhaustive]
 pub enum StudyFile {
     /// Table 1.
     Table1(table1::Table1Study),
@@ -62,6 +64,8 @@ pub enum StudyFile {
     Strength(strength_run::StrengthStudy),
     /// Fig 13.
     Modulus(spec::ModulusStudy),
+    /// The failure mode's sensitivity to unstated settings.
+    Sensitivity(sensitivity::SensitivityStudy),
 }
 
 /// Reads and checks the study file `file` completely; its `"kind"` says what it is
@@ -105,7 +109,7 @@ pub fn parse_study_noting(
     let kind = match value.get("kind") {
         Some(k) => serde_json::from_value::<spec::StudyKind>(k.clone()).map_err(|e| {
             crate::StudyError::Failed(format!(
-                "{}: field `kind` = {k}: {e} (allowed: \"strength\", \"modulus\", \"table1\")",
+                "{}: field `kind` = {k}: {e} (allowed: \"strength\", \"modulus\", \"table1\", \"sensitivity\")",
                 file.display()
             ))
         })?,
@@ -136,6 +140,12 @@ pub fn parse_study_noting(
             study.validate(file)?;
             StudyFile::Modulus(study)
         }
+        spec::StudyKind::Sensitivity => {
+            let study: sensitivity::SensitivityStudy = spec::parse(text, file)?;
+            study.validate(file)?;
+            study.base_study(file)?;
+            StudyFile::Sensitivity(study)
+        }
     })
 }
 
@@ -156,6 +166,13 @@ pub fn run_file(file: &Path, opts: &StudyOptions, out: &Path) -> CmdResult {
             "only for Table 1 studies (this one has no lab tests)",
         ));
     }
+    if opts.levels.is_some() && !matches!(study, StudyFile::Sensitivity(_)) {
+        return Err(crate::StudyError::option(
+            "levels",
+            file.display(),
+            "only for sensitivity studies (this one has no levels)",
+        ));
+    }
     match study {
         StudyFile::Table1(mut study) => {
             if let Some(names) = &opts.sets {
@@ -174,6 +191,7 @@ pub fn run_file(file: &Path, opts: &StudyOptions, out: &Path) -> CmdResult {
         }
         StudyFile::Strength(study) => strength::run(&study, opts, file, out, &out.join(&study.name)),
         StudyFile::Modulus(study) => modulus::run(&study, opts, file, &out.join(&study.name)),
+        StudyFile::Sensitivity(study) => sensitivity::run(&study, opts, file, out, &out.join(&study.name)),
     }
 }
 

@@ -118,6 +118,12 @@ fn row(r: &StrengthRun, an: &Analysed) -> ModeRow {
     }
 }
 
+/// A run's failure measures read by both readings (the rule from its crack list or its
+/// recorded measures, the band reading where it keeps its cracks).
+pub fn mode_row(r: &StrengthRun) -> Result<ModeRow, crate::StudyError> {
+    Ok(row(r, &analysed_one(r)?))
+}
+
 /// Runs sorted by aspect ratio (intact first), pore content and seed, with their analyses.
 fn analysed(runs: &[StrengthRun]) -> Result<Vec<(&StrengthRun, Analysed)>, crate::StudyError> {
     let mut out: Vec<(&StrengthRun, Analysed)> =

@@ -33,6 +33,7 @@ pub mod run_file;
 pub mod runner;
 #[cfg(test)]
 mod runner_tests;
+pub mod sensitivity;
 pub mod shard;
 pub mod slurm;
 pub mod spec;

@@ -43,6 +43,8 @@ pub struct StudyOptions {
     pub sets: Option<Vec<String>>,
     /// Table 1 studies: only these tests.
     pub tests: Option<Vec<TestKind>>,
+    /// Sensitivity studies: only these levels (names).
+    pub levels: Option<Vec<String>>,
     /// Root folder of the committed run records ([`records`]).
     pub records: PathBuf,
     /// Older results revisions whose records are accepted.
@@ -76,6 +78,7 @@ impl StudyOptions {
             vtk: VtkRequest::default(),
             sets: None,
             tests: None,
+            levels: None,
             records: crate::project_root().join(records::DEFAULT_DIR),
             accept_revisions: Vec::new(),
             upgrade_records: false,

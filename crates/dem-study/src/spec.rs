@@ -153,6 +153,7 @@ impl ModulusMethod {
 /// What a study file describes, named by its `"kind"` field.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
 #[serde(rename_all = "lowercase")]
+#[non_exhaustive]
 pub enum StudyKind {
     /// UCS runs to 80 % post-peak over pore settings (Figs 5, 7, 8, 9, 11, 12).
     Strength,
@@ -160,6 +161,9 @@ pub enum StudyKind {
     Modulus,
     /// Table 1: UCS, three-point bending and SENB per material set.
     Table1,
+    /// Levels of one factor at a time over a few pore settings, read for the failure mode
+    /// ([`crate::sensitivity`]).
+    Sensitivity,
 }
 
 impl StudyKind {
@@ -169,6 +173,7 @@ impl StudyKind {
             StudyKind::Strength => "strength",
             StudyKind::Modulus => "modulus",
             StudyKind::Table1 => "table1",
+            StudyKind::Sensitivity => "sensitivity",
         }
     }
 }

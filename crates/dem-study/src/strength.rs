@@ -128,10 +128,12 @@ fn measure(
 
 /// The runs of a study at one scale: the finished ones, the ids of those that failed, and
 /// which came from an older results revision's records.
-struct Collected {
-    runs: Vec<StrengthRun>,
-    failed: Vec<String>,
+pub(crate) struct Collected {
+    pub(crate) runs: Vec<StrengthRun>,
+    pub(crate) failed: Vec<String>,
     older: Option<String>,
+    /// The committed records' folder of these runs, relative to the records root.
+    pub(crate) records_dir: Option<String>,
 }
 
 /// Runs the study (read from `source`, named in errors) at the chosen scale; runs live in `<out>/<runs>-<scale>-<fingerprint>/`, the
@@ -182,7 +184,7 @@ pub fn run(
 }
 
 /// Computes (or reads from the cache and the records) every run of the study at `opts.scale`.
-fn collect(
+pub(crate) fn collect(
     study: &StrengthStudy,
     opts: &StudyOptions,
     source: &Path,
@@ -307,7 +309,9 @@ fn collect(
     };
     let failed: Vec<String> = results.iter().filter(|r| r.1.is_err()).map(|r| r.0.clone()).collect();
     let runs: Vec<StrengthRun> = results.into_iter().filter_map(|r| r.1.ok()).collect();
-    Ok(Collected { runs, failed, older })
+    let records_dir =
+        records.as_ref().map(|r| r.dir.strip_prefix(&opts.records).unwrap_or(&r.dir).display().to_string());
+    Ok(Collected { runs, failed, older, records_dir })
 }
 
 /// Writes the study's outputs; `older` says which runs came from an older results

@@ -44,6 +44,10 @@ pub struct UcsTest {
     /// saves steps but moves the crack-initiation stress of single runs (`docs/validation.md`).
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub damage_allowance: Option<f64>,
+    /// Local (Cundall) damping coefficient; absent: PFC's quasi-static 0.7
+    /// (`DampingParams::QUASI_STATIC`).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub local_damping: Option<f64>,
 }
 
 impl UcsTest {
@@ -64,6 +68,10 @@ impl UcsTest {
                 ..AdaptiveLoading::RECOMMENDED_POROUS.with_elastic_factor(self.elastic_factor)
             },
             platen_friction: self.platen_friction.unwrap_or(defaults.platen_friction),
+            damping: dem_core::DampingParams {
+                local: self.local_damping.unwrap_or(defaults.damping.local),
+                ..defaults.damping
+            },
             ..defaults
         }
     }
@@ -160,6 +168,9 @@ impl StrengthStudy {
         }
         if let Some(d) = t.damage_allowance {
             p.check((0.0..=0.05).contains(&d), "test.damage_allowance", d, "in [0, 0.05]");
+        }
+        if let Some(a) = t.local_damping {
+            p.check((0.0..1.0).contains(&a), "test.local_damping", a, "in [0, 1)");
         }
         if let Err(e) = material::resolve(self.material.as_deref(), file) {
             p.0.push(e.to_string());
@@ -457,6 +468,23 @@ mod tests {
             study.test.damage_allowance = Some(bad);
             let e = study.validate(&path).unwrap_err().to_string();
             assert!(e.contains("test.damage_allowance"), "{e}");
+        }
+    }
+
+    #[test]
+    fn local_damping_is_optional_checked_and_reaches_the_ucs_config() {
+        let (mut study, path) = fig8();
+        assert_eq!(study.test.config().damping, dem_core::DampingParams::QUASI_STATIC);
+        let json = serde_json::to_string(&study.test).unwrap();
+        assert!(!json.contains("local_damping"), "{json}");
+        study.test.local_damping = Some(0.3);
+        assert!(study.validate(&path).is_ok());
+        assert_eq!(study.test.config().damping.local, 0.3);
+        assert_eq!(study.test.config().damping.viscous, dem_core::DampingParams::QUASI_STATIC.viscous);
+        for bad in [-0.1, 1.0, f64::NAN] {
+            study.test.local_damping = Some(bad);
+            let e = study.validate(&path).unwrap_err().to_string();
+            assert!(e.contains("test.local_damping"), "{e}");
         }
     }
 }
