@@ -36,6 +36,7 @@ pub mod fit;
 pub mod lab_run;
 pub mod loading;
 pub mod modes;
+pub mod servo;
 pub mod session;
 pub mod specimen;
 pub mod stages;

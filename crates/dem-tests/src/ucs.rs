@@ -1,12 +1,15 @@
-//! Uniaxial compression (UCS) between two rigid platens, lateral sides free. The platens
-//! close at a prescribed speed (with an optional linear ramp-up); the run stops when the
-//! stress has fallen below a fraction of its peak (paper: 80 %), at a strain cap, or at a
-//! prescribed strain for purely elastic runs. Lab quantities are compression positive.
+//! Uniaxial compression (UCS) between two rigid platens, lateral sides free, or biaxial
+//! compression with the sides held at a confining stress by servo walls
+//! ([`UcsConfig::confinement`]). The platens close at a prescribed speed (with an optional
+//! linear ramp-up); the run stops when the stress has fallen below a fraction of its peak
+//! (paper: 80 %), at a strain cap, or at a prescribed strain for purely elastic runs. Lab
+//! quantities are compression positive.
 
 use crate::error::{check, LabError, Result};
 use crate::fit::slope;
 use crate::lab_run::{LabRun, Tick};
 use crate::loading::{AdaptiveLoading, AdaptivePhase};
+use crate::servo::Servo;
 use crate::specimen::{extent, mean_density};
 use dem_core::{BreakEvent, DVec2, DampingParams, Stepper, Wall, World};
 use dem_pack::Assembly;
@@ -64,6 +67,42 @@ pub struct UcsConfig {
     pub crack_initiation_fraction: f64,
     /// Hard cap on the number of steps.
     pub max_steps: u64,
+    /// Confining stress on the lateral sides (biaxial compression); absent: free sides.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub confinement: Option<Confinement>,
+}
+
+/// Lateral servo walls that hold the sides of the specimen at a confining stress
+/// ([`crate::servo`]). The specimen is first brought to the isotropic stress `stress` (the
+/// platens servo-controlled as well), then loaded axially from there, strains counted from
+/// that state.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Confinement {
+    /// Confining stress sigma_3 (Pa, compression positive).
+    pub stress: f64,
+    /// Share of the stress error each servo removes per step, in (0, 1).
+    pub relaxation: f64,
+    /// Largest speed of a servo wall (m/s).
+    pub max_speed: f64,
+    /// Largest relative error of the four wall stresses (or 0.01 MPa, whichever is larger)
+    /// that ends the isotropic stage.
+    pub tolerance: f64,
+}
+
+impl Confinement {
+    /// PFC's relaxation 0.5, 1 m/s at most, the isotropic stage ending within 1 %.
+    pub fn at(stress: f64) -> Confinement {
+        Confinement { stress, relaxation: 0.5, max_speed: 1.0, tolerance: 0.01 }
+    }
+
+    fn servo(&self, wall: usize) -> Servo {
+        Servo { wall, target: self.stress, relaxation: self.relaxation, max_speed: self.max_speed }
+    }
+
+    fn within(&self, stress: f64) -> bool {
+        (stress - self.stress).abs() <= (self.tolerance * self.stress).max(1e4)
+    }
 }
 
 impl Default for UcsConfig {
@@ -79,6 +118,7 @@ impl Default for UcsConfig {
             modulus_window: ModulusWindow::PeakFraction(0.1, 0.5),
             crack_initiation_fraction: 0.01,
             max_steps: 5_000_000,
+            confinement: None,
         }
     }
 }
@@ -98,6 +138,27 @@ impl UcsConfig {
         )?;
         self.damping.validate()?;
         self.adaptive.validate()?;
+        if let Some(c) = self.confinement {
+            check(
+                "confinement.stress",
+                c.stress,
+                c.stress.is_finite() && c.stress >= 0.0,
+                ">= 0 Pa, finite (compression positive)",
+            )?;
+            check(
+                "confinement.relaxation",
+                c.relaxation,
+                c.relaxation > 0.0 && c.relaxation < 1.0,
+                "in (0, 1): at 1 or more a servo wall overshoots every step",
+            )?;
+            check("confinement.max_speed", c.max_speed, c.max_speed > 0.0, "> 0 m/s")?;
+            check(
+                "confinement.tolerance",
+                c.tolerance,
+                c.tolerance > 0.0 && c.tolerance < 0.5,
+                "in (0, 0.5)",
+            )?;
+        }
         match self.stop {
             StopRule::PostPeak { fraction, strain_cap } => {
                 check("stop.fraction", fraction, fraction > 0.0 && fraction < 1.0, "in (0, 1)")?;
@@ -226,6 +287,16 @@ pub struct UcsResult {
     /// That period in steps: the speed ramp and the slowdown lasted at least this long.
     #[serde(default)]
     pub period_steps: u64,
+    /// Biaxial runs: the stresses on the left and right servo walls at each sample (Pa).
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub lateral_stress: Vec<(f64, f64)>,
+    /// Biaxial runs: steps of the isotropic stage before the axial loading.
+    #[serde(default, skip_serializing_if = "is_zero")]
+    pub confining_steps: u64,
+}
+
+fn is_zero(n: &u64) -> bool {
+    *n == 0
 }
 
 /// Runs a UCS test on a copy of `assembly`'s world.
@@ -290,6 +361,18 @@ pub struct UcsRun {
     /// then, and in checkpoints of revision 1).
     #[serde(default)]
     pub period_steps: u64,
+    /// Biaxial runs: wall indices of the left and right servo walls.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub lateral_walls: Option<(usize, usize)>,
+    /// Biaxial runs: stresses on the left and right walls at each sample (Pa).
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub lateral_stress: Vec<(f64, f64)>,
+    /// Biaxial runs: steps of the isotropic stage so far; `confined` once it has ended.
+    #[serde(default, skip_serializing_if = "is_zero")]
+    pub confining_steps: u64,
+    /// Biaxial runs: whether the isotropic stage has ended and the axial loading begun.
+    #[serde(default, skip_serializing_if = "std::ops::Not::not")]
+    pub confined: bool,
 }
 
 /// UCS set-up revision in the ids of cached UCS runs (from 2 on); bump it when a result changes.
@@ -359,6 +442,19 @@ impl UcsRun {
         let top = Wall::segment(DVec2::new(hi.x + overhang, hi.y), DVec2::new(lo.x - overhang, hi.y))?
             .with_friction(config.platen_friction)?;
         let (ib, it) = (world.add_wall(bottom)?, world.add_wall(top)?);
+        // Lateral servo walls, normals into the specimen (left of p0 -> p1), reaching past
+        // the platens' travel.
+        let lateral_walls = match config.confinement {
+            None => None,
+            Some(_) => {
+                let over = 0.25 * h0;
+                let left = Wall::segment(DVec2::new(lo.x, hi.y + over), DVec2::new(lo.x, lo.y - over))?
+                    .with_friction(config.platen_friction)?;
+                let right = Wall::segment(DVec2::new(hi.x, lo.y - over), DVec2::new(hi.x, hi.y + over))?
+                    .with_friction(config.platen_friction)?;
+                Some((world.add_wall(left)?, world.add_wall(right)?))
+            }
+        };
         // The period from the bond modulus (a lower bound of the specimen's modulus: ours is
         // 1.4-2 times it, so the estimate errs long) and the specimen's mean density.
         let period = axial_period(h0, world.material().bond.emod, mean_density(&world, w0, h0));
@@ -378,7 +474,63 @@ impl UcsRun {
             phase: AdaptivePhase::default(),
             axial_period: period,
             period_steps: 0,
+            lateral_walls,
+            lateral_stress: Vec::new(),
+            confining_steps: 0,
+            confined: false,
         })
+    }
+
+    /// Current width (between the lateral walls) and height (between the platens) (m).
+    fn wall_box(&self) -> (f64, f64) {
+        let walls = self.world.walls();
+        let (ib, it) = self.platens;
+        let gap = walls[it].p0.y - walls[ib].p0.y;
+        let width = self.lateral_walls.map_or(self.size.0, |(l, r)| walls[r].p0.x - walls[l].p0.x);
+        (width, gap)
+    }
+
+    /// One step of the isotropic stage of a biaxial run: all four walls servo to the
+    /// confining stress; once all four are within the tolerance the gauges and sizes are
+    /// taken anew and the axial loading starts.
+    fn confine(&mut self, c: Confinement, stepper: &mut Stepper) -> Result<Tick> {
+        let (l, r) = self.lateral_walls.expect("a confined run has lateral walls");
+        let (ib, it) = self.platens;
+        let (width, height) = self.wall_box();
+        let mut stresses = [0.0; 4];
+        for (k, (wall, length)) in
+            [(l, height), (r, height), (ib, width), (it, width)].into_iter().enumerate()
+        {
+            stresses[k] = c.servo(wall).update(&mut self.world, length)?.stress;
+        }
+        if self.confining_steps > 0
+            && self.confining_steps % self.config.sample_every == 0
+            && stresses.iter().all(|&s| c.within(s))
+        {
+            for wall in [l, r, ib, it] {
+                self.world.set_wall_velocity(wall, DVec2::ZERO)?;
+            }
+            self.confined = true;
+            let p = self.world.particles();
+            let pos = p.pos();
+            let (left, right, x0_left, x0_right) = &mut self.lateral_gauges;
+            *x0_left = left.iter().map(|&k| pos[k].x).collect();
+            *x0_right = right.iter().map(|&k| pos[k].x).collect();
+            let (lower, upper, gauge0) = &mut self.axial_gauges;
+            *gauge0 = mean_y(upper, pos) - mean_y(lower, pos);
+            self.reference = pos.to_vec();
+            self.size = (width, height);
+            return Ok(Tick::default());
+        }
+        if self.confining_steps >= self.config.max_steps {
+            return Err(LabError::Specimen(format!(
+                "confinement: the walls did not reach {:e} Pa within {} steps (last stresses {:?} Pa)",
+                c.stress, self.confining_steps, stresses
+            )));
+        }
+        stepper.step(&mut self.world)?;
+        self.confining_steps += 1;
+        Ok(Tick::default())
     }
 
     /// Steps of the speed ramp: `config.ramp_steps`, or one axial period if that is longer.
@@ -409,6 +561,17 @@ impl UcsRun {
             self.stop = Some(UcsStop::StepCap);
             return Ok(Tick { done: true, ..Tick::default() });
         }
+        if let Some(c) = config.confinement {
+            if !self.confined {
+                return self.confine(c, stepper);
+            }
+            let (l, r) = self.lateral_walls.expect("a confined run has lateral walls");
+            let (_, height) = self.wall_box();
+            for wall in [l, r] {
+                c.servo(wall).update(&mut self.world, height)?;
+            }
+        }
+        let config = &self.config;
         let (ib, it) = self.platens;
         let dt = self.world.clock().dt;
         if self.period_steps == 0 && self.axial_period > 0.0 && dt > 0.0 {
@@ -431,6 +594,7 @@ impl UcsRun {
             if let Some(back) = self.phase.first_break(&config.adaptive, self.steps, load) {
                 self.peak =
                     back.restore(&mut self.world, &mut self.steps, &mut self.samples, |s| s.axial_stress);
+                self.lateral_stress.truncate(self.samples.len());
                 return Ok(Tick::default());
             }
         }
@@ -465,6 +629,12 @@ impl UcsRun {
                 unbalanced_ratio: dem_core::measure::unbalanced_force_ratio(world),
             };
             self.samples.push(s);
+            if let (Some(c), Some((l, r))) = (config.confinement, self.lateral_walls) {
+                let gap = gap.max(f64::MIN_POSITIVE);
+                let left = c.servo(l).measure(world, gap).0;
+                let right = c.servo(r).measure(world, gap).0;
+                self.lateral_stress.push((left, right));
+            }
             self.phase.after_sample(&config.adaptive, world, step, self.samples.len(), s.axial_stress);
             tick.sampled = true;
             tick.new_peak = s.axial_stress > self.peak;
@@ -510,6 +680,8 @@ impl UcsRun {
             properties,
             axial_period: self.axial_period,
             period_steps: self.period_steps,
+            lateral_stress: self.lateral_stress,
+            confining_steps: self.confining_steps,
         };
         (result, self.world)
     }
