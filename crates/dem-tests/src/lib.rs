@@ -28,6 +28,7 @@
 #![warn(missing_docs)]
 
 pub mod bending;
+pub mod brazilian;
 pub mod calibrate;
 pub mod displacement;
 pub mod elastic;
