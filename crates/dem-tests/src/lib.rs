@@ -41,6 +41,7 @@ pub mod servo;
 pub mod session;
 pub mod specimen;
 pub mod stages;
+pub mod tension;
 pub mod ucs;
 
 pub use error::{LabError, Result};
