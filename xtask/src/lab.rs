@@ -6,15 +6,13 @@
 use crate::CmdResult;
 use clap::{Args, ValueEnum};
 use dem_core::vtk::Encoding;
-use dem_plot::crackmap::{CrackMap, RoseDiagram};
-use dem_plot::plot;
 use dem_study::lab::{prepare, session, LabMeta, LabSettings, Test};
+use dem_study::lab_plus::PlusTest;
 use dem_study::run_file::write_text;
 use dem_study::specimen_material::SpecimenMaterial;
 use dem_study::test_kind::TestKind;
 use dem_tests::bending::{BendConfig, BendRun, NotchShape};
 use dem_tests::loading::AdaptiveLoading;
-use dem_tests::modes::{analyse_microcracks, FailureMode, Microcrack, ModeConfig};
 use dem_tests::session::SessionOptions;
 use dem_tests::ucs::{UcsConfig, UcsRun};
 use dem_tests::Tick;
@@ -34,12 +32,20 @@ pub enum TestArg {
     /// The UCS specimen's elastic response by a static solve (no time stepping): one JSON
     /// line with E and nu (contacts following the load) and the initial-tangent values.
     Elastic,
+    /// Confined compression of the UCS specimen, sides held at `--confinement` by servo walls.
+    Biaxial,
+    /// Diametral compression of a `--diameter` disk: sigma_t = 2 P / (pi D t).
+    Brazilian,
+    /// Direct tension of the UCS specimen between clamped end layers.
+    Tension,
 }
 
 impl From<TestArg> for Test {
     fn from(a: TestArg) -> Test {
         match a {
-            TestArg::Ucs | TestArg::Elastic => Test::Ucs,
+            TestArg::Ucs | TestArg::Elastic | TestArg::Biaxial | TestArg::Brazilian | TestArg::Tension => {
+                Test::Ucs
+            }
             TestArg::ThreePoint => Test::ThreePoint,
             TestArg::Senb => Test::Senb,
         }
@@ -140,6 +146,12 @@ pub struct LabArgs {
     /// dynamic fit's strain window (`dem_static`) and print both, with their differences.
     #[arg(long)]
     static_check: bool,
+    /// `biaxial`: confining stress sigma_3 (Pa, e.g. 50e6). `brazilian`: disk diameter (m,
+    /// default 2e-3), cut from a square specimen as wide.
+    #[arg(long)]
+    confinement: Option<f64>,
+    #[arg(long)]
+    diameter: Option<f64>,
     /// Output directory.
     #[arg(long, default_value = "results/lab")]
     out: PathBuf,
@@ -260,6 +272,26 @@ pub fn run(a: LabArgs) -> CmdResult {
         ucs_revision: (test == Test::Ucs).then_some(dem_tests::ucs::SETUP_REVISION),
         span: a.span,
     };
+    if (a.confinement.is_some() && a.test != TestArg::Biaxial)
+        || (a.diameter.is_some() && a.test != TestArg::Brazilian)
+    {
+        return Err("--confinement applies to `lab biaxial` only, --diameter to `lab brazilian` only".into());
+    }
+    let plus = match a.test {
+        TestArg::Biaxial => Some(PlusTest::Biaxial {
+            confinement: a.confinement.ok_or("`lab biaxial` needs --confinement SIGMA3 (Pa, >= 0)")?,
+        }),
+        TestArg::Brazilian => Some(PlusTest::Brazilian { diameter: a.diameter.unwrap_or(2e-3) }),
+        TestArg::Tension => Some(PlusTest::Tension),
+        _ => None,
+    };
+    if let Some(test) = plus {
+        let o = dem_study::lab_plus::run(test, &settings, &out, &crate::terminal::Terminal::handle())?;
+        let doc = serde_json::json!({ "summary": o.summary, "result": o.result });
+        write_text(&out.join("result.json"), &serde_json::to_string(&doc).map_err(|e| e.to_string())?)?;
+        println!("{}", o.summary);
+        return Ok(());
+    }
     if a.test == TestArg::Elastic {
         let config = dem_tests::elastic::StaticUcsConfig {
             strain: a.strain,
@@ -309,7 +341,14 @@ pub fn run(a: LabArgs) -> CmdResult {
                 .map_err(|e| e.to_string())?;
             let (r, _) = run.finish(seconds);
             let p = r.properties;
-            let failure = failure_pictures(&r.cracks, &meta, &out);
+            let title = format!("UCS, resolution {}, seed {}", settings.resolution, settings.seed);
+            let failure = dem_study::lab::failure_pictures(
+                &r.cracks,
+                &meta,
+                &title,
+                &out,
+                &crate::terminal::Terminal::handle(),
+            );
             if a.animate {
                 crack_growth(&r, &meta, &out)?;
             }
@@ -409,47 +448,6 @@ pub fn run(a: LabArgs) -> CmdResult {
     }
     println!("{summary}");
     Ok(())
-}
-
-/// The failure mode of a finished compression test (`dem_tests::modes`, docs/modes.md), with
-/// its crack map and rose diagram written to `<out>/crackmap.{png,svg}` and
-/// `<out>/rose.{png,svg}`; `None` (and a note on stderr) if the checkpoint predates the
-/// stored specimen geometry or the analysis fails.
-fn failure_pictures(
-    cracks: &[dem_core::BreakEvent],
-    meta: &LabMeta,
-    out: &Path,
-) -> Option<(FailureMode, Option<f64>)> {
-    let (Some(region), Some(mean_radius)) = (meta.region, meta.mean_radius) else {
-        eprintln!("no failure analysis: the checkpoint holds no specimen geometry");
-        return None;
-    };
-    let micro: Vec<Microcrack> = cracks.iter().map(Microcrack::from).collect();
-    let config = ModeConfig::default();
-    let analysis = match analyse_microcracks(&micro, &region, &meta.pore_ellipses, mean_radius, &config) {
-        Ok(a) => a,
-        Err(e) => {
-            eprintln!("no failure analysis: {e}");
-            return None;
-        }
-    };
-    let s = &meta.settings;
-    let title = format!("UCS, resolution {}, seed {}", s.resolution, s.seed);
-    let map = CrackMap {
-        title: title.clone(),
-        specimen: region,
-        pores: &meta.pore_ellipses,
-        cracks: &micro,
-        analysis: &analysis,
-    };
-    let rose = RoseDiagram {
-        title: format!("{title}: {}", analysis.mode.label()),
-        cracks: &micro,
-        bins: config.rose_bins,
-    };
-    crate::terminal::Terminal::handle().figure(plot::write_render(&map, &out.join("crackmap")));
-    crate::terminal::Terminal::handle().figure(plot::write_render(&rose, &out.join("rose")));
-    Some((analysis.mode, analysis.features.axial_fraction))
 }
 
 /// Writes `<out>/crackgrowth.gif` of a finished compression test.

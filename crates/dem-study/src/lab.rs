@@ -285,3 +285,47 @@ pub fn static_beside(
         "solve_seconds": c.solve_seconds,
     }))
 }
+
+/// The failure mode of a finished compression test (`dem_tests::modes`, docs/modes.md) by
+/// the macrocrack rule, with its crack map and rose diagram written to
+/// `<out>/crackmap.{png,svg}` and `<out>/rose.{png,svg}`; `None` (and a note) if `meta`
+/// holds no specimen geometry (an old checkpoint) or the analysis fails. `title` heads both
+/// pictures.
+pub fn failure_pictures(
+    cracks: &[dem_core::BreakEvent],
+    meta: &LabMeta,
+    title: &str,
+    out: &std::path::Path,
+    observer: &crate::events::ObserverHandle,
+) -> Option<(dem_tests::modes::FailureMode, Option<f64>)> {
+    use dem_plot::crackmap::{CrackMap, RoseDiagram};
+    use dem_tests::modes::{analyse_microcracks, Microcrack, ModeConfig};
+    let (Some(region), Some(mean_radius)) = (meta.region, meta.mean_radius) else {
+        observer.note("no failure analysis: the checkpoint holds no specimen geometry");
+        return None;
+    };
+    let micro: Vec<Microcrack> = cracks.iter().map(Microcrack::from).collect();
+    let config = ModeConfig::default();
+    let analysis = match analyse_microcracks(&micro, &region, &meta.pore_ellipses, mean_radius, &config) {
+        Ok(a) => a,
+        Err(e) => {
+            observer.note(format!("no failure analysis: {e}"));
+            return None;
+        }
+    };
+    let map = CrackMap {
+        title: title.into(),
+        specimen: region,
+        pores: &meta.pore_ellipses,
+        cracks: &micro,
+        analysis: &analysis,
+    };
+    let rose = RoseDiagram {
+        title: format!("{title}: {}", analysis.mode.label()),
+        cracks: &micro,
+        bins: config.rose_bins,
+    };
+    observer.figure(dem_plot::plot::write_render(&map, &out.join("crackmap")));
+    observer.figure(dem_plot::plot::write_render(&rose, &out.join("rose")));
+    Some((analysis.mode, analysis.features.axial_fraction))
+}

@@ -21,6 +21,7 @@ pub mod growth;
 pub mod input;
 mod json_path;
 pub mod lab;
+pub mod lab_plus;
 pub mod material;
 pub mod modulus;
 pub mod options;

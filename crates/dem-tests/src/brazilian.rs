@@ -191,6 +191,8 @@ pub struct BrazilianRun {
     pub reference: Vec<DVec2>,
     /// Centre (m) and diameter (m) of the disk.
     pub disk: (DVec2, f64),
+    /// Platen gap at the start (m): the disk's height.
+    pub initial_gap: f64,
     /// Particles and intact bonds at the start.
     pub initial: (usize, usize),
     /// Bottom and top platen walls.
@@ -239,6 +241,7 @@ impl BrazilianRun {
             reference: world.particles().pos().to_vec(),
             initial: (world.particles().len(), world.intact_bonds()),
             disk: (centre, d),
+            initial_gap: hi.y - lo.y,
             world,
             platens,
             steps: 0,
@@ -271,7 +274,7 @@ impl BrazilianRun {
         if self.steps % c.sample_every == 0 {
             let walls = self.world.walls();
             let load = 0.5 * (walls[it].force.y - walls[ib].force.y);
-            let closure = self.disk.1 - (walls[it].p0.y - walls[ib].p0.y);
+            let closure = self.initial_gap - (walls[it].p0.y - walls[ib].p0.y);
             let t = self.world.config().thickness;
             let s = BrazilianSample {
                 step: self.steps,
