@@ -15,6 +15,7 @@ pub const STUDIES: &[(&str, &str)] = &[
     ("fig8", "Fig 8: failure-mode map over 1/Ar and p, regions A/B/C with the seed spread (studies/fig8.json)"),
     ("fig8-shear", "Fig 8 with shear-capable bonds (studies/materials/calibrated-shear.json; studies/fig8-shear.json)"),
     ("modes-blind", "Unseen full-size runs (seeds 6-9; intact, Ar = 0.5 at N = 10, 30, 50, b2 = 40 um) for the blind check of the mode readings (studies/modes-blind.json, docs/modes.md)"),
+    ("modes-grid", "Failure modes of all 305 fig11 full-scale runs (Ar = 1, 0.5, 0.2) by both readings, counted in Table 5's p ranges per Ar; crack-map galleries (studies/modes-grid.json, runs of fig11)"),
     ("modes-low-p", "Failure modes of intact and low-porosity (p < 0.01) 2 x 4 mm specimens, shear-capable bonds (studies/modes-low-p.json)"),
     ("fig9", "Fig 9: stress-strain and crack-count curves per aspect ratio (studies/fig9.json, runs of fig11)"),
     ("fig11", "Fig 11: compressive strength against pore content for Ar = 1, 0.5, 0.2 (studies/fig11.json)"),

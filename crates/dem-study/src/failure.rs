@@ -203,6 +203,43 @@ fn table5(rows: &[ModeRow], mode_of: impl Fn(&ModeRow) -> Option<String>) -> ser
     .unwrap_or_default()
 }
 
+/// Table 5's boundaries of p at Ar = 0.5 (brittle fracture below the first, axial splitting
+/// above the second).
+pub const TABLE5_BOUNDARIES: (f64, f64) = (0.0157, 0.0393);
+
+/// Per aspect ratio (and `intact`) and per range of Table 5's p boundaries, how many runs
+/// each reading gives each letter: `{ar: {range: {"runs", "rule": {A, B, C, -}, "bands": ..}}}`.
+fn counts_in_paper_ranges(rows: &[ModeRow]) -> serde_json::Value {
+    type Counts = BTreeMap<String, usize>;
+    let mut t: BTreeMap<String, BTreeMap<&str, (usize, Counts, Counts)>> = BTreeMap::new();
+    let (lo, hi) = TABLE5_BOUNDARIES;
+    for r in rows {
+        let (ar, range) = match r.paper_count {
+            0 => ("intact".to_string(), "intact"),
+            _ if r.p < lo => (format!("{}", r.aspect_ratio), "1: p < 0.0157"),
+            _ if r.p < hi => (format!("{}", r.aspect_ratio), "2: 0.0157-0.0393"),
+            _ => (format!("{}", r.aspect_ratio), "3: p > 0.0393"),
+        };
+        let e = t.entry(ar).or_default().entry(range).or_default();
+        e.0 += 1;
+        *e.1.entry(r.mode.clone()).or_default() += 1;
+        *e.2.entry(r.band_mode.clone().unwrap_or_else(|| "-".into())).or_default() += 1;
+    }
+    let out: BTreeMap<String, BTreeMap<&str, serde_json::Value>> = t
+        .into_iter()
+        .map(|(ar, m)| {
+            let m = m
+                .into_iter()
+                .map(|(k, (n, rule, bands))| {
+                    (k, serde_json::json!({"runs": n, "rule": rule, "bands": bands}))
+                })
+                .collect();
+            (ar, m)
+        })
+        .collect();
+    serde_json::to_value(out).unwrap_or_default()
+}
+
 /// The mode name of a region letter.
 fn letter_label(letter: &str) -> &'static str {
     [FailureMode::BrittleFracture, FailureMode::TensileShearMix, FailureMode::AxialSplitting]
@@ -229,7 +266,7 @@ fn write_outputs(
         "rule": "docs/modes.md", "settings": ModeConfig::default(), "band_settings": BandConfig::default(),
         "points": rows, "table5": table5(rows, |r| Some(r.mode_label.clone())),
         "table5_bands": table5(rows, |r| r.band_mode.as_deref().map(|m| letter_label(m).to_string())),
-        "confusion": confusion(rows), "extra": extra,
+        "paper_ranges": counts_in_paper_ranges(rows), "confusion": confusion(rows), "extra": extra,
     });
     crate::provenance::write_summary(dir, summary)?;
     opts.observer.send(crate::events::StudyEvent::Table(csv.to_string()));

@@ -338,8 +338,8 @@ mod tests {
     /// Every record of the full-scale strength folder against the digests of its version 1
     /// records, taken before the upgrade (`studies/results/<folder>.v1-digests.json`, by
     /// `examples/record_digests.rs`): each record, upgraded or not, equals its old self in
-    /// every old field. Returns how many are upgraded (version 2).
-    fn upgraded_records_against_old_digests(folder: &Path, digests: &Path) -> usize {
+    /// every old field. Returns how many are upgraded (version 2) and how many there are.
+    fn upgraded_records_against_old_digests(folder: &Path, digests: &Path) -> (usize, usize) {
         let text = std::fs::read_to_string(digests).unwrap();
         let old: std::collections::BTreeMap<String, FieldDigest> = serde_json::from_str(&text).unwrap();
         let mut upgraded = 0;
@@ -349,19 +349,19 @@ mod tests {
             assert_eq!(&now, digest, "{id}: an old field changed");
             upgraded += usize::from(record_version(&path) == Some(2));
         }
-        upgraded
+        (upgraded, old.len())
     }
 
     #[test]
     fn upgraded_full_scale_records_equal_the_old_ones_in_every_old_field() {
         let root = crate::project_root().join(DEFAULT_DIR);
         let folder = root.join("pore-ucs-full-09cf480e5e6a3177");
-        let upgraded = upgraded_records_against_old_digests(
+        let (upgraded, all) = upgraded_records_against_old_digests(
             &folder,
             &root.join("pore-ucs-full-09cf480e5e6a3177.v1-digests.json"),
         );
-        // The fig7 runs are upgraded first; every upgraded record keeps cracks and fields.
-        assert!(upgraded >= 20, "{upgraded} upgraded records");
+        // All 330 full-scale records are recomputed at version 2 (cracks and fields kept).
+        assert_eq!((upgraded, all), (330, 330), "{upgraded} of {all} records upgraded");
         let r: Record<crate::strength_run::StrengthRun> =
             read_record(&folder.join("s1-ar0.5-n30-b30-d1013070.json")).unwrap();
         assert!(r.run.is_complete());
