@@ -1098,4 +1098,32 @@ mod tests {
             .to_string();
         assert!(e.contains("levels") && e.contains(&study.baseline), "{e}");
     }
+
+    #[test]
+    fn the_committed_records_redraw_the_levels_without_computing_a_run() {
+        let file = crate::project_root().join("studies/modes-sensitivity.json");
+        let study = SensitivityStudy::load(&file).unwrap();
+        let out = std::env::temp_dir().join(format!("dem-study-sens-{}", std::process::id()));
+        let opts = StudyOptions {
+            levels: Some(vec!["today".into(), "cohesion-2-trial".into()]),
+            merge: true,
+            ..StudyOptions::local("full", None, 2)
+        };
+        run(&study, &opts, &file, &out, &out.join("modes-sensitivity")).unwrap();
+        let text = std::fs::read_to_string(out.join("modes-sensitivity/summary.json")).unwrap();
+        let v: serde_json::Value = serde_json::from_str(&text).unwrap();
+        let levels = v["levels"].as_array().unwrap();
+        assert_eq!(
+            (levels[0]["runs_found"].as_u64(), levels[0]["runs_expected"].as_u64()),
+            (Some(35), Some(35))
+        );
+        assert_eq!(levels[1]["runs_found"].as_u64(), Some(5));
+        // Today's intact runs are fig11's: 1998 MPa, as docs/validation.md gives it.
+        let ucs = levels[0]["intact_ucs_mpa"][0].as_f64().unwrap();
+        assert!((ucs - 1998.0).abs() < 1.0, "{ucs}");
+        // With levels left out the choice stays open.
+        assert!(v["selection"]["chosen"].is_null(), "{}", v["selection"]);
+        assert!(out.join("modes-sensitivity/table.md").is_file());
+        let _ = std::fs::remove_dir_all(&out);
+    }
 }
