@@ -24,7 +24,7 @@ use std::time::Instant;
 /// chunks of at most [`STEP_CHUNK`], calling `progress(sample)` after each chunk that
 /// recorded a sample and checking for signals after each chunk. Adds the wall-clock time to
 /// `seconds`. Returns whether the run is done.
-fn drive<R: LabRun + Send>(
+pub(crate) fn drive<R: LabRun + Send>(
     py: Python<'_>,
     run: &mut R,
     stepper: &mut Stepper,

@@ -8,6 +8,7 @@
 mod arrays;
 mod errors;
 mod lab;
+mod lab_plus;
 mod material;
 mod specimen;
 mod stepping;
@@ -39,5 +40,8 @@ fn _native(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(lab::ucs, m)?)?;
     m.add_function(wrap_pyfunction!(lab::three_point_bend, m)?)?;
     m.add_function(wrap_pyfunction!(lab::senb, m)?)?;
+    m.add_function(wrap_pyfunction!(lab_plus::biaxial, m)?)?;
+    m.add_function(wrap_pyfunction!(lab_plus::brazilian, m)?)?;
+    m.add_function(wrap_pyfunction!(lab_plus::tension, m)?)?;
     Ok(())
 }

@@ -179,3 +179,23 @@ def test_bending_runs_in_parts():
     r = t.result()
     assert r.load.dtype == np.float64 and r.deflection.shape == r.load.shape
     assert r.fracture_toughness is None
+
+
+def test_biaxial_brazilian_and_tension(small):
+    # Confined compression: the sides hold sigma_3 and the specimen is stronger than in UCS.
+    free = ceramdem.ucs(small)
+    r = ceramdem.biaxial(small, 50e6)
+    assert r["stop"] == "PostPeak" and r["confining_steps"] > 0
+    assert len(r["lateral_stress"]) == len(r["samples"])
+    assert r["properties"]["peak_stress"] > free.ucs
+    # A disk cut from the specimen's middle, and a bar pulled apart.
+    b = ceramdem.brazilian(small, 0.5e-3)
+    assert b["tensile_strength"] > 0 and b["peak_load"] > 0
+    assert isinstance(b["split_through_centre"], bool)
+    t = ceramdem.tension(small)
+    assert t["tensile_strength"] > 0 and t["youngs_modulus"] > 0
+    # Bad input names the field.
+    with pytest.raises(ValueError, match="confinement.stress"):
+        ceramdem.biaxial(small, -1.0)
+    with pytest.raises(ValueError, match="diameter"):
+        ceramdem.brazilian(small, 5e-3)

@@ -48,6 +48,10 @@ def test_progress_reports_every_sample(porous):
 
 def test_sigint_interrupts_a_long_world_run(small):
     w = small.world
+    # A process started in the background by a non-interactive shell inherits SIGINT as
+    # ignored, and Python then installs no KeyboardInterrupt handler: install it here, so
+    # that the test does not step for hours under `nohup ... &`.
+    previous = signal.signal(signal.SIGINT, signal.default_int_handler)
     timer = threading.Timer(0.3, os.kill, (os.getpid(), signal.SIGINT))
     t0 = time.perf_counter()
     timer.start()
@@ -56,6 +60,7 @@ def test_sigint_interrupts_a_long_world_run(small):
             w.step(10**9)  # hours of stepping unless interrupted
     finally:
         timer.cancel()
+        signal.signal(signal.SIGINT, previous)
     assert time.perf_counter() - t0 < 10.0
     assert w.step_count > 0
     w.check()

@@ -7,7 +7,7 @@ thickness at the default t = 1 m), angles rad. Arrays are numpy float64 (vectors
 """
 
 from os import PathLike
-from typing import Callable, Optional, Sequence, Tuple, Union
+from typing import Any, Callable, Dict, Optional, Sequence, Tuple, Union
 
 import numpy as np
 import numpy.typing as npt
@@ -322,3 +322,25 @@ class World:
     def load(path: _Path) -> World: ...
     def write_vtk(self, directory: _Path, stem: str = "snapshot", ascii: bool = False) -> list[str]: ...
     def copy(self) -> World: ...
+
+def biaxial(specimen: Specimen, confinement: float, *, platen_speed: float = 0.25,
+            elastic_factor: Optional[float] = None, platen_friction: float = 0.0,
+            sample_every: int = 100, relaxation: float = 0.5, max_speed: Optional[float] = None,
+            progress: Optional[Callable[[float], object]] = None) -> Dict[str, Any]:
+    """Confined compression at sigma_3 = `confinement` (Pa) with servo side walls; the UCS
+    result as a dict (Pa, m/s), with `lateral_stress` per sample."""
+    ...
+
+def brazilian(specimen: Specimen, diameter: float, *, platen_speed: float = 0.05,
+              platen_friction: float = 0.0, sample_every: int = 100, drop_fraction: float = 0.5,
+              progress: Optional[Callable[[float], object]] = None) -> Dict[str, Any]:
+    """Brazilian test of a `diameter` (m) disk cut from `specimen`: `tensile_strength` =
+    2 P / (pi D t) (Pa), `peak_load` (N), `split_through_centre`."""
+    ...
+
+def tension(specimen: Specimen, *, grip_speed: float = 0.05, grip_fraction: float = 0.1,
+            sample_every: int = 100, drop_fraction: float = 0.5,
+            progress: Optional[Callable[[float], object]] = None) -> Dict[str, Any]:
+    """Direct tension between clamped end layers: `tensile_strength` (Pa) and
+    `youngs_modulus` (Pa, over 10-50 % of the peak)."""
+    ...
