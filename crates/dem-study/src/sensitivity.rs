@@ -914,8 +914,8 @@ fn write_outputs(
     Ok(())
 }
 
-/// The mean mode index (A 0, B 1, C 2) of each setting, one line per level with all its
-/// settings, the paper's as crosses.
+/// The mean mode index (A 0, B 1, C 2) of each setting, one series of marks per level with
+/// all its settings, the paper's as crosses.
 fn mode_figure(study: &SensitivityStudy, levels: &[LevelSummary], reading: Reading) -> Figure {
     let n = study.settings.len();
     let paper = Series {
@@ -944,7 +944,8 @@ fn mode_figure(study: &SensitivityStudy, levels: &[LevelSummary], reading: Readi
                 (read > 0).then(|| ((i + 1) as f64, (c[1] + 2 * c[2]) as f64 / read as f64, 0.0))
             })
             .collect();
-        series.push(Series { label: l.name.clone(), points, kind: Kind::Line, colour: k % 5 });
+        // Marks, not lines: the settings are categories (Table 5's line, then Fig 7's pair).
+        series.push(Series { label: l.name.clone(), points, kind: Kind::OpenMarks, colour: k % 5 });
     }
     let names: Vec<String> =
         study.settings.iter().enumerate().map(|(i, s)| format!("{} {}", i + 1, s.name)).collect();
@@ -960,7 +961,8 @@ fn mode_figure(study: &SensitivityStudy, levels: &[LevelSummary], reading: Readi
         x_label: format!("setting: {}", names.join(", ")),
         y_label: "mean mode index".into(),
         x_range: (0.5, n as f64 + 0.5),
-        y_range: (-0.1, 2.1),
+        // Room above 2 for the legend.
+        y_range: (-0.1, 2.8),
         series,
     }
 }
