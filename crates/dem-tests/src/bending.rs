@@ -352,15 +352,7 @@ impl BendRun {
     /// Validates the settings, notches a copy of the beam and places supports and pin.
     pub fn new(assembly: &Assembly, config: &BendConfig) -> Result<BendRun> {
         config.validate()?;
-        let mut world = assembly.world.clone();
-        if world.particles().is_empty() {
-            return Err(LabError::Specimen("the beam has no particles".into()));
-        }
-        let mut cfg = *world.config();
-        cfg.damping = config.damping;
-        world.set_config(cfg)?;
-        world.clear_walls();
-        world.reset_history();
+        let mut world = crate::specimen::test_world(&assembly.world, config.damping, "the beam")?;
         let (lo, hi) = extent(&world);
         let (length, depth) = (hi.x - lo.x, hi.y - lo.y);
         if config.span >= length {

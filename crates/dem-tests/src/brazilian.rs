@@ -217,21 +217,13 @@ impl BrazilianRun {
     /// its top and bottom.
     pub fn new(disk: &Assembly, config: &BrazilianConfig) -> Result<BrazilianRun> {
         config.validate()?;
-        let mut world = disk.world.clone();
-        if world.particles().is_empty() {
-            return Err(LabError::Specimen("the disk has no particles".into()));
-        }
-        let mut cfg = *world.config();
-        cfg.damping = config.damping;
-        world.set_config(cfg)?;
-        world.clear_walls();
-        world.reset_history();
+        let mut world = crate::specimen::test_world(&disk.world, config.damping, "the disk")?;
         let (lo, hi) = crate::specimen::extent(&world);
         let (centre, d) = (0.5 * (lo + hi), (hi.y - lo.y).max(hi.x - lo.x));
-        let half = d;
-        let bottom = Wall::segment(DVec2::new(centre.x - half, lo.y), DVec2::new(centre.x + half, lo.y))?
+        // Platens a diameter to each side of the centre.
+        let bottom = Wall::segment(DVec2::new(centre.x - d, lo.y), DVec2::new(centre.x + d, lo.y))?
             .with_friction(config.platen_friction)?;
-        let top = Wall::segment(DVec2::new(centre.x + half, hi.y), DVec2::new(centre.x - half, hi.y))?
+        let top = Wall::segment(DVec2::new(centre.x + d, hi.y), DVec2::new(centre.x - d, hi.y))?
             .with_friction(config.platen_friction)?;
         let platens = (world.add_wall(bottom)?, world.add_wall(top)?);
         let area = std::f64::consts::PI * 0.25 * d * d;

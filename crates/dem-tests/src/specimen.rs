@@ -21,6 +21,21 @@ pub fn mean_density(world: &World, width: f64, height: f64) -> f64 {
     mass / (width * height * world.config().thickness)
 }
 
+/// A copy of `world` ready for a lab test: not empty (else an error naming `what`, e.g. "the
+/// specimen"), the test's damping set, no walls, and the contact history and clock reset.
+pub fn test_world(world: &World, damping: dem_core::DampingParams, what: &str) -> crate::Result<World> {
+    let mut world = world.clone();
+    if world.particles().is_empty() {
+        return Err(crate::LabError::Specimen(format!("{what} has no particles")));
+    }
+    let mut cfg = *world.config();
+    cfg.damping = damping;
+    world.set_config(cfg)?;
+    world.clear_walls();
+    world.reset_history();
+    Ok(world)
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;

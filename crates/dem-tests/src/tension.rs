@@ -157,15 +157,7 @@ impl TensionRun {
     /// Prepares the test on a copy of `assembly`'s world: grips clamped, at rest.
     pub fn new(assembly: &Assembly, config: &TensionConfig) -> Result<TensionRun> {
         config.validate()?;
-        let mut world = assembly.world.clone();
-        if world.particles().is_empty() {
-            return Err(LabError::Specimen("the specimen has no particles".into()));
-        }
-        let mut cfg = *world.config();
-        cfg.damping = config.damping;
-        world.set_config(cfg)?;
-        world.clear_walls();
-        world.reset_history();
+        let mut world = crate::specimen::test_world(&assembly.world, config.damping, "the specimen")?;
         let (lo, hi) = extent(&world);
         let (w, h) = (hi.x - lo.x, hi.y - lo.y);
         let depth = config.grip_fraction * h;

@@ -397,15 +397,7 @@ impl UcsRun {
     /// Prepares a UCS test on a copy of `assembly`'s world: platens added, gauges chosen.
     pub fn new(assembly: &Assembly, config: &UcsConfig) -> Result<UcsRun> {
         config.validate()?;
-        let mut world = assembly.world.clone();
-        if world.particles().is_empty() {
-            return Err(LabError::Specimen("the specimen has no particles".into()));
-        }
-        let mut cfg = *world.config();
-        cfg.damping = config.damping;
-        world.set_config(cfg)?;
-        world.clear_walls();
-        world.reset_history();
+        let mut world = crate::specimen::test_world(&assembly.world, config.damping, "the specimen")?;
 
         let (lo, hi) = extent(&world);
         let p = world.particles();
