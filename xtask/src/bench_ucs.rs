@@ -14,8 +14,8 @@ use std::time::Instant;
 /// Arguments of `cargo xtask bench ucs`.
 #[derive(Args, Debug)]
 pub struct UcsBenchArgs {
-    /// Resolution factor F (1 = the paper's ~67k disks).
-    #[arg(long, default_value_t = 1.0)]
+    /// Coarsening F: radii times F (1 = paper, larger is coarser; old name --resolution).
+    #[arg(long = "coarsening", alias = "resolution", default_value_t = 1.0)]
     resolution: f64,
     /// Seed of the specimen.
     #[arg(long, default_value_t = 1)]

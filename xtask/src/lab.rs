@@ -81,8 +81,8 @@ pub struct LabArgs {
     /// `set.json` of `cargo xtask calibrate`).
     #[arg(long, default_value = "table2")]
     material: String,
-    /// Resolution factor F (1 = paper).
-    #[arg(long, default_value_t = 1.0)]
+    /// Coarsening F: radii times F (1 = paper, larger is coarser; old name --resolution).
+    #[arg(long = "coarsening", alias = "resolution", default_value_t = 1.0)]
     resolution: f64,
     /// Seed of the specimen (and of the pores).
     #[arg(long, default_value_t = 1)]

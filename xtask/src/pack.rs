@@ -16,8 +16,8 @@ pub struct PackArgs {
     /// Specimen height (m).
     #[arg(long, default_value_t = 4e-3)]
     height: f64,
-    /// Resolution factor F multiplying every radius (1 = paper, 4 = ~16x coarser).
-    #[arg(long, default_value_t = 1.0)]
+    /// Coarsening F: radii times F (1 = paper, larger is coarser; old name --resolution).
+    #[arg(long = "coarsening", alias = "resolution", default_value_t = 1.0)]
     resolution: f64,
     /// Seed of the radius draw and placement.
     #[arg(long, default_value_t = 1)]

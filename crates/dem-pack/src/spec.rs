@@ -92,7 +92,10 @@ pub struct PackSpec {
     pub radius_ratio: f64,
     /// Radius distribution between `r_min` and `n r_min`.
     pub distribution: RadiusDistribution,
-    /// Resolution factor `F` multiplying every radius (-); 1 is the paper, 4 a ~16x coarser preview.
+    /// Coarsening `F` multiplying every radius (-); 1 is the paper, 4 a ~16x coarser preview
+    /// (larger is coarser). Files may call it `coarsening` or `resolution`; the field keeps
+    /// its old name so that serialised specs, and the fingerprints made from them, stay the same.
+    #[serde(alias = "coarsening")]
     pub resolution: f64,
     /// Target 2D porosity `1 - sum(pi R^2) / A` (-); Table 2: 0.16.
     pub porosity: f64,

@@ -122,8 +122,8 @@ pub struct Level {
     /// Material (as a study's `material`, relative to this file's folder).
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub material: Option<String>,
-    /// Resolution factor F (radii multiplied by F).
-    #[serde(default, skip_serializing_if = "Option::is_none")]
+    /// Coarsening F (radii multiplied by F); `coarsening` or `resolution` in the file.
+    #[serde(default, skip_serializing_if = "Option::is_none", alias = "coarsening")]
     pub resolution: Option<f64>,
     /// Seeds, in place of the base scale's.
     #[serde(default, skip_serializing_if = "Option::is_none")]

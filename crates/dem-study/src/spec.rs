@@ -14,7 +14,9 @@ pub struct SpecimenSpec {
     pub width: f64,
     /// Height (m).
     pub height: f64,
-    /// Resolution factor F (radii multiplied by F).
+    /// Coarsening F (radii multiplied by F; larger is coarser). Study files may call it
+    /// `coarsening` or by its old name `resolution`.
+    #[serde(alias = "coarsening")]
     pub resolution: f64,
 }
 

@@ -26,7 +26,8 @@ use std::path::Path;
 #[derive(Debug, Clone, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct Table1Scale {
-    /// Resolution factor F.
+    /// Coarsening F (radii multiplied by F); `coarsening` or `resolution` in the file.
+    #[serde(alias = "coarsening")]
     pub resolution: f64,
     /// Seeds.
     pub seeds: Vec<u64>,
