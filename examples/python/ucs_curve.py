@@ -1,7 +1,7 @@
 """A UCS test of a porous SiC specimen from Python.
 
-Packs the pore studies' quick specimen (1 x 2 mm at resolution 2: radii 9-13.5 um, so a
-b2 = 40 um pore spans several particles; at resolution 4 it would span about two), carves 20
+Packs the pore studies' quick specimen (1 x 2 mm at coarsening 2: radii 9-13.5 um, so a
+b2 = 40 um pore spans several particles; at coarsening 4 it would span about two), carves 20
 random elliptical pores of aspect ratio 0.5 (Table 4's b2 = 40 um), runs uniaxial compression
 to 80 % past the peak at the quick scale's 0.125 m/s (the paper scale's strain rate; at
 0.25 m/s this specimen reads its UCS a few per cent high), prints E, nu and the strength,
@@ -20,7 +20,7 @@ import ceramdem
 
 def main() -> None:
     t0 = time.perf_counter()
-    specimen = ceramdem.pack(width=1e-3, height=2e-3, resolution=2.0, seed=1)
+    specimen = ceramdem.pack(width=1e-3, height=2e-3, coarsening=2.0, seed=1)
     # As the pore studies: pores at least two smallest radii apart, centres in the specimen.
     min_gap = 2 * specimen.world.radii.min()
     pores = ceramdem.place_pores(specimen, 20, 0.5, b2=40e-6, seed=1, overlap="reject", min_gap=min_gap)

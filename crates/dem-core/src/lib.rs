@@ -57,7 +57,7 @@
 //! | [`kinematics`] | contact frames and relative motion, shared by both laws |
 //! | [`bonded_lattice`], [`LatticeSpec`], [`shake`] | a bonded block on a jittered triangular lattice (benchmarks, examples, tests) |
 //! | [`grid`] | the cell hash |
-//! | [`measure`], [`particle_stress`] | average stress of a region, fabric, coordination, unbalanced force; [`measure::Tensor2`] |
+//! | [`measure`], [`particle_stress`], [`contact_forces`] | average stress of a region, fabric, coordination, unbalanced force; [`measure::Tensor2`]; per-particle stress; contact forces |
 //! | [`vtk`], [`files`] | ParaView snapshots; atomic, checksummed files |
 //!
 //! Inside, the step pipeline has one module per stage: the pair loop (`interactions`, its
@@ -67,6 +67,7 @@
 pub mod bond;
 mod bond_record;
 pub mod contact;
+pub mod contact_forces;
 mod error;
 pub mod files;
 mod fire;

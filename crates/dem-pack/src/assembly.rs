@@ -74,6 +74,63 @@ pub const ASSEMBLY_FORMAT: &str = "ceramdem-assembly";
 pub const ASSEMBLY_VERSION: u32 = 1;
 
 impl Assembly {
+    /// A specimen from a world built elsewhere (one's own positions, radii and bonds): the
+    /// specimen rectangle `specimen` (m) and the resolution factor the material's bond gap
+    /// is scaled by (1 for the paper's radii). The report is measured from the world as it
+    /// is: porosity over `specimen`, contacts of its current pair list (none for a world
+    /// never stepped), bonds per particle, and as floaters the particles with fewer than 3
+    /// intact bonds; no genesis stages, seed 0. An error for a world with walls (the tests
+    /// add their own platens), without particles, with a particle centre outside
+    /// `specimen`, or for a resolution factor that is not positive.
+    pub fn from_world(world: World, specimen: Rect, resolution: f64) -> Result<Assembly> {
+        let invalid = |field: &'static str, value: f64, allowed: &str| PackError::InvalidParameter {
+            field,
+            value,
+            allowed: allowed.to_string(),
+        };
+        if !(resolution.is_finite() && resolution > 0.0) {
+            return Err(invalid("resolution", resolution, "> 0 (the factor the radii were multiplied by)"));
+        }
+        if !world.walls().is_empty() {
+            return Err(invalid(
+                "world.walls",
+                world.walls().len() as f64,
+                "0 (a specimen's world has no walls: the tests add their own platens)",
+            ));
+        }
+        let p = world.particles();
+        if p.is_empty() {
+            return Err(invalid("world.particles", 0.0, ">= 1"));
+        }
+        if let Some(k) = (0..p.len()).find(|&k| !specimen.contains(p.pos()[k])) {
+            return Err(invalid("particle centre index", k as f64, "centres inside the specimen rectangle"));
+        }
+        let n = p.len() as f64;
+        let mut bonds_of = vec![0u32; p.len()];
+        for b in world.bonds().iter().filter(|b| !b.broken) {
+            bonds_of[b.i as usize] += 1;
+            bonds_of[b.j as usize] += 1;
+        }
+        let contacts: u32 = dem_core::measure::contacts_per_particle(&world).iter().sum();
+        let report = GenesisReport {
+            particles: p.len(),
+            bonds: world.intact_bonds(),
+            porosity: 1.0 - p.solid_area() / specimen.area(),
+            coordination_contacts: contacts as f64 / n,
+            bonds_per_particle: 2.0 * world.intact_bonds() as f64 / n,
+            floater_fraction: bonds_of.iter().filter(|&&b| b < 3).count() as f64 / n,
+            fabric_anisotropy: dem_core::measure::fabric(&world, true).anisotropy,
+            installed_stress_pa: 0.0,
+            residual_mean_stress_pa: dem_core::measure::average_stress(&world, &specimen).mean(),
+            radius_range: (p.min_radius(), p.max_radius()),
+            seconds: 0.0,
+            seed: 0,
+            resolution,
+            stages: Vec::new(),
+        };
+        Ok(Assembly { world, specimen, report })
+    }
+
     /// Gives the specimen another material (the micro-parameters of a calibration, say),
     /// keeping its strains (`World::set_material_keeping_strains`). `material.bond_gap` is at
     /// resolution 1, like a [`crate::PackSpec`]'s: scaled by the specimen's resolution, a gap

@@ -52,6 +52,20 @@ pub(crate) fn read_vec2s(field: &str, a: &PyArrayLike2<'_, f64, AllowTypeChange>
     Ok(v.rows().into_iter().map(|r| DVec2::new(r[0], r[1])).collect())
 }
 
+/// Disk centres `positions` (n, 2) and `radii` (n,), their lengths checked against each
+/// other (an error naming `radii.shape[0]`).
+pub(crate) fn read_disks(
+    positions: &PyArrayLike2<'_, f64, AllowTypeChange>,
+    radii: &PyArrayLike1<'_, f64, AllowTypeChange>,
+) -> PyResult<(Vec<DVec2>, Vec<f64>)> {
+    let pos = read_vec2s("positions", positions)?;
+    let r = read_f64s(radii);
+    if r.len() != pos.len() {
+        return Err(invalid("radii.shape[0]", r.len(), &format!("{} (one radius per position)", pos.len())));
+    }
+    Ok((pos, r))
+}
+
 /// A 1-D array-like as a vector.
 pub(crate) fn read_f64s(a: &PyArrayLike1<'_, f64, AllowTypeChange>) -> Vec<f64> {
     a.as_array().iter().copied().collect()

@@ -9,7 +9,7 @@ use crate::errors::{invalid, OrRaise};
 use crate::specimen::PySpecimen;
 use crate::stepping::{crack_modes, STEP_CHUNK};
 use crate::world::PyWorld;
-use dem_core::{BreakEvent, DampingParams, Rect, Stepper};
+use dem_core::{BreakEvent, DVec2, DampingParams, Rect, Stepper};
 use dem_defects::Ellipse;
 use dem_tests::bending::{BendConfig, BendResult, BendRun, NotchShape};
 use dem_tests::loading::AdaptiveLoading;
@@ -173,13 +173,17 @@ fn ucs_config(
 /// interrupted (Ctrl-C or an exception from `progress`) and continued: the state stays
 /// consistent after every step.
 ///
-/// Options (SI units): `platen_speed` (m/s, each platen), `elastic_factor` (speed multiplier
-/// until the first bond break; default the validated 8, or 4 for a specimen with pores; 1 =
-/// constant speed), `ramp_steps`, `sample_every` (steps between samples), `platen_friction`,
-/// `post_peak_fraction` (stop below this fraction of the peak; paper 0.8), `strain_cap`,
-/// `stop_strain` (stop at this strain instead: elastic runs), `modulus_window`
-/// (`("peak_fraction", 0.1, 0.5)` or `("strain", lo, hi)`, where E and nu are fitted),
-/// `damage_allowance`, `max_steps`, `local_damping`. Raises `ValueError` naming a bad option.
+/// Options (SI units): `platen_speed` (m/s, each platen), `elastic_factor` (-, the speed
+/// multiplier until the first bond break; default the validated 8, or 4 for a specimen with
+/// pores; 1 = constant speed), `ramp_steps` (steps of the start-up ramp), `sample_every`
+/// (steps between samples), `platen_friction` (-, the platens' friction coefficient),
+/// `post_peak_fraction` (-, stop below this fraction of the peak; paper 0.8), `strain_cap`
+/// (-, stop at this axial strain at the latest), `stop_strain` (-, stop at this strain
+/// instead: elastic runs), `modulus_window` (-, `("peak_fraction", lo, hi)` with lo, hi as
+/// fractions of the peak, default (0.1, 0.5), or `("strain", lo, hi)` with axial strains
+/// (-): where E and nu are fitted), `damage_allowance` (-, the share of bonds that may break
+/// before the fit window ends), `max_steps` (steps at most), `local_damping` (-, PFC's local
+/// damping alpha in [0, 1)). Raises `ValueError` naming a bad option.
 #[pyclass(module = "ceramdem", name = "UcsTest")]
 pub struct PyUcsTest {
     run: UcsRun,
@@ -275,9 +279,21 @@ impl PyUcsTest {
 }
 
 /// Runs a UCS test of `specimen` to its end (the specimen is not changed) and returns the
-/// `UcsResult`. Options as `UcsTest`; `progress(UcsSample)` is called after every sample.
-/// The GIL is released while stepping; Ctrl-C raises `KeyboardInterrupt` (use `UcsTest` to
-/// continue an interrupted run).
+/// `UcsResult`; `progress(UcsSample)` is called after every sample. The GIL is released
+/// while stepping; Ctrl-C raises `KeyboardInterrupt` (use `UcsTest` to continue an
+/// interrupted run).
+///
+/// Options (SI units): `platen_speed` (m/s, each platen), `elastic_factor` (-, the speed
+/// multiplier until the first bond break; default the validated 8, or 4 for a specimen with
+/// pores; 1 = constant speed), `ramp_steps` (steps of the start-up ramp), `sample_every`
+/// (steps between samples), `platen_friction` (-, the platens' friction coefficient),
+/// `post_peak_fraction` (-, stop below this fraction of the peak; paper 0.8), `strain_cap`
+/// (-, stop at this axial strain at the latest), `stop_strain` (-, stop at this strain
+/// instead: elastic runs), `modulus_window` (-, `("peak_fraction", lo, hi)` with lo, hi as
+/// fractions of the peak, default (0.1, 0.5), or `("strain", lo, hi)` with axial strains
+/// (-): where E and nu are fitted), `damage_allowance` (-, the share of bonds that may break
+/// before the fit window ends), `max_steps` (steps at most), `local_damping` (-, PFC's local
+/// damping alpha in [0, 1)).
 #[pyfunction]
 #[pyo3(signature = (specimen, *, platen_speed=0.25, elastic_factor=None, ramp_steps=1000, sample_every=100, platen_friction=0.0, post_peak_fraction=0.8, strain_cap=0.02, stop_strain=None, modulus_window=None, damage_allowance=0.0, max_steps=5_000_000, local_damping=0.7, progress=None))]
 #[allow(clippy::too_many_arguments)]
@@ -315,6 +331,17 @@ pub fn ucs(
     )?;
     t.run(py, None, progress)?;
     Ok(UcsResultPy::new(t.run.finish(t.seconds).0, t.ctx))
+}
+
+/// Parses the JSON of a result's `to_json()`; a `ValueError` naming `what` otherwise.
+fn parse_json<T: serde::de::DeserializeOwned>(text: &str, what: &str) -> PyResult<T> {
+    serde_json::from_str(text).map_err(|e| {
+        invalid(
+            "text",
+            format!("<{} characters>", text.len()),
+            &format!("the JSON of {what}.to_json() ({e})"),
+        )
+    })
 }
 
 /// Failure mode of a finished compression test: label, region letter, axial fraction.
@@ -504,6 +531,22 @@ impl UcsResultPy {
     fn to_json(&self) -> PyResult<String> {
         serde_json::to_string(&self.r).map_err(|e| pyo3::exceptions::PyValueError::new_err(e.to_string()))
     }
+    /// A result from the text of `to_json()` (every float exact). The failure mode needs
+    /// the specimen's geometry and pores, which the text does not hold: pass the `specimen`
+    /// the test ran on to have `failure_mode` again, otherwise it is `None`. Raises
+    /// `ValueError` for text that is not a `UcsResult`.
+    #[staticmethod]
+    #[pyo3(signature = (text, specimen=None))]
+    fn from_json(text: &str, specimen: Option<PyRef<'_, PySpecimen>>) -> PyResult<Self> {
+        let r: UcsResult = parse_json(text, "UcsResult")?;
+        let ctx = match specimen {
+            Some(s) => Context::of(&s),
+            None => {
+                Context { region: Rect::new(DVec2::ZERO, DVec2::ONE), pores: Vec::new(), mean_radius: 0.0 }
+            }
+        };
+        Ok(UcsResultPy::new(r, ctx))
+    }
     /// The derived properties as a dict (SI units).
     fn properties<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyAny>> {
         to_python(py, &self.r.properties)
@@ -608,10 +651,13 @@ fn bend_config(
 ///
 /// Options (SI units): `notch_depth` (m, 0 = plain 3PB), `notch_width` (m, 0 = two mean
 /// particle diameters), `notch_shape` ('slot': particles deleted; 'crack': bonds cut along
-/// the mid-span line), `span` (m), `pin_speed` (m/s), `elastic_factor` (default the
-/// validated 16 with a rewind; 1 = constant speed), `ramp_steps`, `sample_every`,
-/// `contact_friction`, `post_peak_fraction`, `deflection_cap` (pin travel over the depth),
-/// `max_steps`, `local_damping`.
+/// the mid-span line), `span` (m), `pin_speed` (m/s), `elastic_factor` (-, the speed
+/// multiplier until the first break; default the validated 16 with a rewind; 1 = constant
+/// speed), `ramp_steps` (steps of the start-up ramp), `sample_every` (steps between
+/// samples), `contact_friction` (-, friction coefficient of the pin and supports),
+/// `post_peak_fraction` (-, stop below this fraction of the peak load), `deflection_cap`
+/// (-, pin travel over the beam depth at the latest), `max_steps` (steps at most),
+/// `local_damping` (-, PFC's local damping alpha in [0, 1)).
 #[pyclass(module = "ceramdem", name = "BendTest")]
 pub struct PyBendTest {
     run: BendRun,
@@ -740,7 +786,12 @@ fn run_bend(
 }
 
 /// Runs a three-point bending test of the beam `specimen` to its end and returns the
-/// `BendResult` (bending strength). Options as `BendTest` (no notch).
+/// `BendResult` (bending strength). Options (SI units) as `BendTest`, without the notch:
+/// `span` (m, between the supports), `pin_speed` (m/s), `elastic_factor` (-, the speed
+/// multiplier until the first break; default 16 with a rewind), `ramp_steps`,
+/// `sample_every` (steps), `contact_friction` (-, pin and supports), `post_peak_fraction`
+/// (-, of the peak load), `deflection_cap` (-, pin travel over the depth), `max_steps`,
+/// `local_damping` (-, alpha in [0, 1)).
 #[pyfunction]
 #[pyo3(signature = (specimen, *, span=3e-3, pin_speed=0.05, elastic_factor=None, ramp_steps=1000, sample_every=100, contact_friction=0.0, post_peak_fraction=0.8, deflection_cap=0.05, max_steps=20_000_000, local_damping=0.7, progress=None))]
 #[allow(clippy::too_many_arguments)]
@@ -779,9 +830,14 @@ pub fn three_point_bend(
     )
 }
 
-/// Runs a single-edge-notched-beam test (notch `notch_depth` m at mid-span, the paper's
-/// 0.375 mm by default) and returns the `BendResult` with the fracture toughness K_IC
-/// (ASTM E399). Options as `BendTest`.
+/// Runs a single-edge-notched-beam test and returns the `BendResult` with the fracture
+/// toughness K_IC (ASTM E399). Options (SI units) as `BendTest`: `notch_depth` (m, at
+/// mid-span; the paper's 0.375 mm by default), `notch_width` (m, 0 = two mean particle
+/// diameters), `notch_shape` ('slot' or 'crack'), `span` (m), `pin_speed` (m/s),
+/// `elastic_factor` (-, the speed multiplier until the first break), `ramp_steps`,
+/// `sample_every` (steps), `contact_friction` (-, pin and supports), `post_peak_fraction`
+/// (-, of the peak load), `deflection_cap` (-, pin travel over the depth), `max_steps`,
+/// `local_damping` (-, alpha in [0, 1)).
 #[pyfunction]
 #[pyo3(signature = (specimen, *, notch_depth=0.375e-3, notch_width=0.0, notch_shape="slot", span=3e-3, pin_speed=0.05, elastic_factor=None, ramp_steps=1000, sample_every=100, contact_friction=0.0, post_peak_fraction=0.8, deflection_cap=0.05, max_steps=20_000_000, local_damping=0.7, progress=None))]
 #[allow(clippy::too_many_arguments)]
@@ -914,6 +970,12 @@ impl BendResultPy {
     /// The full result as JSON text (the Rust `BendResult`).
     fn to_json(&self) -> PyResult<String> {
         serde_json::to_string(&self.0).map_err(|e| pyo3::exceptions::PyValueError::new_err(e.to_string()))
+    }
+    /// A result from the text of `to_json()` (every float exact). Raises `ValueError` for
+    /// text that is not one.
+    #[staticmethod]
+    fn from_json(text: &str) -> PyResult<Self> {
+        Ok(BendResultPy(parse_json(text, "BendResult")?))
     }
     fn __repr__(&self) -> String {
         format!(

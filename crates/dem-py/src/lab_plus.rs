@@ -26,10 +26,11 @@ fn float(py: Python<'_>, v: f64) -> PyResult<Py<PyAny>> {
 
 /// Confined (biaxial) compression of `specimen` at the confining stress `confinement`
 /// (sigma_3, Pa, >= 0): the specimen is brought to sigma_3 on all four sides, then loaded
-/// axially by the platens at `platen_speed` (m/s each, `elastic_factor` times faster until
-/// the first break; default 8, 4 for a specimen with pores) to 80 % post-peak, the sides held
-/// at sigma_3 by servo walls (`relaxation` in (0, 1), at most `max_speed` m/s; default 4
-/// times the fastest platen speed, at least 1 m/s). Returns the UCS result as a dict, with
+/// axially by the platens at `platen_speed` (m/s each; `elastic_factor` (-) times faster
+/// until the first break, default 8, 4 for a specimen with pores) to 80 % post-peak, the
+/// sides held at sigma_3 by servo walls (`relaxation` (-, in (0, 1)), at most `max_speed`
+/// (m/s; default 4 times the fastest platen speed, at least 1 m/s)); `platen_friction` (-)
+/// of the platens. Returns the UCS result as a dict, with
 /// `lateral_stress` (Pa, left and right wall per sample) and `properties.peak_stress`
 /// (sigma_1 at the peak, Pa). `progress(sigma_1)` is called after each sample.
 #[pyfunction]
@@ -71,8 +72,9 @@ pub fn biaxial(
 }
 
 /// The Brazilian test: a disk of `diameter` (m) cut from the middle of `specimen` (at least
-/// as wide and high), compressed between flat platens at `platen_speed` (m/s each) to the
-/// first drop below `drop_fraction` of the peak after the centre has cracked. Returns the
+/// as wide and high), compressed between flat platens at `platen_speed` (m/s each; their
+/// friction `platen_friction` (-)) to the
+/// first drop below `drop_fraction` (-) of the peak after the centre has cracked. Returns the
 /// result as a dict: `tensile_strength` = 2 P / (pi D t) (Pa), `peak_load` (N),
 /// `loading_line_share`, `centre_cracked`, the samples. `progress(load)` after each sample.
 #[pyfunction]
@@ -107,9 +109,9 @@ pub fn brazilian(
     Ok(dict)
 }
 
-/// Direct tension of `specimen` pulled apart by its end layers (`grip_fraction` of the
-/// height at each end, clamped) at `grip_speed` (m/s each) to the drop below `drop_fraction`
-/// of the peak. Returns the result as a dict: `tensile_strength` (Pa), `youngs_modulus` (Pa,
+/// Direct tension of `specimen` pulled apart by its end layers (`grip_fraction` (-) of
+/// the height at each end, clamped) at `grip_speed` (m/s each) to the drop below
+/// `drop_fraction` (-) of the peak. Returns the result as a dict: `tensile_strength` (Pa), `youngs_modulus` (Pa,
 /// fitted over 10-50 % of the peak), the samples (strain over the gauge length between the
 /// grips). `progress(stress)` after each sample.
 #[pyfunction]

@@ -11,7 +11,9 @@ mod lab;
 mod lab_plus;
 mod material;
 mod specimen;
+mod statics;
 mod stepping;
+mod study;
 mod world;
 
 use pyo3::prelude::*;
@@ -35,6 +37,7 @@ fn _native(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_class::<lab::PyBendTest>()?;
     m.add_class::<lab::BendResultPy>()?;
     m.add_class::<lab::PyBendSample>()?;
+    m.add_class::<statics::PyStaticUcsResult>()?;
     m.add_function(wrap_pyfunction!(specimen::pack, m)?)?;
     m.add_function(wrap_pyfunction!(specimen::place_pores, m)?)?;
     m.add_function(wrap_pyfunction!(specimen::equal_content_b, m)?)?;
@@ -42,6 +45,10 @@ fn _native(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(lab::ucs, m)?)?;
     m.add_function(wrap_pyfunction!(lab::three_point_bend, m)?)?;
     m.add_function(wrap_pyfunction!(lab::senb, m)?)?;
+    m.add_function(wrap_pyfunction!(statics::static_ucs, m)?)?;
+    m.add_function(wrap_pyfunction!(study::run_study, m)?)?;
+    m.add_function(wrap_pyfunction!(statics::modulus_ratio, m)?)?;
+    m.add_function(wrap_pyfunction!(study::calibrate, m)?)?;
     m.add_function(wrap_pyfunction!(lab_plus::biaxial, m)?)?;
     m.add_function(wrap_pyfunction!(lab_plus::brazilian, m)?)?;
     m.add_function(wrap_pyfunction!(lab_plus::tension, m)?)?;

@@ -31,8 +31,9 @@ fn apply(target: &Bound<'_, PyAny>, names: &[&str], kwargs: Option<&Bound<'_, Py
 }
 
 /// Linear contact law (paper eq 4): effective modulus `emod` (Pa), normal-to-shear stiffness
-/// ratio `kratio`, friction coefficient `friction`, dashpot damping ratios `damp_normal` and
-/// `damp_shear` (0 = off). Immutable: make a changed copy with `replace(**fields)`.
+/// ratio `kratio` (-), friction coefficient `friction` (-), dashpot damping ratios
+/// `damp_normal` (-) and `damp_shear` (-, 0 = off). Immutable: make a changed copy with
+/// `replace(**fields)`.
 #[pyclass(module = "ceramdem", name = "ContactParams", frozen, eq)]
 #[derive(Clone, PartialEq)]
 pub struct PyContact(pub ContactParams);
@@ -106,10 +107,12 @@ impl PyContact {
     }
 }
 
-/// Linear parallel bond (paper eqs 5-8): modulus `emod` (Pa), stiffness ratio `kratio`,
+/// Linear parallel bond (paper eqs 5-8): modulus `emod` (Pa), stiffness ratio `kratio` (-),
 /// tensile strength `tensile_strength` (Pa), cohesion `cohesion` (Pa), friction angle
-/// `friction_angle` (rad), radius multiplier `radius_multiplier` and moment factor
-/// `moment_factor`. Immutable: make a changed copy with `replace(**fields)`.
+/// `friction_angle` (rad), radius multiplier `radius_multiplier` (-, the bond radius over
+/// the smaller disk's) and moment factor `moment_factor` (-, PFC's pb_mcf: the share of the
+/// bending moment in the peak normal stress). Immutable: make a changed copy with
+/// `replace(**fields)`.
 #[pyclass(module = "ceramdem", name = "BondParams", frozen, eq)]
 #[derive(Clone, PartialEq)]
 pub struct PyBond(pub BondParams);

@@ -3,40 +3,79 @@
 //! checkpoints and VTK snapshots for ParaView.
 
 use crate::arrays::to_python;
-use crate::arrays::{bools, dvec, f64s, i64s, read_f64s, read_vec2s, strs, vec2s};
-use crate::errors::{invalid, must_exist, OrRaise};
+use crate::arrays::{bools, dvec, f64s, i64s, read_disks, strs, vec2s};
+use crate::errors::{must_exist, OrRaise};
 use crate::material::PyMaterial;
 use crate::stepping::{crack_modes, STEP_CHUNK};
 use dem_core::vtk::{write_snapshot, Encoding};
 use dem_core::{DampingParams, Fixity, Material, Stepper, TimeStep, Wall, World, WorldConfig};
-use numpy::{AllowTypeChange, PyArray1, PyArray2, PyArrayLike1, PyArrayLike2, PyArrayMethods};
+use numpy::{AllowTypeChange, IntoPyArray, PyArray1, PyArray2, PyArrayLike1, PyArrayLike2, PyArrayMethods};
 use pyo3::prelude::*;
+use pyo3::types::PyDict;
 use std::path::PathBuf;
 use std::time::Instant;
 
 /// A simulation state with its stepper. Build it (particles, bonds, walls), then `step(n)`.
 /// Arrays returned are copies: changing them does not change the world.
+///
+/// `World(material=None, *, thickness=1.0, ...)`: an empty world of `material` (Table 2 if
+/// `None`), `thickness` t (m), `local_damping` (-, PFC's alpha in [0, 1)),
+/// `viscous_damping` (1/s), a fixed time step `dt` (s) or the automatic one (`dt=None`,
+/// `safety` (-) times the critical step), `gravity` (m/s^2), `skin_fraction` (-, the
+/// Verlet skin over the mean radius) and `runaway_fraction` (-, the displacement per step
+/// over the radius that stops a run as a blow-up).
 #[pyclass(module = "ceramdem", name = "World")]
 pub struct PyWorld {
     /// The state.
     pub world: World,
     stepper: Stepper,
+    /// True while this is a `Specimen.world` view nobody edited.
+    view: bool,
 }
 
 impl PyWorld {
     /// Wraps a world with a fresh stepper.
     pub fn wrap(world: World) -> PyWorld {
-        PyWorld { world, stepper: Stepper::new() }
+        PyWorld { world, stepper: Stepper::new(), view: false }
+    }
+
+    /// A `Specimen.world` view of `world`.
+    pub fn view(world: World) -> PyWorld {
+        PyWorld { view: true, ..PyWorld::wrap(world) }
+    }
+
+    /// True while this is an unedited `Specimen.world` view.
+    pub fn is_view(&self) -> bool {
+        self.view
+    }
+
+    /// Called before every edit: a view being edited warns (deprecated) and stops being the
+    /// specimen's view.
+    fn editing(&mut self, py: Python<'_>) -> PyResult<()> {
+        if self.view {
+            let warning = py.get_type::<pyo3::exceptions::PyDeprecationWarning>();
+            PyErr::warn(
+                py,
+                &warning,
+                c"editing Specimen.world is deprecated: it is a shared read-only view since 0.5; \
+                  call Specimen.world.copy() for a world of your own",
+                2,
+            )?;
+            self.view = false;
+        }
+        Ok(())
     }
 }
 
 #[pymethods]
 impl PyWorld {
     /// An empty world of `material` (Table 2 if `None`; a set's genesis material is not used
-    /// here). `thickness` t (m), `local_damping` alpha in [0, 1), `viscous_damping` (1/s), a
-    /// fixed time step `dt` (s) or the automatic one (`dt=None`, `safety` times the critical
-    /// step), `gravity` (m/s^2), Verlet `skin_fraction` and `runaway_fraction`. Raises
-    /// `ValueError` naming a field out of range.
+    /// here). `thickness` t (m), `local_damping` (-, PFC's alpha in [0, 1)),
+    /// `viscous_damping` (1/s), a fixed time step `dt` (s) or the automatic one (`dt=None`,
+    /// `safety` (-) times the critical step), `gravity` (m/s^2), `skin_fraction` (-, the
+    /// Verlet skin over the mean radius) and `runaway_fraction` (-, the displacement per
+    /// step over the radius that stops a run as a blow-up). Raises `ValueError` naming a
+    /// field out of range.
     #[new]
     #[pyo3(signature = (material=None, *, thickness=1.0, local_damping=0.7, viscous_damping=0.0, dt=None, safety=0.8, gravity=(0.0, 0.0), skin_fraction=0.2, runaway_fraction=0.5))]
     #[allow(clippy::too_many_arguments)]
@@ -66,8 +105,9 @@ impl PyWorld {
         Ok(PyWorld::wrap(World::new(material, config).or_raise()?))
     }
 
-    /// Adds a disk of `radius` (m) at `(x, y)` (m); returns its index.
-    fn add_particle(&mut self, x: f64, y: f64, radius: f64) -> PyResult<u32> {
+    /// Adds a disk of `radius` (m) at `x` (m), `y` (m); returns its index.
+    fn add_particle(&mut self, py: Python<'_>, x: f64, y: f64, radius: f64) -> PyResult<u32> {
+        self.editing(py)?;
         self.world.add_particle(dem_core::DVec2::new(x, y), radius).or_raise()
     }
 
@@ -79,15 +119,8 @@ impl PyWorld {
         positions: PyArrayLike2<'py, f64, AllowTypeChange>,
         radii: PyArrayLike1<'py, f64, AllowTypeChange>,
     ) -> PyResult<Bound<'py, PyArray1<i64>>> {
-        let pos = read_vec2s("positions", &positions)?;
-        let r = read_f64s(&radii);
-        if r.len() != pos.len() {
-            return Err(invalid(
-                "radii.shape[0]",
-                r.len(),
-                &format!("{} (one radius per position)", pos.len()),
-            ));
-        }
+        self.editing(py)?;
+        let (pos, r) = read_disks(&positions, &radii)?;
         let mut trial = self.world.clone();
         let mut out = Vec::with_capacity(pos.len());
         for (p, r) in pos.iter().zip(&r) {
@@ -99,17 +132,19 @@ impl PyWorld {
 
     /// Bonds every pair of particles within the material's bond gap; returns the number of
     /// new bonds.
-    fn install_bonds(&mut self) -> usize {
-        self.world.install_bonds()
+    fn install_bonds(&mut self, py: Python<'_>) -> PyResult<usize> {
+        self.editing(py)?;
+        Ok(self.world.install_bonds())
     }
 
     /// Bonds particles `i` and `j`; returns False if they were bonded already.
-    fn add_bond(&mut self, i: usize, j: usize) -> PyResult<bool> {
+    fn add_bond(&mut self, py: Python<'_>, i: usize, j: usize) -> PyResult<bool> {
+        self.editing(py)?;
         self.world.add_bond(i, j).or_raise()
     }
 
-    /// Adds a rigid segment wall from `p0` to `p1` (m) moving at `velocity` (m/s), with its
-    /// own friction coefficient or the material's (`friction=None`); returns its index.
+    /// Adds a rigid segment wall from `p0` (m) to `p1` (m) moving at `velocity` (m/s), with its
+    /// own `friction` coefficient (-) or the material's (`friction=None`); returns its index.
     /// Particles touch the side to the left of p0 -> p1.
     #[pyo3(signature = (p0, p1, velocity=(0.0, 0.0), friction=None))]
     fn add_wall(
@@ -118,7 +153,9 @@ impl PyWorld {
         p1: (f64, f64),
         velocity: (f64, f64),
         friction: Option<f64>,
+        py: Python<'_>,
     ) -> PyResult<usize> {
+        self.editing(py)?;
         let mut w = Wall::segment(dvec(p0), dvec(p1)).or_raise()?.with_velocity(dvec(velocity));
         if let Some(mu) = friction {
             w = w.with_friction(mu).or_raise()?;
@@ -127,25 +164,29 @@ impl PyWorld {
         self.world.add_wall(w).or_raise()
     }
 
-    /// Sets the velocity of wall `k` (m/s).
-    fn set_wall_velocity(&mut self, k: usize, velocity: (f64, f64)) -> PyResult<()> {
+    /// Sets the `velocity` (m/s) of wall `k`.
+    fn set_wall_velocity(&mut self, py: Python<'_>, k: usize, velocity: (f64, f64)) -> PyResult<()> {
+        self.editing(py)?;
         self.world.set_wall_velocity(k, dvec(velocity)).or_raise()
     }
 
-    /// Sets the velocity of particle `k` (m/s).
-    fn set_velocity(&mut self, k: usize, velocity: (f64, f64)) -> PyResult<()> {
+    /// Sets the `velocity` (m/s) of particle `k`.
+    fn set_velocity(&mut self, py: Python<'_>, k: usize, velocity: (f64, f64)) -> PyResult<()> {
+        self.editing(py)?;
         self.world.set_velocity(k, dvec(velocity)).or_raise()
     }
 
-    /// Sets the angular velocity of particle `k` (rad/s).
-    fn set_omega(&mut self, k: usize, omega: f64) -> PyResult<()> {
+    /// Sets the angular velocity `omega` (rad/s) of particle `k`.
+    fn set_omega(&mut self, py: Python<'_>, k: usize, omega: f64) -> PyResult<()> {
+        self.editing(py)?;
         self.world.set_omega(k, omega).or_raise()
     }
 
     /// Fixes (True) or frees the x, y and rotational velocity of particle `k`: a fixed
     /// degree of freedom keeps its velocity.
     #[pyo3(signature = (k, x=false, y=false, rotation=false))]
-    fn set_fixity(&mut self, k: usize, x: bool, y: bool, rotation: bool) -> PyResult<()> {
+    fn set_fixity(&mut self, py: Python<'_>, k: usize, x: bool, y: bool, rotation: bool) -> PyResult<()> {
+        self.editing(py)?;
         let mut f = Fixity::FREE;
         for (on, flag) in [(x, Fixity::X), (y, Fixity::Y), (rotation, Fixity::ROTATION)] {
             if on {
@@ -160,6 +201,7 @@ impl PyWorld {
     /// consistent, and raises `KeyboardInterrupt`. Returns the steps taken.
     #[pyo3(signature = (n=1))]
     fn step(&mut self, py: Python<'_>, n: u64) -> PyResult<u64> {
+        self.editing(py)?;
         let mut taken = 0u64;
         while taken < n {
             let (world, stepper) = (&mut self.world, &mut self.stepper);
@@ -301,6 +343,43 @@ impl PyWorld {
     #[getter]
     fn crack_modes<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyAny>> {
         strs(py, crack_modes(self.world.cracks()))
+    }
+
+    /// The forces of the touching ball-ball contacts (for force chains), as a dict of arrays
+    /// with one row per contact: `pairs` (m, 2) int64 particle indices `i < j`, `points`
+    /// (m, 2) contact points (m), `normals` (m, 2) unit normals from `i` to `j`,
+    /// `normal_force` (m,) (N, compression positive) and `shear_force` (m,) (N, along the
+    /// normal turned by +90 degrees, on `j`). Forces per the world's thickness (1 m by
+    /// default). Bonds carry their own forces (`bond_normal`, `bond_shear`, `bond_moment`).
+    fn contact_forces<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyDict>> {
+        let c = dem_core::contact_forces::contact_forces(&self.world);
+        let pairs = numpy::ndarray::Array2::from_shape_fn((c.len(), 2), |(k, e)| {
+            if e == 0 {
+                c[k].i as i64
+            } else {
+                c[k].j as i64
+            }
+        });
+        let d = PyDict::new(py);
+        d.set_item("pairs", pairs.into_pyarray(py))?;
+        d.set_item("points", vec2s(py, c.iter().map(|c| c.point)))?;
+        d.set_item("normals", vec2s(py, c.iter().map(|c| c.normal)))?;
+        d.set_item("normal_force", f64s(py, c.iter().map(|c| c.normal_force)))?;
+        d.set_item("shear_force", f64s(py, c.iter().map(|c| c.shear_force)))?;
+        Ok(d)
+    }
+
+    /// The Love-Weber stress of every particle (Pa, tension positive) as an (n, 3) array of
+    /// `sigma_xx, sigma_yy, sigma_xy`, from its contacts, intact bonds and wall contacts over
+    /// the disk's volume `pi R^2 t` (`dem_core::particle_stress`).
+    fn particle_stresses<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray2<f64>> {
+        let s = dem_core::particle_stress::particle_stresses(&self.world);
+        numpy::ndarray::Array2::from_shape_fn((s.len(), 3), |(k, e)| match e {
+            0 => s[k].xx,
+            1 => s[k].yy,
+            _ => s[k].xy,
+        })
+        .into_pyarray(py)
     }
 
     /// Steps taken.

@@ -4,7 +4,7 @@ import pytest
 
 import ceramdem
 
-# A 0.5 x 1 mm specimen at resolution 4 (radii 18-27 um): about 260 disks, packed in well
+# A 0.5 x 1 mm specimen at coarsening 4 (radii 18-27 um): about 260 disks, packed in well
 # under a second; a UCS test of it runs to failure in about a second.
 WIDTH, HEIGHT, RESOLUTION, SEED = 0.5e-3, 1e-3, 4.0, 1
 

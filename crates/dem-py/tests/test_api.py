@@ -28,7 +28,7 @@ def test_materials_table2_calibrated_and_json():
 
 def test_bad_input_raises_value_error_naming_the_field():
     cases = [
-        (lambda: ceramdem.pack(resolution=-1.0), "resolution"),
+        (lambda: ceramdem.pack(coarsening=-1.0), "coarsening"),
         (lambda: ceramdem.pack(1e-3, 1e-3, 4.0, porosity=0.05), "porosity"),
         (lambda: ceramdem.Material().replace(density=-1.0), "material.density"),
         (lambda: ceramdem.ContactParams(kratio=0.0), "contact.kratio"),

@@ -51,3 +51,24 @@ def test_ucs_matches_the_rust_api_bit_for_bit(pores):
     assert r.ucs == p["peak_stress"]
     assert r.crack_initiation_stress == p["crack_initiation_stress"]
     assert list(r.stress) == [s["axial_stress"] for s in expected["samples"]]
+
+
+def rust_example(name, *args):
+    cargo = shutil.which("cargo")
+    if cargo is None:
+        pytest.skip("cargo is not on PATH: the Rust reference cannot be built")
+    cmd = [cargo, "run", "--quiet", "--release", "--example", name, "--", *map(str, args)]
+    out = subprocess.run(cmd, cwd=CRATE, check=True, capture_output=True, text=True, timeout=900, env=os.environ)
+    return json.loads(out.stdout)
+
+
+def test_the_static_solve_matches_the_rust_api_bit_for_bit():
+    expected = rust_example("static_reference", WIDTH, HEIGHT, RESOLUTION, SEED)
+    s = ceramdem.pack(WIDTH, HEIGHT, RESOLUTION, SEED)
+    r = ceramdem.static_ucs(s)
+    got = json.loads(r.to_json())
+    for doc in (got, expected):
+        doc["result"].pop("solve_seconds")
+    assert got == expected
+    assert r.youngs_modulus == expected["result"]["youngs_modulus"]
+    assert [list(u) for u in r.displacements] == expected["field"]["displacement"]

@@ -47,7 +47,7 @@ def test_progress_reports_every_sample(porous):
 
 
 def test_sigint_interrupts_a_long_world_run(small):
-    w = small.world
+    w = small.world.copy()
     # A process started in the background by a non-interactive shell inherits SIGINT as
     # ignored, and Python then installs no KeyboardInterrupt handler: install it here, so
     # that the test does not step for hours under `nohup ... &`.
@@ -68,7 +68,7 @@ def test_sigint_interrupts_a_long_world_run(small):
 
 
 def test_other_threads_run_while_stepping(small):
-    w = small.world
+    w = small.world.copy()
     stop = threading.Event()
     ticks = [0]
 

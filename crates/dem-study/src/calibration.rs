@@ -14,7 +14,8 @@ use crate::StudyOptions;
 use dem_core::Material;
 use dem_plot::plot::{self, Figure, Kind, Series};
 use dem_tests::calibrate::{
-    targets_from_specs, CalibrationReport, Evaluation, FreeVariable, LabTest, MacroProperty, TargetSpec,
+    calibrate, targets_from_specs, CalibrationReport, Evaluation, FreeVariable, LabTest, MacroProperty,
+    Problem, TargetSpec,
 };
 use serde::{Deserialize, Serialize};
 use std::collections::{BTreeMap, BTreeSet};
@@ -234,10 +235,97 @@ pub fn write_outputs(
     Ok(())
 }
 
+/// What [`run`] returns: the search's report and where its outputs are.
+#[derive(Debug, Clone)]
+pub struct Calibrated {
+    /// The targets file's name.
+    pub name: String,
+    /// The search: status, best evaluation, the material, every evaluation.
+    pub report: CalibrationReport,
+    /// The folder of `material.json`, `set.json`, `report.json`, the convergence plot and
+    /// the cached lab runs (`<out>/calibrate-<name>/<scale>/`).
+    pub dir: std::path::PathBuf,
+    /// The seeds every candidate was tested on.
+    pub seeds: Vec<u64>,
+    /// Wall-clock seconds of the search (s).
+    pub seconds: f64,
+}
+
+/// Runs the calibration of the targets file `targets` at `scale` (a scale of the file):
+/// seeds 1..=K for `seeds = Some(K)` (else the scale's), at most `budget` evaluations (else
+/// the file's), lab runs cached under `<out>/calibrate-<name>/<scale>/cache` so that a killed
+/// calibration rerun replays its finished runs. `on_evaluation` sees each evaluation as it
+/// ends; `opts` gives the parallel jobs and the observer. Writes the outputs of
+/// [`write_outputs`] and returns the report. The driver of `cargo xtask calibrate` and of
+/// `ceramdem.calibrate` in Python.
+pub fn run(
+    targets: &Path,
+    scale: &str,
+    seeds: Option<usize>,
+    budget: Option<usize>,
+    out: &Path,
+    opts: &StudyOptions,
+    on_evaluation: &mut dyn FnMut(&Evaluation),
+) -> Result<Calibrated, crate::StudyError> {
+    let file = TargetsFile::load(targets)?;
+    if opts.jobs == 0 {
+        return Err(crate::StudyError::option("jobs", 0, ">= 1"));
+    }
+    let chosen = file.scales.get(scale).ok_or_else(|| {
+        crate::StudyError::option(
+            "scale",
+            scale,
+            format!(
+                "a scale of {} ({})",
+                targets.display(),
+                file.scales.keys().cloned().collect::<Vec<_>>().join(", ")
+            ),
+        )
+    })?;
+    let seeds: Vec<u64> = match seeds {
+        Some(0) => return Err(crate::StudyError::option("seeds", 0, ">= 1 (seeds 1..=K)")),
+        Some(k) => (1..=k as u64).collect(),
+        None => chosen.seeds.clone(),
+    };
+    let dir = out.join(format!("calibrate-{}", file.name)).join(scale);
+    std::fs::create_dir_all(&dir)
+        .map_err(|e| crate::StudyError::Failed(format!("{}: {e}", dir.display())))?;
+    let (start, genesis) = file.start_material()?;
+    let problem = Problem {
+        start,
+        variables: file.free.clone(),
+        targets: targets_from_specs(&file.targets).map_err(|e| crate::StudyError::Failed(e.to_string()))?,
+        budget: budget.unwrap_or(file.budget),
+    };
+    let tests: BTreeSet<LabTest> = problem.targets.iter().map(|t| t.property.test()).collect();
+    opts.observer.note(format!(
+        "calibrate '{}' at scale '{scale}' (resolution {}, seeds {seeds:?}): {} target(s), {} free variable(s), budget {}",
+        file.name,
+        chosen.resolution,
+        problem.targets.len(),
+        problem.variables.len(),
+        problem.budget
+    ));
+    let t0 = std::time::Instant::now();
+    let cache = dir.join("cache");
+    let report = calibrate(
+        &problem,
+        &mut |m| measure(m, &genesis, &tests, &seeds, chosen, &file, &cache, opts).map_err(Into::into),
+        &mut |e| {
+            opts.observer.note(describe(e));
+            on_evaluation(e)
+        },
+    )
+    .map_err(|e| crate::StudyError::Failed(e.to_string()))?;
+    let seconds = t0.elapsed().as_secs_f64();
+    write_outputs(&report, &file, scale, &seeds, seconds, &genesis, &dir, &opts.observer)?;
+    Ok(Calibrated { name: file.name.clone(), report, dir, seeds, seconds })
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
-    use dem_tests::calibrate::{calibrate, CalibrationStatus, MicroParam, Problem};
+    use dem_tests::calibrate::{CalibrationStatus, MicroParam};
 
     fn file(targets: BTreeMap<MacroProperty, TargetSpec>, free: Vec<FreeVariable>) -> TargetsFile {
         TargetsFile {

@@ -129,10 +129,29 @@ pub struct StaticUcsResult {
     pub solve_seconds: f64,
 }
 
+/// The displacement field of a static UCS solve at its last load step, one entry per
+/// particle in the specimen's order (m, rad; from the positions before seating).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct StaticUcsField {
+    /// Displacement of every particle (m).
+    pub displacement: Vec<DVec2>,
+    /// Rotation of every particle (rad, counter-clockwise positive).
+    pub rotation: Vec<f64>,
+}
+
 /// Solves the UCS test's elastic response of `assembly` statically: platens at the
 /// specimen's extent as in [`UcsRun::new`], moved towards each other by half the gap change
 /// each, two particles on the vertical axis held sideways (see the code for why).
 pub fn run_static_ucs(assembly: &Assembly, config: &StaticUcsConfig) -> Result<StaticUcsResult> {
+    run_static_ucs_field(assembly, config).map(|(result, _)| result)
+}
+
+/// [`run_static_ucs`], also returning the displacement field of the last load step (the
+/// same solve: the result is identical).
+pub fn run_static_ucs_field(
+    assembly: &Assembly,
+    config: &StaticUcsConfig,
+) -> Result<(StaticUcsResult, StaticUcsField)> {
     config.validate()?;
     let ucs = UcsRun::new(
         assembly,
@@ -237,7 +256,11 @@ pub fn run_static_ucs(assembly: &Assembly, config: &StaticUcsConfig) -> Result<S
                 })
             }
         };
-    Ok(StaticUcsResult {
+    let field = StaticUcsField {
+        displacement: (0..pos.len()).map(|k| run.displacement(k)).collect(),
+        rotation: (0..pos.len()).map(|k| run.rotation(k)).collect(),
+    };
+    let result = StaticUcsResult {
         config: *config,
         particles: world.particles().len(),
         bonds: world.intact_bonds(),
@@ -254,7 +277,8 @@ pub fn run_static_ucs(assembly: &Assembly, config: &StaticUcsConfig) -> Result<S
         strain_energy: run.strain_energy(),
         hold_force: (run.internal_force(pins[0]).0.x, run.internal_force(pins[1]).0.x),
         solve_seconds,
-    })
+    };
+    Ok((result, field))
 }
 
 /// Load steps of [`static_config_over_dynamic_window`].

@@ -23,8 +23,9 @@ class SimulationError(RuntimeError):
 
 class ContactParams:
     """Linear contact law (paper eq 4): effective modulus `emod` (Pa), normal-to-shear stiffness
-    ratio `kratio`, friction coefficient `friction`, dashpot damping ratios `damp_normal` and
-    `damp_shear` (0 = off). Immutable: make a changed copy with `replace(**fields)`.
+    ratio `kratio` (-), friction coefficient `friction` (-), dashpot damping ratios
+    `damp_normal` (-) and `damp_shear` (-, 0 = off). Immutable: make a changed copy with
+    `replace(**fields)`.
     """
     def __init__(self, emod: float = 211e9, kratio: float = 1.21, friction: float = 0.7,
                  damp_normal: float = 0.0, damp_shear: float = 0.0) -> None: ...
@@ -43,10 +44,12 @@ class ContactParams:
         ...
 
 class BondParams:
-    """Linear parallel bond (paper eqs 5-8): modulus `emod` (Pa), stiffness ratio `kratio`,
+    """Linear parallel bond (paper eqs 5-8): modulus `emod` (Pa), stiffness ratio `kratio` (-),
     tensile strength `tensile_strength` (Pa), cohesion `cohesion` (Pa), friction angle
-    `friction_angle` (rad), radius multiplier `radius_multiplier` and moment factor
-    `moment_factor`. Immutable: make a changed copy with `replace(**fields)`.
+    `friction_angle` (rad), radius multiplier `radius_multiplier` (-, the bond radius over
+    the smaller disk's) and moment factor `moment_factor` (-, PFC's pb_mcf: the share of the
+    bending moment in the peak normal stress). Immutable: make a changed copy with
+    `replace(**fields)`.
     """
     def __init__(self, emod: float = 211e9, kratio: float = 1.21, tensile_strength: float = 7.8e8,
                  cohesion: float = 5e9, friction_angle: float = 0.0, radius_multiplier: float = 1.0,
@@ -151,8 +154,8 @@ class Material:
         ...
 
 class Pore:
-    """An elliptical pore: centre `(x, y)` (m), semi-major axis `a` and semi-minor axis `b` (m),
-    inclination `theta` of the major axis from +x (rad).
+    """An elliptical pore: centre `x` (m), `y` (m), semi-major axis `a` (m), semi-minor axis
+    `b` (m), inclination `theta` (rad) of the major axis from +x.
     """
     def __init__(self, x: float, y: float, a: float, b: float, theta: float) -> None: ...
     centre: Tuple[float, float]
@@ -168,7 +171,7 @@ class Pore:
     area: float
     """Area `pi a b` (m^2)."""
     def contains(self, x: float, y: float) -> bool:
-        """True if the point `(x, y)` lies inside the pore."""
+        """True if the point `x` (m), `y` (m) lies inside the pore."""
         ...
 
 class CarveReport:
@@ -210,8 +213,14 @@ class Specimen:
     """A packed, bonded specimen: its world, the specimen rectangle, the genesis report and the
     pores carved so far. Lengths in m, stresses in Pa.
     """
-    world: World  # a copy
-    """A copy of the specimen's world."""
+    world: World  # a shared read-only view
+    """The specimen's world, to read (positions, bonds, contact forces, ...): the same
+    object on every access until the specimen changes (`carve`), so reading it in a loop
+    copies nothing. It is a snapshot: stepping or editing it does not change the
+    specimen. Call `world.copy()` for a world of your own to step; editing the view itself
+    still works (it then stops being the view, and the next access makes a new one) but is
+    deprecated and warns.
+    """
     particles: int
     """Number of particles."""
     bonds: int
@@ -224,8 +233,12 @@ class Specimen:
     """Specimen area (m^2), the `A` of the pore content."""
     bounds: Tuple[float, float, float, float]
     """The specimen rectangle `(xmin, ymin, xmax, ymax)` (m)."""
-    resolution: float
-    """Resolution factor F the specimen was packed at."""
+    coarsening: float
+    """The coarsening the specimen was packed at (-, the factor its radii were multiplied
+    by; 1 = the paper's disks, larger is coarser).
+    """
+    resolution: float  # deprecated: coarsening
+    """The old name of `coarsening` (-; deprecated, it warns)."""
     seed: int
     """Seed of the genesis."""
     mean_radius: float
@@ -238,6 +251,31 @@ class Specimen:
     """The specimen's material (micro-parameters; the bond gap as held by the world, i.e.
     scaled by the resolution).
     """
+    @staticmethod
+    def from_arrays(positions: npt.ArrayLike, radii: npt.ArrayLike, *, material: Optional[Material] = None,
+                    coarsening: float = 1.0, bounds: Optional[Tuple[float, float, float, float]] = None,
+                    bonds: Optional[npt.ArrayLike] = None) -> Specimen:
+        """A specimen from one's own disks: `positions` (n, 2) and `radii` (n,) (m), bonded by
+        the material's gap (every pair whose surfaces are at most `material.bond_gap` x
+        `coarsening` apart, overlapping pairs included) or, with `bonds`, exactly the pairs of
+        that (m, 2) integer array. The specimen rectangle is `bounds` (m), `(x_min, y_min,
+        x_max, y_max)`, by default the disks' extent; `coarsening` (-) is the factor the radii
+        were multiplied by (1 for the paper's 4.5-6.75 um disks; it scales the material's bond
+        gap as `pack()` does). `material=None` is Table 2. The specimen is not relaxed: give
+        positions in equilibrium (or step a `World` first and use `Specimen.from_world`).
+        Raises `ValueError` naming a field out of range.
+        """
+        ...
+    @staticmethod
+    def from_world(world: World, *, coarsening: float = 1.0,
+                   bounds: Optional[Tuple[float, float, float, float]] = None) -> Specimen:
+        """A specimen from a `World` built and relaxed in Python (a copy of it: particles,
+        bonds, material, state). The world must have no walls (remove them by building the
+        world without, or copy the particles into `from_arrays`). `bounds` (m) and
+        `coarsening` (-) as in `from_arrays` (the world's bond gap stays as it is: it is
+        already at the world's scale). Raises `ValueError` naming what does not fit.
+        """
+        ...
     @staticmethod
     def load(path: _Path) -> Specimen:
         """Loads a specimen saved by `save()` (or `cargo xtask pack --out`). Raises
@@ -257,15 +295,21 @@ class Specimen:
         """A copy of the specimen."""
         ...
 
-def pack(width: float = 2e-3, height: float = 4e-3, resolution: float = 1.0, seed: int = 1,
+def pack(width: float = 2e-3, height: float = 4e-3, coarsening: Optional[float] = None, seed: int = 1,
          material: Optional[Material] = None, *, porosity: float = 0.16,
          isotropic_stress: float = 20e6, r_min: float = 4.5e-6,
-         radius_ratio: float = 1.5) -> Specimen:
-    """Packs a bonded specimen `width` x `height` (m) at resolution `resolution` (every radius
-    times F; 1 = the paper's 4.5-6.75 um disks) from `seed`, with PFC's bonded-material
-    genesis. With a material set that has a `genesis` material, the specimen is packed and
-    bonded with that and then given `material` (as `cargo xtask lab --material` does).
-    `material=None` is Table 2. The GIL is released while packing. Raises `ValueError` for a
+         radius_ratio: float = 1.5, resolution: Optional[float] = None) -> Specimen:
+    """Packs a bonded specimen `width` (m) x `height` (m) from `seed`, with PFC's bonded-material
+    genesis, at `coarsening` (-, the factor every radius is multiplied by: 1 = the paper's
+    4.5-6.75 um disks, 2 = disks twice as large, so about 4 times fewer of them; larger is
+    coarser). The disks are drawn between `r_min` (m) and `radius_ratio` (-) times it and
+    then multiplied by `coarsening`; the material's `bond_gap` (m, given at coarsening 1) is
+    multiplied by it too, so a coarser specimen has the same bond network per particle.
+    `porosity` (-) is the target 2D porosity and `isotropic_stress` (Pa) the stress installed
+    before bonding. With a material set that has a `genesis` material, the specimen is
+    packed and bonded with that and then given `material` (as `cargo xtask lab --material`
+    does); `material=None` is Table 2. `resolution` (-) is the old name of `coarsening`
+    (deprecated; it warns). The GIL is released while packing. Raises `ValueError` for a
     request out of range (naming the field).
     """
     ...
@@ -274,22 +318,23 @@ def place_pores(specimen: Specimen, count: int, aspect_ratio: float, *, b2: Opti
                 overlap: str = "allow", min_gap: float = 0.0, boundary: str = "centre_inside",
                 max_tries: int = 10000,
                 region: Optional[Tuple[float, float, float, float]] = None) -> list[Pore]:
-    """Places `count` equal pores of aspect ratio `aspect_ratio` (b/a in (0, 1]) at random in the
-    specimen (or in `region = (xmin, ymin, xmax, ymax)`), reproducibly from `seed`. Give the
+    """Places `count` equal pores of aspect ratio `aspect_ratio` (-, b/a in (0, 1]) at random in the
+    specimen (or in `region` (m), `(xmin, ymin, xmax, ymax)`), reproducibly from `seed`. Give the
     size by exactly one of: `b2`, the semi-minor axis (m) of the paper's Table 4 at Ar = 0.5
     (the pore keeps that area: b = b2 sqrt(Ar / 0.5)); `semi_minor`, b itself (m); or
-    `content`, the target pore content p of the specimen area.
+    `content` (-), the target pore content p of the specimen area.
 
     Policies: `overlap="allow"` (pores may overlap) or `"reject"` (a candidate closer than
-    `min_gap` m to a placed pore is redrawn); `boundary="centre_inside"` (pores may cut the
+    `min_gap` (m) to a placed pore is redrawn); `boundary="centre_inside"` (pores may cut the
     edge; the paper's literal reading) or `"fully_inside"`; `max_tries` candidates per pore.
     Returns the pores (carve them with `Specimen.carve`). Raises `ValueError` for bad input and
     `SimulationError` if a pore finds no admissible place.
     """
     ...
 def equal_content_b(b_ref: float, ar_ref: float, ar_target: float) -> float:
-    """Semi-minor axis (m) at aspect ratio `ar_target` of a pore with the area of one of
-    semi-minor axis `b_ref` at `ar_ref` (eq 10 generalised): `b_ref sqrt(ar_target / ar_ref)`.
+    """Semi-minor axis (m) at aspect ratio `ar_target` (-) of a pore with the area of one of
+    semi-minor axis `b_ref` (m) at aspect ratio `ar_ref` (-) (eq 10 generalised):
+    `b_ref sqrt(ar_target / ar_ref)`.
     """
     ...
 def table4() -> list[Tuple[int, int, float]]:
@@ -388,6 +433,14 @@ class UcsResult:
         properties).
         """
         ...
+    @staticmethod
+    def from_json(text: str, specimen: Optional[Specimen] = None) -> UcsResult:
+        """A result from the text of `to_json()` (every float exact). The failure mode needs
+        the specimen's geometry and pores, which the text does not hold: pass the `specimen`
+        the test ran on to have `failure_mode` again, otherwise it is `None`. Raises
+        `ValueError` for text that is not a `UcsResult`.
+        """
+        ...
     def properties(self) -> dict:
         """The derived properties as a dict (SI units)."""
         ...
@@ -400,13 +453,17 @@ class UcsTest:
     interrupted (Ctrl-C or an exception from `progress`) and continued: the state stays
     consistent after every step.
 
-    Options (SI units): `platen_speed` (m/s, each platen), `elastic_factor` (speed multiplier
-    until the first bond break; default the validated 8, or 4 for a specimen with pores; 1 =
-    constant speed), `ramp_steps`, `sample_every` (steps between samples), `platen_friction`,
-    `post_peak_fraction` (stop below this fraction of the peak; paper 0.8), `strain_cap`,
-    `stop_strain` (stop at this strain instead: elastic runs), `modulus_window`
-    (`("peak_fraction", 0.1, 0.5)` or `("strain", lo, hi)`, where E and nu are fitted),
-    `damage_allowance`, `max_steps`, `local_damping`. Raises `ValueError` naming a bad option.
+    Options (SI units): `platen_speed` (m/s, each platen), `elastic_factor` (-, the speed
+    multiplier until the first bond break; default the validated 8, or 4 for a specimen with
+    pores; 1 = constant speed), `ramp_steps` (steps of the start-up ramp), `sample_every`
+    (steps between samples), `platen_friction` (-, the platens' friction coefficient),
+    `post_peak_fraction` (-, stop below this fraction of the peak; paper 0.8), `strain_cap`
+    (-, stop at this axial strain at the latest), `stop_strain` (-, stop at this strain
+    instead: elastic runs), `modulus_window` (-, `("peak_fraction", lo, hi)` with lo, hi as
+    fractions of the peak, default (0.1, 0.5), or `("strain", lo, hi)` with axial strains
+    (-): where E and nu are fitted), `damage_allowance` (-, the share of bonds that may break
+    before the fit window ends), `max_steps` (steps at most), `local_damping` (-, PFC's local
+    damping alpha in [0, 1)). Raises `ValueError` naming a bad option.
     """
     def __init__(self, specimen: Specimen, *, platen_speed: float = 0.25,
                  elastic_factor: Optional[float] = None, ramp_steps: int = 1000,
@@ -442,9 +499,21 @@ def ucs(specimen: Specimen, *, platen_speed: float = 0.25, elastic_factor: Optio
         damage_allowance: float = 0.0, max_steps: int = 5_000_000, local_damping: float = 0.7,
         progress: _UcsProgress = None) -> UcsResult:
     """Runs a UCS test of `specimen` to its end (the specimen is not changed) and returns the
-    `UcsResult`. Options as `UcsTest`; `progress(UcsSample)` is called after every sample.
-    The GIL is released while stepping; Ctrl-C raises `KeyboardInterrupt` (use `UcsTest` to
-    continue an interrupted run).
+    `UcsResult`; `progress(UcsSample)` is called after every sample. The GIL is released
+    while stepping; Ctrl-C raises `KeyboardInterrupt` (use `UcsTest` to continue an
+    interrupted run).
+
+    Options (SI units): `platen_speed` (m/s, each platen), `elastic_factor` (-, the speed
+    multiplier until the first bond break; default the validated 8, or 4 for a specimen with
+    pores; 1 = constant speed), `ramp_steps` (steps of the start-up ramp), `sample_every`
+    (steps between samples), `platen_friction` (-, the platens' friction coefficient),
+    `post_peak_fraction` (-, stop below this fraction of the peak; paper 0.8), `strain_cap`
+    (-, stop at this axial strain at the latest), `stop_strain` (-, stop at this strain
+    instead: elastic runs), `modulus_window` (-, `("peak_fraction", lo, hi)` with lo, hi as
+    fractions of the peak, default (0.1, 0.5), or `("strain", lo, hi)` with axial strains
+    (-): where E and nu are fitted), `damage_allowance` (-, the share of bonds that may break
+    before the fit window ends), `max_steps` (steps at most), `local_damping` (-, PFC's local
+    damping alpha in [0, 1)).
     """
     ...
 
@@ -499,6 +568,12 @@ class BendResult:
     def to_json(self) -> str:
         """The full result as JSON text (the Rust `BendResult`)."""
         ...
+    @staticmethod
+    def from_json(text: str) -> BendResult:
+        """A result from the text of `to_json()` (every float exact). Raises `ValueError` for
+        text that is not one.
+        """
+        ...
 
 _BendProgress = Optional[Callable[[BendSample], object]]
 
@@ -509,10 +584,13 @@ class BendTest:
 
     Options (SI units): `notch_depth` (m, 0 = plain 3PB), `notch_width` (m, 0 = two mean
     particle diameters), `notch_shape` ('slot': particles deleted; 'crack': bonds cut along
-    the mid-span line), `span` (m), `pin_speed` (m/s), `elastic_factor` (default the
-    validated 16 with a rewind; 1 = constant speed), `ramp_steps`, `sample_every`,
-    `contact_friction`, `post_peak_fraction`, `deflection_cap` (pin travel over the depth),
-    `max_steps`, `local_damping`.
+    the mid-span line), `span` (m), `pin_speed` (m/s), `elastic_factor` (-, the speed
+    multiplier until the first break; default the validated 16 with a rewind; 1 = constant
+    speed), `ramp_steps` (steps of the start-up ramp), `sample_every` (steps between
+    samples), `contact_friction` (-, friction coefficient of the pin and supports),
+    `post_peak_fraction` (-, stop below this fraction of the peak load), `deflection_cap`
+    (-, pin travel over the beam depth at the latest), `max_steps` (steps at most),
+    `local_damping` (-, PFC's local damping alpha in [0, 1)).
     """
     def __init__(self, specimen: Specimen, *, notch_depth: float = 0.0, notch_width: float = 0.0,
                  notch_shape: str = "slot", span: float = 3e-3, pin_speed: float = 0.05,
@@ -543,7 +621,12 @@ def three_point_bend(specimen: Specimen, *, span: float = 3e-3, pin_speed: float
                      max_steps: int = 20_000_000, local_damping: float = 0.7,
                      progress: _BendProgress = None) -> BendResult:
     """Runs a three-point bending test of the beam `specimen` to its end and returns the
-    `BendResult` (bending strength). Options as `BendTest` (no notch).
+    `BendResult` (bending strength). Options (SI units) as `BendTest`, without the notch:
+    `span` (m, between the supports), `pin_speed` (m/s), `elastic_factor` (-, the speed
+    multiplier until the first break; default 16 with a rewind), `ramp_steps`,
+    `sample_every` (steps), `contact_friction` (-, pin and supports), `post_peak_fraction`
+    (-, of the peak load), `deflection_cap` (-, pin travel over the depth), `max_steps`,
+    `local_damping` (-, alpha in [0, 1)).
     """
     ...
 def senb(specimen: Specimen, *, notch_depth: float = 0.375e-3, notch_width: float = 0.0,
@@ -552,15 +635,27 @@ def senb(specimen: Specimen, *, notch_depth: float = 0.375e-3, notch_width: floa
          contact_friction: float = 0.0, post_peak_fraction: float = 0.8,
          deflection_cap: float = 0.05, max_steps: int = 20_000_000, local_damping: float = 0.7,
          progress: _BendProgress = None) -> BendResult:
-    """Runs a single-edge-notched-beam test (notch `notch_depth` m at mid-span, the paper's
-    0.375 mm by default) and returns the `BendResult` with the fracture toughness K_IC
-    (ASTM E399). Options as `BendTest`.
+    """Runs a single-edge-notched-beam test and returns the `BendResult` with the fracture
+    toughness K_IC (ASTM E399). Options (SI units) as `BendTest`: `notch_depth` (m, at
+    mid-span; the paper's 0.375 mm by default), `notch_width` (m, 0 = two mean particle
+    diameters), `notch_shape` ('slot' or 'crack'), `span` (m), `pin_speed` (m/s),
+    `elastic_factor` (-, the speed multiplier until the first break), `ramp_steps`,
+    `sample_every` (steps), `contact_friction` (-, pin and supports), `post_peak_fraction`
+    (-, of the peak load), `deflection_cap` (-, pin travel over the depth), `max_steps`,
+    `local_damping` (-, alpha in [0, 1)).
     """
     ...
 
 class World:
     """A simulation state with its stepper. Build it (particles, bonds, walls), then `step(n)`.
     Arrays returned are copies: changing them does not change the world.
+
+    `World(material=None, *, thickness=1.0, ...)`: an empty world of `material` (Table 2 if
+    `None`), `thickness` t (m), `local_damping` (-, PFC's alpha in [0, 1)),
+    `viscous_damping` (1/s), a fixed time step `dt` (s) or the automatic one (`dt=None`,
+    `safety` (-) times the critical step), `gravity` (m/s^2), `skin_fraction` (-, the
+    Verlet skin over the mean radius) and `runaway_fraction` (-, the displacement per step
+    over the radius that stops a run as a blow-up).
     """
     def __init__(self, material: Optional[Material] = None, *, thickness: float = 1.0,
                  local_damping: float = 0.7, viscous_damping: float = 0.0,
@@ -568,7 +663,7 @@ class World:
                  gravity: Tuple[float, float] = (0.0, 0.0), skin_fraction: float = 0.2,
                  runaway_fraction: float = 0.5) -> None: ...
     def add_particle(self, x: float, y: float, radius: float) -> int:
-        """Adds a disk of `radius` (m) at `(x, y)` (m); returns its index."""
+        """Adds a disk of `radius` (m) at `x` (m), `y` (m); returns its index."""
         ...
     def add_particles(self, positions: npt.ArrayLike, radii: npt.ArrayLike) -> _I64:
         """Adds disks at `positions` (an (n, 2) array, m) with `radii` (n,) (m); returns their
@@ -586,19 +681,19 @@ class World:
     def add_wall(self, p0: Tuple[float, float], p1: Tuple[float, float],
                  velocity: Tuple[float, float] = (0.0, 0.0),
                  friction: Optional[float] = None) -> int:
-        """Adds a rigid segment wall from `p0` to `p1` (m) moving at `velocity` (m/s), with its
-        own friction coefficient or the material's (`friction=None`); returns its index.
+        """Adds a rigid segment wall from `p0` (m) to `p1` (m) moving at `velocity` (m/s), with its
+        own `friction` coefficient (-) or the material's (`friction=None`); returns its index.
         Particles touch the side to the left of p0 -> p1.
         """
         ...
     def set_wall_velocity(self, k: int, velocity: Tuple[float, float]) -> None:
-        """Sets the velocity of wall `k` (m/s)."""
+        """Sets the `velocity` (m/s) of wall `k`."""
         ...
     def set_velocity(self, k: int, velocity: Tuple[float, float]) -> None:
-        """Sets the velocity of particle `k` (m/s)."""
+        """Sets the `velocity` (m/s) of particle `k`."""
         ...
     def set_omega(self, k: int, omega: float) -> None:
-        """Sets the angular velocity of particle `k` (rad/s)."""
+        """Sets the angular velocity `omega` (rad/s) of particle `k`."""
         ...
     def set_fixity(self, k: int, x: bool = False, y: bool = False, rotation: bool = False) -> None:
         """Fixes (True) or frees the x, y and rotational velocity of particle `k`: a fixed
@@ -696,6 +791,138 @@ class World:
     def copy(self) -> World:
         """A copy (with a fresh stepper; stepping it gives the same results)."""
         ...
+    def contact_forces(self) -> Dict[str, npt.NDArray[Any]]:
+        """The forces of the touching ball-ball contacts (for force chains), as a dict of arrays
+        with one row per contact: `pairs` (m, 2) int64 particle indices `i < j`, `points`
+        (m, 2) contact points (m), `normals` (m, 2) unit normals from `i` to `j`,
+        `normal_force` (m,) (N, compression positive) and `shear_force` (m,) (N, along the
+        normal turned by +90 degrees, on `j`). Forces per the world's thickness (1 m by
+        default). Bonds carry their own forces (`bond_normal`, `bond_shear`, `bond_moment`).
+        """
+        ...
+    def particle_stresses(self) -> _F64:
+        """The Love-Weber stress of every particle (Pa, tension positive) as an (n, 3) array of
+        `sigma_xx, sigma_yy, sigma_xy`, from its contacts, intact bonds and wall contacts over
+        the disk's volume `pi R^2 t` (`dem_core::particle_stress`).
+        """
+        ...
+
+class StaticUcsResult:
+    """The result of a static UCS solve: E and nu fitted over the load steps' strain window,
+    the load steps, and the displacement field of the last step (SI units, compression
+    positive for the axial stress and strain).
+    """
+    youngs_modulus: float
+    """Young's modulus (Pa): slope of the platen stress over the platen strain in the window."""
+    poisson_ratio: float
+    """Poisson's ratio (-): slope of lateral over axial strain in the window."""
+    youngs_modulus_gauge: float
+    """Young's modulus from the gauge bands' axial strain (Pa), same window."""
+    axial_strain: _F64
+    """Axial strain of each load step (-, from the initial platen gap, seating included)."""
+    axial_stress: _F64
+    """Axial stress of each load step (Pa, the mean of the two platens)."""
+    lateral_strain: _F64
+    """Lateral strain of each load step (-, expansion positive, from the side gauges)."""
+    iterations: _I64
+    """Active-set iterations (linear solves) of each load step."""
+    displacements: _F64
+    """Displacement of every particle at the last load step (m), shape (n, 2), in the
+    specimen's particle order.
+    """
+    rotations: _F64
+    """Rotation of every particle at the last load step (rad, counter-clockwise), shape (n,)."""
+    dofs: int
+    """Free degrees of freedom of the solve."""
+    floating_held: int
+    """Floating particles (rattlers) held in place."""
+    strain_energy: float
+    """Strain energy of the bonds and contacts at the last step (J)."""
+    seconds: float
+    """Wall-clock seconds of the solves (s)."""
+    def summary(self) -> dict:
+        """The whole result as a dict (the Rust `StaticUcsResult`: settings, load steps, counts;
+        SI units), without the displacement field.
+        """
+        ...
+    def to_json(self) -> str:
+        """The result and the displacement field as JSON text (`{"result": ..., "field": ...}`,
+        every float exact); `StaticUcsResult.from_json` reads it back.
+        """
+        ...
+    @staticmethod
+    def from_json(text: str) -> StaticUcsResult:
+        """A result from the text of `to_json()`. Raises `ValueError` for text that is not one."""
+        ...
+
+def static_ucs(specimen: Specimen, *, strain: float = 1e-3, load_steps: int = 4,
+               first_strain: Optional[float] = None, window: Tuple[float, float] = (0.0, 1.0),
+               platen_friction: float = 0.0, contacts: str = "active-set") -> StaticUcsResult:
+    """Solves the UCS test's elastic response of `specimen` statically (no time stepping): the
+    platens of `ucs()` close by `strain` (-) in `load_steps` steps (>= 3) after seating on the
+    specimen, and E and nu are fitted over the axial strain `window` (-, from the initial
+    gap). `first_strain` (-) sets the strain of the first step (the others even from it to
+    `strain`; `None`: even steps from zero). `platen_friction` (-) as in `ucs()`.
+    `contacts`: `"active-set"` (contacts open, stick and slide with the load) or
+    `"initial-tangent"` (the contacts touching at the start stick, gaps stay open). The GIL is released while
+    solving. Raises `ValueError` naming a field out of range, `SimulationError` when the
+    specimen has no single equilibrium.
+    """
+    ...
+
+def modulus_ratio(scheme: str, p: npt.ArrayLike, q: npt.ArrayLike) -> _F64:
+    """The effective Young's modulus ratios E/E0 (-) of a plate with randomly oriented
+    elliptical holes at the pore contents `p` (-, paper eq 9) and eccentricities `q` (-, eq
+    13), 1-D arrays (or lists) of equal length, by `scheme`: "mori-tanaka" (eq 14),
+    "self-consistent" (eq 15), "non-interaction" or "differential" (the `homog` crate;
+    Kachanov, Tsukrov & Shafiro 1994). Returns a float64 array. Raises `ValueError` for `p` outside [0, 1),
+    `q < 0`, or the self-consistent scheme at `3p + q >= 1`.
+    """
+    ...
+
+_StudyProgress = Optional[Callable[[Dict[str, Any]], object]]
+
+def run_study(study: str, *, scale: str = "quick", seeds: Optional[int] = None, jobs: int = 1,
+              out: Optional[_Path] = None, records: Optional[_Path] = None,
+              levels: Optional[Sequence[str]] = None, allow_dirty: bool = False,
+              root: Optional[_Path] = None, progress: _StudyProgress = None,
+              verbose: bool = False) -> Dict[str, list]:
+    """Runs a study and returns `{"files": [...], "tables": [...]}` (the files written, the
+    tables a terminal would print). `study` is a shipped study's name (`"fig11"`, ...; the
+    file `studies/<name>.json` under `root`) or the path of a study file. `scale` is
+    `"quick"`, `"full"` or `"paper"`; `seeds` (the first K seeds) overrides the scale's;
+    `jobs` runs in parallel. Runs are cached under `out` (default `<root>/studies/out`) and
+    the committed records under `records` (default `<root>/studies/results`) are read
+    first, so a study whose runs are all recorded redraws in seconds. `levels` picks
+    sensitivity levels. `progress(event)` is called with a dict per event (`kind`:
+    "study", "runs_planned", "run_finished" with `done`, `total`, `id`, `seconds` (s),
+    `eta` (s); "wrote" with `path`; "table", "note" with `text`; each with the terminal's
+    `line`); `verbose=True` writes those lines to `sys.stderr`. `root` (default: the current
+    directory if it holds `studies/`, else the checkout the package was built in) is the
+    folder holding `studies/`. The GIL is released while the study runs; an interrupted
+    study keeps its finished runs and resumes when run again. Raises `ValueError` for a bad
+    option or study file, `RuntimeError` when runs fail.
+    """
+    ...
+
+def calibrate(targets: _Path, *, scale: str = "quick", seeds: Optional[int] = None,
+              budget: Optional[int] = None, jobs: int = 1, out: Optional[_Path] = None,
+              root: Optional[_Path] = None, progress: _StudyProgress = None,
+              verbose: bool = False) -> Dict[str, Any]:
+    """Calibrates micro-parameters against target macro-properties (the search of `cargo xtask
+    calibrate`): `targets` is a targets file (`studies/targets/table1.json` and its kind),
+    `scale` one of its scales, `seeds` (the first K seeds) overrides the scale's, `budget`
+    (evaluations at most) the file's, `jobs` lab runs run in parallel. Lab runs are cached
+    under `<out>/calibrate-<name>/<scale>/` (default `out`: `<root>/studies/out`), so a killed
+    calibration run again replays its finished runs. `progress(event)` gets the study events
+    as `run_study` does, plus one dict per evaluation (`kind` "evaluation", `index`,
+    `variables`, `measured` (SI), `residuals` (in tolerance units), `cost`, `error`).
+    Returns a dict: `name`, `status`, `material` (a `Material` with its genesis material,
+    ready for `pack`), `best` (the index of the best evaluation), `unmet` (targets missed),
+    `evaluations` (dicts as above), `seeds`, `seconds` (s), `dir` (the outputs). The GIL is
+    released while it runs. Raises `ValueError` for a bad option or targets file.
+    """
+    ...
 
 def biaxial(specimen: Specimen, confinement: float, *, platen_speed: float = 0.25,
             elastic_factor: Optional[float] = None, platen_friction: float = 0.0,
@@ -703,10 +930,11 @@ def biaxial(specimen: Specimen, confinement: float, *, platen_speed: float = 0.2
             progress: Optional[Callable[[float], object]] = None) -> Dict[str, Any]:
     """Confined (biaxial) compression of `specimen` at the confining stress `confinement`
     (sigma_3, Pa, >= 0): the specimen is brought to sigma_3 on all four sides, then loaded
-    axially by the platens at `platen_speed` (m/s each, `elastic_factor` times faster until
-    the first break; default 8, 4 for a specimen with pores) to 80 % post-peak, the sides held
-    at sigma_3 by servo walls (`relaxation` in (0, 1), at most `max_speed` m/s; default 4
-    times the fastest platen speed, at least 1 m/s). Returns the UCS result as a dict, with
+    axially by the platens at `platen_speed` (m/s each; `elastic_factor` (-) times faster
+    until the first break, default 8, 4 for a specimen with pores) to 80 % post-peak, the
+    sides held at sigma_3 by servo walls (`relaxation` (-, in (0, 1)), at most `max_speed`
+    (m/s; default 4 times the fastest platen speed, at least 1 m/s)); `platen_friction` (-)
+    of the platens. Returns the UCS result as a dict, with
     `lateral_stress` (Pa, left and right wall per sample) and `properties.peak_stress`
     (sigma_1 at the peak, Pa). `progress(sigma_1)` is called after each sample.
     """
@@ -716,8 +944,9 @@ def brazilian(specimen: Specimen, diameter: float, *, platen_speed: float = 0.05
               platen_friction: float = 0.0, sample_every: int = 100, drop_fraction: float = 0.5,
               progress: Optional[Callable[[float], object]] = None) -> Dict[str, Any]:
     """The Brazilian test: a disk of `diameter` (m) cut from the middle of `specimen` (at least
-    as wide and high), compressed between flat platens at `platen_speed` (m/s each) to the
-    first drop below `drop_fraction` of the peak after the centre has cracked. Returns the
+    as wide and high), compressed between flat platens at `platen_speed` (m/s each; their
+    friction `platen_friction` (-)) to the
+    first drop below `drop_fraction` (-) of the peak after the centre has cracked. Returns the
     result as a dict: `tensile_strength` = 2 P / (pi D t) (Pa), `peak_load` (N),
     `loading_line_share`, `centre_cracked`, the samples. `progress(load)` after each sample.
     """
@@ -726,9 +955,9 @@ def brazilian(specimen: Specimen, diameter: float, *, platen_speed: float = 0.05
 def tension(specimen: Specimen, *, grip_speed: float = 0.05, grip_fraction: float = 0.1,
             sample_every: int = 100, drop_fraction: float = 0.5,
             progress: Optional[Callable[[float], object]] = None) -> Dict[str, Any]:
-    """Direct tension of `specimen` pulled apart by its end layers (`grip_fraction` of the
-    height at each end, clamped) at `grip_speed` (m/s each) to the drop below `drop_fraction`
-    of the peak. Returns the result as a dict: `tensile_strength` (Pa), `youngs_modulus` (Pa,
+    """Direct tension of `specimen` pulled apart by its end layers (`grip_fraction` (-) of
+    the height at each end, clamped) at `grip_speed` (m/s each) to the drop below
+    `drop_fraction` (-) of the peak. Returns the result as a dict: `tensile_strength` (Pa), `youngs_modulus` (Pa,
     fitted over 10-50 % of the peak), the samples (strain over the gauge length between the
     grips). `progress(stress)` after each sample.
     """

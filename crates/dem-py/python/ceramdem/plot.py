@@ -14,7 +14,7 @@ the axes are labelled in mm and MPa.
 
 from __future__ import annotations
 
-from typing import Dict, Optional, Sequence
+from typing import Dict, List, Optional, Sequence
 
 import numpy as np
 
@@ -40,6 +40,23 @@ def _axes(ax, **subplot):
     return ax.figure, ax
 
 
+def pore_dicts(specimen) -> List[dict]:
+    """The pores carved into a :class:`ceramdem.Specimen` as the dicts :func:`crack_map`
+    draws (centre, a, b in m; theta in rad)."""
+    return [{"centre": p.centre, "a": p.a, "b": p.b, "theta": p.theta} for p in specimen.pores]
+
+
+def _result_cracks(result) -> Dict[str, np.ndarray]:
+    xy = np.asarray(result.crack_positions, dtype=float).reshape(-1, 2)
+    return {
+        "x": xy[:, 0],
+        "y": xy[:, 1],
+        "angle": np.asarray(result.crack_angles, dtype=float),
+        "length": np.asarray(result.crack_lengths, dtype=float),
+        "shear": np.asarray(result.crack_modes) == "shear",
+    }
+
+
 def crack_map(
     source,
     ax=None,
@@ -52,7 +69,9 @@ def crack_map(
     """Draws a crack map.
 
     ``source`` is a :class:`ceramdem.records.Record` of a strength run (its cracks, pores,
-    specimen rectangle and rule mode are taken from it) or a dict of crack arrays as
+    specimen rectangle and rule mode are taken from it), a :class:`ceramdem.UcsResult` (its
+    cracks and failure letter; pass ``specimen=s.bounds`` and ``pores=pore_dicts(s)``), or a
+    dict of crack arrays as
     :func:`ceramdem.records.cracks` returns (``x``, ``y``, ``angle``, ``length`` in m and
     rad, ``shear``). ``specimen`` is ``(x0, y0, x1, y1)`` in m, ``pores`` a list of
     ``{"centre": (x, y), "a": .., "b": .., "theta": ..}`` (m, rad), ``mode`` a label drawn in
@@ -72,6 +91,11 @@ def crack_map(
             mode = _records.row(source).get("mode")
         if title is None:
             title = source.id
+    elif hasattr(source, "crack_positions"):
+        # A UcsResult of the engine: its crack arrays.
+        cracks = _result_cracks(source)
+        if mode is None:
+            mode = getattr(source, "failure_letter", None)
     else:
         cracks = source
     fig, ax = _axes(ax, figsize=(4, 7))
@@ -138,8 +162,15 @@ def rose(source, ax=None, *, bins: int = 18, title: Optional[str] = None):
 
 def curves(source, ax=None, *, title: Optional[str] = None):
     """Axial stress and the crack count against axial strain (twin axes), from a record of
-    a strength run or an ``(n, 3)`` array (strain, stress MPa, cracks)."""
-    data = _records.curve(source) if isinstance(source, _records.Record) else np.asarray(source, dtype=float)
+    a strength run, a :class:`ceramdem.UcsResult`, or an ``(n, 3)`` array (strain, stress
+    MPa, cracks)."""
+    if isinstance(source, _records.Record):
+        data = _records.curve(source)
+    elif hasattr(source, "stress") and hasattr(source, "strain"):
+        # A UcsResult of the engine: its samples (stress in MPa, as the records hold it).
+        data = np.column_stack([source.strain, np.asarray(source.stress) / 1e6, source.crack_count])
+    else:
+        data = np.asarray(source, dtype=float)
     if data.size == 0:
         raise ValueError("no curve to draw")
     fig, ax = _axes(ax, figsize=(6, 4))
