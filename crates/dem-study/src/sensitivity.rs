@@ -11,6 +11,7 @@ use crate::stats::mean_sd;
 use crate::strength_run::{StrengthRun, StrengthStudy};
 use crate::StudyOptions;
 use dem_plot::plot::{self, Figure, Kind, Series};
+use rayon::prelude::*;
 use serde::{Deserialize, Serialize};
 use std::collections::BTreeMap;
 use std::path::Path;
@@ -756,14 +757,20 @@ pub fn run(
         }
         folders.sort();
         folders.dedup();
-        let mut read = Vec::new();
-        for r in runs.into_values() {
+        // Both readings of every run, on `opts.jobs` threads: each run's reading depends on
+        // that run alone, and the results keep the runs' order.
+        let read_one = |r: StrengthRun| -> Result<_, crate::StudyError> {
             let row = mode_row(&r)?;
             let bands = r.kept_microcracks().map(|_| r.band_reading()).transpose()?;
             let shear = bands.as_ref().map(|b| b.shear_length);
             let all = bands.as_ref().map(|b| b.bands.iter().map(|x| x.length).sum::<f64>());
-            read.push((r, row, shear, all));
-        }
+            Ok((r, row, shear, all))
+        };
+        let runs: Vec<StrengthRun> = runs.into_values().collect();
+        let read = match rayon::ThreadPoolBuilder::new().num_threads(opts.jobs.max(1)).build() {
+            Ok(pool) => pool.install(|| runs.into_par_iter().map(read_one).collect::<Result<Vec<_>, _>>())?,
+            Err(_) => runs.into_iter().map(read_one).collect::<Result<Vec<_>, _>>()?,
+        };
         summaries.push(summarise_level(
             study,
             level,

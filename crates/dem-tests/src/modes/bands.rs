@@ -249,7 +249,8 @@ pub fn read_bands(
     let steps = (180.0 / config.angle_step_deg).round().max(1.0) as usize;
     // A segment bridges (neither damaged nor a gap) where its centre lies in a pore grown by
     // one diameter: a band runs through the pores it links.
-    let in_pore = |p: DVec2| pores.iter().any(|e| grown_contains(e, p, d));
+    let grown: Vec<GrownPore> = pores.iter().map(|e| GrownPore::new(e, d)).collect();
+    let in_pore = |p: DVec2| grown.iter().any(|e| e.contains(p));
     let offsets_per_strip = 4usize;
     let offset_step = 2.0 * half_width / offsets_per_strip as f64;
     let offset_bins = (2.0 * reach / offset_step).ceil() as i64 + 1;
@@ -521,9 +522,44 @@ fn longest_run(
 }
 
 /// Whether `p` lies in the ellipse `e` with both semi-axes grown by `margin`.
-fn grown_contains(e: &Ellipse, p: DVec2, margin: f64) -> bool {
-    let q = e.to_local(p);
-    (q.x / (e.a() + margin)).powi(2) + (q.y / (e.b() + margin)).powi(2) <= 1.0
+/// A pore grown by `margin` on both semi-axes, with its rotation computed once: the band
+/// reading asks it about many points.
+struct GrownPore {
+    centre: DVec2,
+    /// `sin` and `cos` of the inclination, as [`Ellipse::to_local`] computes them.
+    sin_cos: (f64, f64),
+    a: f64,
+    b: f64,
+    /// Squared radius of a circle that holds the grown ellipse: its semi-major axis, with a
+    /// relative slack of 1e-9 so that no point the exact test would admit (rounding
+    /// included) is rejected.
+    outer_sq: f64,
+}
+
+impl GrownPore {
+    fn new(e: &Ellipse, margin: f64) -> GrownPore {
+        let (a, b) = (e.a() + margin, e.b() + margin);
+        GrownPore {
+            centre: e.centre(),
+            sin_cos: e.theta().sin_cos(),
+            a,
+            b,
+            outer_sq: a.max(b).powi(2) * (1.0 + 1e-9),
+        }
+    }
+
+    /// Whether `p` lies in the grown ellipse: the test of `Ellipse::to_local` and eq 11 with
+    /// the grown axes, after rejecting the points outside the holding circle (which it would
+    /// reject too).
+    fn contains(&self, p: DVec2) -> bool {
+        let d = p - self.centre;
+        if d.length_squared() > self.outer_sq {
+            return false;
+        }
+        let (s, c) = self.sin_cos;
+        let q = DVec2::new(c * d.x + s * d.y, -s * d.x + c * d.y);
+        (q.x / self.a).powi(2) + (q.y / self.b).powi(2) <= 1.0
+    }
 }
 
 #[cfg(test)]
