@@ -19,13 +19,23 @@ from conftest import HEIGHT, RESOLUTION, SEED, WIDTH
 CRATE = Path(__file__).resolve().parents[1]
 
 
-def rust_reference(*args):
+def rust_example(name, *args):
+    """Runs the example `name` of this crate and parses its JSON output. The examples are
+    built for the whole workspace (`cargo build --workspace --examples`), so that the
+    features resolve as for every other build (CI has built them already; `cargo run -p`
+    would resolve this crate's alone and rebuild its dependencies)."""
     cargo = shutil.which("cargo")
     if cargo is None:
         pytest.skip("cargo is not on PATH: the Rust reference cannot be built")
-    cmd = [cargo, "run", "--quiet", "--release", "--example", "ucs_reference", "--", *map(str, args)]
-    out = subprocess.run(cmd, cwd=CRATE, check=True, capture_output=True, text=True, timeout=900, env=os.environ)
-    return json.loads(out.stdout)
+    run = dict(cwd=CRATE, check=True, capture_output=True, text=True, timeout=900, env=os.environ)
+    subprocess.run([cargo, "build", "--quiet", "--release", "--workspace", "--examples"], **run)
+    meta = json.loads(subprocess.run([cargo, "metadata", "--format-version", "1", "--no-deps"], **run).stdout)
+    binary = Path(meta["target_directory"]) / "release" / "examples" / name
+    return json.loads(subprocess.run([str(binary), *map(str, args)], **run).stdout)
+
+
+def rust_reference(*args):
+    return rust_example("ucs_reference", *args)
 
 
 def without_seconds(doc):
@@ -52,14 +62,6 @@ def test_ucs_matches_the_rust_api_bit_for_bit(pores):
     assert r.crack_initiation_stress == p["crack_initiation_stress"]
     assert list(r.stress) == [s["axial_stress"] for s in expected["samples"]]
 
-
-def rust_example(name, *args):
-    cargo = shutil.which("cargo")
-    if cargo is None:
-        pytest.skip("cargo is not on PATH: the Rust reference cannot be built")
-    cmd = [cargo, "run", "--quiet", "--release", "--example", name, "--", *map(str, args)]
-    out = subprocess.run(cmd, cwd=CRATE, check=True, capture_output=True, text=True, timeout=900, env=os.environ)
-    return json.loads(out.stdout)
 
 
 def test_the_static_solve_matches_the_rust_api_bit_for_bit():
