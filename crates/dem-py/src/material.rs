@@ -338,7 +338,8 @@ impl PyMaterial {
         PyMaterial::plain(Material::table2())
     }
 
-    /// The project's calibrated set (`studies/materials/calibrated.json`), with its genesis
+    /// The project's calibrated set, `calibrated-f2` under its old name `calibrated`
+    /// (`studies/materials/calibrated-f2.json`), with its genesis
     /// material (Table 2).
     #[staticmethod]
     fn calibrated() -> PyResult<Self> {
@@ -363,13 +364,14 @@ impl PyMaterial {
         PyMaterial::shipped("calibrated-shear")
     }
 
-    /// A shipped set by name: `table2`, `calibrated`, `calibrated-f2`, `calibrated-f4`,
-    /// `calibrated-shear`.
+    /// A shipped set by name: `table2`, `calibrated-f2`, `calibrated-f4`, `calibrated-shear`,
+    /// or `calibrated`, the old name of `calibrated-f2`.
     #[staticmethod]
     fn shipped(name: &str) -> PyResult<Self> {
         if name == "table2" {
             return Ok(PyMaterial::table2());
         }
+        let name = dem_study::specimen_material::canonical_set_name(name);
         match SHIPPED.iter().find(|(n, _)| *n == name) {
             Some((_, text)) => PyMaterial::parse(text),
             None => Err(PyValueError::new_err(format!(
@@ -382,7 +384,10 @@ impl PyMaterial {
     /// The names `shipped()` accepts.
     #[staticmethod]
     fn shipped_names() -> Vec<&'static str> {
-        std::iter::once("table2").chain(SHIPPED.iter().map(|(n, _)| *n)).collect()
+        std::iter::once("table2")
+            .chain(SHIPPED.iter().map(|(n, _)| *n))
+            .chain(dem_study::specimen_material::SET_ALIASES.iter().map(|(alias, _)| *alias))
+            .collect()
     }
 
     /// Reads a `Material` JSON object or a material set (`name`, `note`, `material`,

@@ -14,7 +14,8 @@ def test_materials_table2_calibrated_and_json():
     assert t2.density == 2600.0 and t2.contact.emod == 211e9 and t2.bond.tensile_strength == 7.8e8
     assert t2.genesis is None
     cal = ceramdem.Material.calibrated()
-    assert cal.name == "calibrated" and cal.genesis == t2
+    assert cal.name == "calibrated-f2" and cal.genesis == t2
+    assert ceramdem.Material.shipped("calibrated") == ceramdem.Material.calibrated_f2()  # the old name
     assert cal.bond.tensile_strength != t2.bond.tensile_strength
     for name in ceramdem.Material.shipped_names():
         m = ceramdem.Material.shipped(name)

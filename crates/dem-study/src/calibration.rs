@@ -83,7 +83,7 @@ impl TargetsFile {
     }
 
     /// The starting material and the genesis material the specimens are packed and bonded
-    /// with: `"table2"` (both Table 2), `"calibrated"` (`studies/materials/calibrated.json`,
+    /// with: `"table2"` (both Table 2), `"calibrated-f2"` (`studies/materials/calibrated-f2.json`,
     /// packed with its genesis material) or the path of a `Material` JSON file, both as
     /// `--material` of `cargo xtask lab` reads them; an inline material is also its genesis.
     pub fn start_material(&self) -> Result<(Material, Material), crate::StudyError> {
@@ -159,7 +159,8 @@ pub fn describe(e: &Evaluation) -> String {
 
 /// `material.json` (loadable with `--material FILE`), `set.json` (the material with the
 /// genesis material its specimens were packed with, the form of
-/// `studies/materials/calibrated.json`), `report.json` and the convergence plot.
+/// `studies/materials/calibrated-f2.json`, named `calibrated-<targets name>`), `report.json` and
+/// the convergence plot.
 #[allow(clippy::too_many_arguments)]
 pub fn write_outputs(
     report: &CalibrationReport,
@@ -175,7 +176,7 @@ pub fn write_outputs(
         .map_err(|e| crate::StudyError::Failed(e.to_string()))?;
     write_text(&dir.join("material.json"), &material)?;
     let set = MaterialSet {
-        name: "calibrated".into(),
+        name: format!("calibrated-{}", file.name),
         note: format!(
             "cargo xtask calibrate --targets {} --scale {scale} (seeds {seeds:?}): {:?} after {} evaluations, {:.0} s",
             file.name,
@@ -335,7 +336,10 @@ mod tests {
             targets,
             free,
             budget: 15,
-            scales: BTreeMap::from([("tiny".to_string(), Table1Scale { resolution: 8.0, seeds: vec![1] })]),
+            scales: BTreeMap::from([(
+                "tiny".to_string(),
+                Table1Scale { resolution: 8.0, seeds: vec![1], records: false },
+            )]),
             ucs: UcsSpeed { platen_speed: 0.5, elastic_factor: None },
             bending: BendSpeed { pin_speed: 0.1, elastic_factor: None },
         }
@@ -351,8 +355,9 @@ mod tests {
         assert_eq!(f.start_material().unwrap(), (Material::table2(), Material::table2()));
         f.start = Start::Named("calibrated".into());
         let (start, genesis) = f.start_material().unwrap();
-        let text = std::fs::read_to_string(crate::project_root().join(crate::specimen_material::CALIBRATED))
-            .unwrap();
+        let text =
+            std::fs::read_to_string(crate::project_root().join(crate::specimen_material::CALIBRATED_F2))
+                .unwrap();
         let set: MaterialSet = serde_json::from_str(&text).unwrap();
         assert_eq!(start, set.material);
         assert_eq!(Some(genesis), set.genesis);
@@ -368,7 +373,7 @@ mod tests {
         let err = f.start_material().unwrap_err().to_string();
         assert!(err.contains("set.json") && err.contains("neither a Material nor a material set"), "{err}");
         // A workspace-relative path is found from any directory (tests run in xtask/).
-        f.start = Start::Named(crate::specimen_material::CALIBRATED.into());
+        f.start = Start::Named(crate::specimen_material::CALIBRATED_F2.into());
         assert_eq!(f.start_material().unwrap(), (start, genesis));
         f.start = Start::Named("no-such-material.json".into());
         assert!(f.start_material().unwrap_err().to_string().contains("no-such-material.json"));

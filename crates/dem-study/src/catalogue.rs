@@ -188,6 +188,11 @@ pub fn run_file(file: &Path, opts: &StudyOptions, out: &Path) -> CmdResult {
         StudyFile::Table1(mut study) => {
             if let Some(names) = &opts.sets {
                 let known: Vec<String> = study.materials.iter().map(|m| m.name.clone()).collect();
+                // An old set name (`calibrated`) picks the set it now stands for.
+                let names: Vec<String> = names
+                    .iter()
+                    .map(|n| crate::specimen_material::canonical_set_name(n).to_string())
+                    .collect();
                 if let Some(bad) = names.iter().find(|n| !known.contains(n)) {
                     return Err(format!(
                         "--sets: no material set '{bad}' in {} (has: {})",

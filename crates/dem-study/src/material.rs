@@ -8,7 +8,7 @@ use dem_core::Material;
 use serde::Serialize;
 use std::path::Path;
 
-/// Resolves the `material` field of the study file `file`: `table2`, `calibrated`, or the
+/// Resolves the `material` field of the study file `file`: `table2`, a shipped set, or the
 /// path of a `Material` or material-set JSON file, relative to the study file's folder
 /// first, then as `cargo xtask lab --material` takes it ([`SpecimenMaterial::named`]). `None`
 /// (and Table 2 itself) is `None`: Table 2, so that the studies without the field keep their
@@ -19,7 +19,7 @@ pub fn resolve(name: Option<&str>, file: &Path) -> Result<Option<SpecimenMateria
     let spelled = beside.as_ref().and_then(|p| p.to_str()).unwrap_or(name);
     let m = SpecimenMaterial::named(spelled).map_err(|e| {
         crate::StudyError::Failed(format!(
-            "{}: field `material`: {e} (allowed: \"table2\", \"calibrated\" or the path of a Material or material-set JSON file)",
+            "{}: field `material`: {e} (allowed: \"table2\", a shipped set such as \"calibrated-f2\" or the path of a Material or material-set JSON file)",
             file.display()
         ))
     })?;
@@ -58,7 +58,7 @@ mod tests {
         assert_eq!(cal.genesis, Some(Material::table2()));
         assert_ne!(cal.material, Material::table2());
         // A path relative to the study file's folder.
-        let beside = resolve(Some("materials/calibrated.json"), &file).unwrap();
+        let beside = resolve(Some("materials/calibrated-f2.json"), &file).unwrap();
         assert_eq!(beside, Some(cal));
         assert_eq!(cal.pack_material(), Material::table2());
         let settings = ("settings", 1);

@@ -26,8 +26,25 @@ pub struct MaterialSet {
     pub genesis: Option<Material>,
 }
 
-/// The calibrated material set (`studies/materials/calibrated.json`).
-pub const CALIBRATED: &str = "studies/materials/calibrated.json";
+/// The project's calibrated material set, fitted at F = 2 and checked at F = 1
+/// (`studies/materials/calibrated-f2.json`; `calibrated` is its alias, [`SET_ALIASES`]).
+pub const CALIBRATED_F2: &str = "studies/materials/calibrated-f2.json";
+
+/// The calibrated material set's file.
+#[deprecated(
+    since = "0.6.0",
+    note = "`calibrated.json` was the same set as `calibrated-f2.json` under a second name; use CALIBRATED_F2"
+)]
+pub const CALIBRATED: &str = CALIBRATED_F2;
+
+/// Old names of the shipped sets and the set each now names: `calibrated` had the same
+/// parameters as `calibrated-f2` (fitted at F = 2), so it is kept only as an alias of it.
+pub const SET_ALIASES: [(&str, &str); 1] = [("calibrated", "calibrated-f2")];
+
+/// The shipped set's one name for `name`: the set an alias stands for, else `name` itself.
+pub fn canonical_set_name(name: &str) -> &str {
+    SET_ALIASES.iter().find(|(alias, _)| *alias == name).map_or(name, |(_, set)| set)
+}
 
 /// The folder of the shipped material sets, relative to the project root: each
 /// `<name>.json` in it is the set `<name>` ([`SpecimenMaterial::named`]).
@@ -36,8 +53,7 @@ pub const SHIPPED_DIR: &str = "studies/materials";
 /// The shipped material sets by name, compiled in (the files of [`SHIPPED_DIR`], sorted), so
 /// that a name resolves without the checkout: in an installed Python package, say. A test
 /// keeps the list equal to the folder.
-pub const SHIPPED_SETS: [(&str, &str); 4] = [
-    ("calibrated", include_str!("../../../studies/materials/calibrated.json")),
+pub const SHIPPED_SETS: [(&str, &str); 3] = [
     ("calibrated-f2", include_str!("../../../studies/materials/calibrated-f2.json")),
     ("calibrated-f4", include_str!("../../../studies/materials/calibrated-f4.json")),
     ("calibrated-shear", include_str!("../../../studies/materials/calibrated-shear.json")),
@@ -68,12 +84,14 @@ impl SpecimenMaterial {
     }
 
     /// Reads a material the way `--material` takes it: `table2`, the name of a shipped set
-    /// ([`shipped_sets`]: `calibrated`, `calibrated-f2`, ..., each with its genesis), or the
+    /// ([`shipped_sets`]: `calibrated-f2`, `calibrated-f4`, ..., each with its genesis; an
+    /// old name of [`SET_ALIASES`] reads the set it stands for), or the
     /// path of a JSON file holding a `Material` or a material set (the `set.json` of
     /// `cargo xtask calibrate`). A relative path that does not exist from here is read from
     /// the workspace root. An unknown bare name lists the known sets. Every material is
     /// validated.
     pub fn named(name: &str) -> Result<SpecimenMaterial, crate::StudyError> {
+        let name = canonical_set_name(name);
         let shipped = shipped_sets();
         let (text, path) = match name {
             "table2" => return Ok(SpecimenMaterial::table2()),
@@ -84,9 +102,10 @@ impl SpecimenMaterial {
             // A bare word that names no shipped set and no file: say which sets exist.
             word if !word.contains(['/', '\\', '.']) && !Path::new(word).exists() => {
                 return Err(format!(
-                    "unknown material set {word:?}: the named sets are table2, {} (studies/materials/), \
-                     or give the path of a Material or material-set JSON file",
-                    shipped.join(", ")
+                    "unknown material set {word:?}: the named sets are table2, {} (studies/materials/; \
+                     also {}), or give the path of a Material or material-set JSON file",
+                    shipped.join(", "),
+                    SET_ALIASES.iter().map(|(a, s)| format!("{a} for {s}")).collect::<Vec<_>>().join(", ")
                 )
                 .into());
             }
@@ -153,7 +172,8 @@ mod tests {
         let cal = SpecimenMaterial::named("calibrated").unwrap();
         assert_eq!(cal.genesis, Some(Material::table2()));
         assert_eq!(cal.pack_material(), Material::table2());
-        assert_eq!(SpecimenMaterial::named(CALIBRATED).unwrap(), cal);
+        assert_eq!(SpecimenMaterial::named(CALIBRATED_F2).unwrap(), cal);
+        assert_eq!(SpecimenMaterial::named("calibrated-f2").unwrap(), cal, "the alias reads its set");
         let e = SpecimenMaterial::named("no-such-material.json").unwrap_err().to_string();
         assert!(e.contains("no-such-material.json"), "{e}");
         let e = SpecimenMaterial::named("Cargo.toml").unwrap_err().to_string();
@@ -187,7 +207,9 @@ mod tests {
         }
         let e = SpecimenMaterial::named("nonsense").unwrap_err().to_string();
         assert!(
-            e.contains("\"nonsense\"") && e.contains("table2, calibrated,") && e.contains("calibrated-f2"),
+            e.contains("\"nonsense\"")
+                && e.contains("table2, calibrated-f2,")
+                && e.contains("calibrated for calibrated-f2"),
             "{e}"
         );
     }

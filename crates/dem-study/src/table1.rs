@@ -3,10 +3,11 @@
 //! test on the 3.6 x 0.75 mm beam (bending strength) and a SENB test on the same beam with the
 //! 0.375 mm notch (K_IC). Mean and s.d. over seeds beside the paper's DEM column.
 
-use crate::fingerprint::fingerprint;
+use crate::fingerprint::{fingerprint, fingerprint_at};
 use crate::recipe::SpecimenRecipe;
+use crate::records::Records;
 use crate::run_file::write_text;
-use crate::runner::{run_jobs, Job};
+use crate::runner::{run_jobs_recorded, Job};
 use crate::specimen_material::{MaterialSet, SpecimenMaterial};
 use crate::stats::mean_sd;
 use crate::test_kind::TestKind;
@@ -31,6 +32,11 @@ pub struct Table1Scale {
     pub resolution: f64,
     /// Seeds.
     pub seeds: Vec<u64>,
+    /// Keep every finished run as a committed record (`studies/results/table1-<scale>-<fp>/`),
+    /// as the pore studies' `full` scale does, so that the table redraws on a fresh clone.
+    /// Left out of the fingerprints: it says where runs are kept, not what they compute.
+    #[serde(default, skip_serializing)]
+    pub records: bool,
 }
 
 /// Loading speeds.
@@ -311,8 +317,19 @@ pub fn run(study: &Table1Study, opts: &StudyOptions, dir: &Path) -> Result<(), c
         seeds.len(),
         tests.len()
     ));
-    let fp = fingerprint(&(scale, &study.ucs, &study.bending));
-    let results = run_jobs(&dir.join(format!("cache-{}-{fp}", opts.scale)), jobs, opts)?;
+    let settings = (scale, &study.ucs, &study.bending);
+    let fp = fingerprint(&settings);
+    let records = scale.records.then(|| {
+        Records::new(
+            &opts.records,
+            &format!("table1-{}", opts.scale),
+            |rev| fingerprint_at(&settings, rev),
+            &opts.accept_revisions,
+            Table1Run::clone,
+        )
+    });
+    let results =
+        run_jobs_recorded(&dir.join(format!("cache-{}-{fp}", opts.scale)), jobs, opts, records.as_ref())?;
     let failed: Vec<String> = results.iter().filter(|r| r.1.is_err()).map(|r| r.0.clone()).collect();
     let runs: Vec<Table1Run> = results.into_iter().filter_map(|r| r.1.ok()).collect();
     if !opts.summarises() {
@@ -430,6 +447,44 @@ mod tests {
             vec![TestKind::ThreePointBending, TestKind::SharpSenb]
         );
         assert!(selected_tests(Some(&[])).unwrap_err().to_string().contains("at least one"));
+    }
+
+    /// A scale with `records` keeps each run as a record under `opts.records`; a fresh output
+    /// folder then redraws the same table from the records alone (merge mode computes
+    /// nothing), and the record folder's name does not depend on the `records` flag.
+    #[test]
+    fn a_recorded_scale_redraws_from_its_records() {
+        let file = crate::project_root().join("studies/table1.json");
+        let crate::catalogue::StudyFile::Table1(mut study) = crate::catalogue::load_file(&file).unwrap()
+        else {
+            panic!("table1.json is a Table 1 study")
+        };
+        study.materials.retain(|m| m.name == "table2");
+        let tiny = Table1Scale { resolution: 8.0, seeds: vec![1], records: true };
+        study.scales = BTreeMap::from([("tiny".to_string(), tiny.clone())]);
+        let root = std::env::temp_dir().join(format!("table1-records-{}", std::process::id()));
+        let _ = std::fs::remove_dir_all(&root);
+        let opts = StudyOptions {
+            tests: Some(vec![TestKind::Ucs]),
+            records: root.join("records"),
+            allow_dirty: true,
+            ..StudyOptions::local("tiny", None, 1)
+        };
+        run(&study, &opts, &root.join("first")).unwrap();
+        let folders: Vec<String> = std::fs::read_dir(root.join("records"))
+            .unwrap()
+            .map(|e| e.unwrap().file_name().to_string_lossy().to_string())
+            .collect();
+        let unflagged = Table1Scale { records: false, ..tiny };
+        let fp = fingerprint(&(&unflagged, &study.ucs, &study.bending));
+        assert_eq!(folders, vec![format!("table1-tiny-{fp}")]);
+        let recorded = std::fs::read_dir(root.join("records").join(&folders[0])).unwrap().count();
+        assert_eq!(recorded, 1, "one record per run");
+        run(&study, &StudyOptions { merge: true, ..opts }, &root.join("second")).unwrap();
+        let table = |d: &str| std::fs::read_to_string(root.join(d).join("table1.md")).unwrap();
+        assert!(table("first").contains("UCS_MPa"), "{}", table("first"));
+        assert_eq!(table("first"), table("second"));
+        std::fs::remove_dir_all(&root).ok();
     }
 
     #[test]
