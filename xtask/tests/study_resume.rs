@@ -255,6 +255,8 @@ fn a_changed_material_set_recomputes_only_its_own_table1_runs() {
         assert!(k > 0.0, "{key}: {k}");
     }
     let table = std::fs::read_to_string(out.join("tiny-table1/table1.md")).unwrap();
-    assert!(table.contains("| ucs_failure_mode | brittle fracture |"), "{table}");
-    assert!(table.contains("| KIC_sharp_MPa_sqrt_m | 3.7 |"), "{table}");
+    assert!(table.contains("| UCS failure mode (rule) | brittle fracture |"), "{table}");
+    assert!(table.contains("| K_IC, sharp crack (MPa m^0.5) | 3.7 |"), "{table}");
+    let seeds = std::fs::read_to_string(out.join("tiny-table1/table1-seeds.md")).unwrap();
+    assert!(seeds.contains("| `table2` | 1 |") && seeds.contains("| `table2-c5e8` | 1 |"), "{seeds}");
 }

@@ -338,7 +338,7 @@ mod tests {
             budget: 15,
             scales: BTreeMap::from([(
                 "tiny".to_string(),
-                Table1Scale { resolution: 8.0, seeds: vec![1], records: false },
+                Table1Scale { resolution: 8.0, seeds: vec![1], records: false, sets: None },
             )]),
             ucs: UcsSpeed { platen_speed: 0.5, elastic_factor: None },
             bending: BendSpeed { pin_speed: 0.1, elastic_factor: None },

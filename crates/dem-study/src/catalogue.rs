@@ -186,7 +186,8 @@ pub fn run_file(file: &Path, opts: &StudyOptions, out: &Path) -> CmdResult {
     }
     match study {
         StudyFile::Table1(mut study) => {
-            if let Some(names) = &opts.sets {
+            let scale_sets = study.scales.get(&opts.scale).and_then(|s| s.sets.clone());
+            if let Some(names) = opts.sets.as_ref().or(scale_sets.as_ref()) {
                 let known: Vec<String> = study.materials.iter().map(|m| m.name.clone()).collect();
                 // An old set name (`calibrated`) picks the set it now stands for.
                 let names: Vec<String> = names

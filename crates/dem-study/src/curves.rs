@@ -6,7 +6,7 @@
 use crate::pores::PoreRunKey;
 use crate::run_file::write_text;
 use crate::strength_run::{StrengthRun, StrengthStudy};
-use crate::trends::{strength_trends, student_t_975};
+use crate::trends::{critical_rho, strength_trends};
 use crate::StudyOptions;
 use dem_plot::plot::{self, Figure, Kind, Series};
 use dem_tests::stages::{read_stages, CurvePoint, CurveStages, StageConfig};
@@ -26,9 +26,9 @@ pub fn run_stages(run: &StrengthRun) -> Result<CurveStages, crate::StudyError> {
 }
 
 /// One claim of the paper about the curves, measured on every run.
-struct Claim {
+pub(crate) struct Claim {
     /// Short name (the key in the summary and the figure's file name).
-    id: &'static str,
+    pub(crate) id: &'static str,
     /// The claim in the paper's words, condensed.
     text: &'static str,
     /// Where the paper makes it.
@@ -38,10 +38,10 @@ struct Claim {
     /// The sign of the rank correlation with p that the claim asks for.
     sign: f64,
     /// The measure of one run, in the unit of `measure`.
-    value: fn(&CurveStages) -> Option<f64>,
+    pub(crate) value: fn(&CurveStages) -> Option<f64>,
 }
 
-const CLAIMS: [Claim; 10] = [
+pub(crate) const CLAIMS: [Claim; 10] = [
     Claim {
         id: "linear_slope",
         text: "the slope of the stress-strain curve falls as p grows",
@@ -220,20 +220,22 @@ pub struct DrawnCurve {
     pub seeds: usize,
 }
 
-/// The 5 % two-sided critical value of a correlation over `n` points (t test on rho).
-fn critical_rho(n: usize) -> f64 {
-    if n < 3 {
-        return f64::INFINITY;
-    }
-    let t = student_t_975(n - 2);
-    t / ((n - 2) as f64 + t * t).sqrt()
-}
-
 /// Fig 9 with its stages and claims: figures, `<study>_stages.csv` and `summary.json` in `dir`.
 pub fn write(
     study: &StrengthStudy,
     opts: &StudyOptions,
     runs: &[StrengthRun],
+    dir: &Path,
+) -> Result<(), crate::StudyError> {
+    write_recorded(study, opts, runs, None, dir)
+}
+
+/// As [`write`], with the provenance of the runs' records for the heading of `claims.md`.
+pub fn write_recorded(
+    study: &StrengthStudy,
+    opts: &StudyOptions,
+    runs: &[StrengthRun],
+    provenance: Option<&crate::records::RecordsProvenance>,
     dir: &Path,
 ) -> Result<(), crate::StudyError> {
     let scale = study
@@ -251,7 +253,7 @@ pub fn write(
     if staged.is_empty() {
         return Err(format!("no run has a curve with stages: {unread:?}").into());
     }
-    let claims = CLAIMS.iter().map(|c| verdict(c, &staged)).collect();
+    let claims: Vec<ClaimVerdict> = CLAIMS.iter().map(|c| verdict(c, &staged)).collect();
     let mut crack_stages = Vec::new();
     for ar in std::iter::once(0.0).chain(study.aspect_ratios.iter().copied()) {
         let of: Vec<&CurveStages> =
@@ -304,6 +306,8 @@ pub fn write(
         ));
     }
     write_text(&dir.join(format!("{}_stages.csv", study.name)), &csv)?;
+    let table = crate::curve_table::markdown(&claims, &crack_stages, &staged, provenance);
+    write_text(&dir.join("claims.md"), &table)?;
     let summary = CurvesSummary {
         study: study.name.clone(),
         scale: opts.scale.clone(),
@@ -550,13 +554,6 @@ fn claim_figure(
 #[cfg(test)]
 mod tests {
     use super::*;
-
-    #[test]
-    fn the_critical_rho_of_twenty_settings_is_the_tabulated_one() {
-        // Tables of the t test on a correlation: 0.444 for n = 20 at 5 % two-sided.
-        assert!((critical_rho(20) - 0.444).abs() < 2e-3, "{}", critical_rho(20));
-        assert!(critical_rho(2).is_infinite());
-    }
 
     #[test]
     fn every_claim_reads_a_synthetic_curve() {

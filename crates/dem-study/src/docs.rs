@@ -157,19 +157,34 @@ pub fn documents(root: &Path) -> Vec<PathBuf> {
     out
 }
 
+/// The study name of the block of the current-numbers page ([`crate::current`]), which
+/// condenses the other studies' tables rather than being a study of its own.
+pub const CURRENT: &str = "current";
+
+/// Runs `study` at `scale` in merge mode (nothing computed) into `out`, unless it has
+/// written its summary there already, and returns the folder of its outputs.
+pub fn draw(
+    study: &str,
+    scale: &str,
+    out: &Path,
+    observer: &ObserverHandle,
+) -> Result<PathBuf, crate::StudyError> {
+    let folder = out.join(study);
+    if !folder.join("summary.json").is_file() {
+        let opts =
+            StudyOptions { merge: true, observer: observer.clone(), ..StudyOptions::local(scale, None, 2) };
+        crate::catalogue::run_named(study, &opts, out)?;
+    }
+    Ok(folder)
+}
+
 /// Runs the study of `source` in merge mode (nothing computed) into `out` and reads its file.
 pub fn render(
     source: &BlockSource,
     out: &Path,
     observer: &ObserverHandle,
 ) -> Result<String, crate::StudyError> {
-    let opts = StudyOptions {
-        merge: true,
-        observer: observer.clone(),
-        ..StudyOptions::local(&source.scale, None, 2)
-    };
-    crate::catalogue::run_named(&source.study, &opts, out)?;
-    let path = out.join(&source.study).join(&source.file);
+    let path = draw(&source.study, &source.scale, out, observer)?.join(&source.file);
     std::fs::read_to_string(&path).map_err(|e| {
         crate::StudyError::Failed(format!(
             "study {} --scale {} wrote no {} ({e})",
@@ -196,11 +211,20 @@ pub fn run(root: &Path, check: bool, observer: &ObserverHandle) -> Result<Vec<St
     let sources: std::collections::BTreeSet<BlockSource> =
         found.iter().flat_map(|f| f.2.iter().map(|b| b.source.clone())).collect();
     let out = std::env::temp_dir().join(format!("ceramdem-docs-{}", std::process::id()));
+    let dir_of = |study: &str, scale: &str| out.join(format!("{study}-{scale}"));
     let mut fresh = BTreeMap::new();
-    for s in sources {
+    // The studies first, then the page that condenses them (reusing their outputs).
+    let (current, studies): (Vec<BlockSource>, Vec<BlockSource>) =
+        sources.into_iter().partition(|s| s.study == CURRENT);
+    for s in studies {
         observer.note(format!("== {} --scale {}: {}", s.study, s.scale, s.file));
-        let text = render(&s, &out.join(format!("{}-{}", s.study, s.scale)), observer)?;
+        let text = render(&s, &dir_of(&s.study, &s.scale), observer)?;
         fresh.insert(s, text);
+    }
+    for s in current {
+        observer.note(format!("== the current-numbers page ({})", s.file));
+        let source = |study: &str, scale: &str| draw(study, scale, &dir_of(study, scale), observer);
+        fresh.insert(s, crate::current::render(&source));
     }
     let _ = std::fs::remove_dir_all(&out);
     let mut report = Vec::new();

@@ -2,6 +2,7 @@
 //! crack list is analysed by `dem_tests::modes` (rules in `docs/modes.md`); Figs 5 and 7 draw
 //! the crack maps and rose diagrams annotated with the mode, Fig 8 maps the modes over 1/Ar and p.
 
+use crate::records::RecordsProvenance;
 use crate::run_file::write_text;
 use crate::stats::mean_sd;
 use crate::strength_run::{RecordedFailure, StrengthRun, StrengthStudy};
@@ -254,8 +255,11 @@ fn write_outputs(
     opts: &StudyOptions,
     rows: &[ModeRow],
     extra: serde_json::Value,
+    provenance: Option<&RecordsProvenance>,
     dir: &Path,
 ) -> Result<(), crate::StudyError> {
+    write_text(&dir.join("modes-settings.md"), &crate::mode_table::by_setting(rows, provenance))?;
+    write_text(&dir.join("modes-ranges.md"), &crate::mode_table::by_range(rows, provenance))?;
     let mut csv = String::from(CSV_HEADER);
     rows.iter().for_each(|r| csv.push_str(&csv_line(r)));
     write_text(&dir.join(format!("{}.csv", study.name)), &csv)?;
@@ -267,6 +271,7 @@ fn write_outputs(
         "points": rows, "table5": table5(rows, |r| Some(r.mode_label.clone())),
         "table5_bands": table5(rows, |r| r.band_mode.as_deref().map(|m| letter_label(m).to_string())),
         "paper_ranges": counts_in_paper_ranges(rows), "confusion": confusion(rows), "extra": extra,
+        "records": provenance,
     });
     crate::provenance::write_summary(dir, summary)?;
     opts.observer.send(crate::events::StudyEvent::Table(csv.to_string()));
@@ -278,6 +283,18 @@ pub fn crack_maps(
     study: &StrengthStudy,
     opts: &StudyOptions,
     runs: &[StrengthRun],
+    dir: &Path,
+) -> Result<(), crate::StudyError> {
+    crack_maps_recorded(study, opts, runs, None, dir)
+}
+
+/// As [`crack_maps`], with the provenance of the runs' records for the headings of the
+/// mode tables ([`crate::mode_table`]).
+pub fn crack_maps_recorded(
+    study: &StrengthStudy,
+    opts: &StudyOptions,
+    runs: &[StrengthRun],
+    provenance: Option<&RecordsProvenance>,
     dir: &Path,
 ) -> Result<(), crate::StudyError> {
     let maps = dir.join("maps");
@@ -330,7 +347,7 @@ pub fn crack_maps(
             .note(format!("{without_cracks} runs come from committed records: drawn in the galleries only"));
     }
     galleries(study, opts, &all, dir)?;
-    write_outputs(study, opts, &rows, serde_json::Value::Null, dir)
+    write_outputs(study, opts, &rows, serde_json::Value::Null, provenance, dir)
 }
 
 /// The galleries of Figs 5 and 7 (`<dir>/<name>-gallery*.png`): rows the settings (intact
@@ -466,6 +483,18 @@ pub fn mode_map(
     runs: &[StrengthRun],
     dir: &Path,
 ) -> Result<(), crate::StudyError> {
+    mode_map_recorded(study, opts, runs, None, dir)
+}
+
+/// As [`mode_map`], with the provenance of the runs' records for the headings of the mode
+/// tables ([`crate::mode_table`]).
+pub fn mode_map_recorded(
+    study: &StrengthStudy,
+    opts: &StudyOptions,
+    runs: &[StrengthRun],
+    provenance: Option<&RecordsProvenance>,
+    dir: &Path,
+) -> Result<(), crate::StudyError> {
     let all = analysed(runs)?;
     let rows: Vec<ModeRow> = all.iter().map(|(r, a)| row(r, a)).collect();
     let seeds: Vec<u64> =
@@ -540,7 +569,7 @@ pub fn mode_map(
         series,
     };
     opts.observer.figure(plot::write(&fig, &dir.join(&study.name)));
-    write_outputs(study, opts, &rows, serde_json::json!({ "boundaries": boundaries }), dir)
+    write_outputs(study, opts, &rows, serde_json::json!({ "boundaries": boundaries }), provenance, dir)
 }
 
 #[cfg(test)]

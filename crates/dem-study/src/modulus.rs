@@ -140,6 +140,7 @@ pub fn run(
     });
     let results = run_jobs_recorded(&cache, jobs, opts, records.as_ref())?;
     let failed: Vec<String> = results.iter().filter(|r| r.1.is_err()).map(|r| r.0.clone()).collect();
+    let provenance = records.as_ref().map(|r| r.provenance(results.iter().map(|x| x.0.as_str())));
     let runs: Vec<ModulusRun> = results.into_iter().filter_map(|r| r.1.ok()).collect();
     if !opts.summarises() {
         if opts.plan.is_none() {
@@ -150,7 +151,7 @@ pub fn run(
         }
         return shard_outcome(&failed, failed.len() + runs.len());
     }
-    summarise(study, opts, scale, &runs, dir)?;
+    summarise(study, opts, scale, &runs, provenance.as_ref(), dir)?;
     if failed.is_empty() {
         Ok(())
     } else {
@@ -221,6 +222,7 @@ fn summarise(
     opts: &StudyOptions,
     scale: &PoreScale,
     runs: &[ModulusRun],
+    provenance: Option<&crate::records::RecordsProvenance>,
     dir: &Path,
 ) -> Result<(), crate::StudyError> {
     let e0: BTreeMap<u64, f64> =
@@ -270,6 +272,16 @@ fn summarise(
     }
     let e0s: Vec<f64> = e0.values().copied().collect();
     let (e0m, e0sd) = mean_sd(&e0s);
+    let claims = scheme_claims(&rows);
+    let head = format!(
+        "{} runs; {}. E0 = {:.1} +- {:.1} GPa ({} seeds).",
+        runs.len(),
+        provenance.map_or("not from committed records".into(), |p| p.line()),
+        e0m / 1e9,
+        e0sd / 1e9,
+        e0s.len()
+    );
+    write_text(&dir.join("claims.md"), &claims_markdown(&claims, &head))?;
     let summary = serde_json::json!({
         "study": study.name,
         "scale": opts.scale,
@@ -278,7 +290,7 @@ fn summarise(
         "seeds": e0.keys().collect::<Vec<_>>(),
         "E0_GPa": {"mean": e0m / 1e9, "sd": e0sd / 1e9, "seeds": e0s.len()},
         "modulus": "platen-strain secant-free fit over the strain window of the elastic test",
-        "claims": scheme_claims(&rows),
+        "claims": claims, "records": provenance,
         "rows": serde_json::to_value(&rows)?,
     });
     crate::provenance::write_summary(dir, summary)?;
@@ -432,12 +444,67 @@ fn scheme_claims(rows: &[ModulusRow]) -> serde_json::Value {
             let (mt, sc, df) = (scheme(|r| r.mori_tanaka), scheme(|r| r.self_consistent), scheme(|r| r.differential));
             let claims = serde_json::json!({
                 "low_density": {"below": CLAIM_DENSITIES.0, "mori_tanaka": deviation(&low, mt), "self_consistent": deviation(&low, sc)},
-                "high_density": {"from": CLAIM_DENSITIES.1, "mori_tanaka": deviation(&high, mt), "differential": deviation(&high, df)},
+                "high_density": {"from": CLAIM_DENSITIES.1, "mori_tanaka": deviation(&high, mt), "self_consistent": deviation(&high, sc), "differential": deviation(&high, df)},
             });
             (ar, claims)
         })
         .collect();
     serde_json::Value::Object(out)
+}
+
+/// How near a scheme counts as "following" it at low density: the largest s.d. over five
+/// seeds of a setting's E/E0 in the paper and full scales is about 0.05.
+const NEAR: f64 = 0.05;
+
+/// `claims.md`: per aspect ratio (largest first), the mean (largest |.|) of E/E0 minus each
+/// scheme below density 0.1 and from 0.2, and the verdict: **met** if below 0.1 E/E0 lies
+/// within [`NEAR`] of Mori-Tanaka and self-consistent at every setting and from 0.2 below
+/// Mori-Tanaka at every setting (the paper's two claims), **partly met** if one holds.
+fn claims_markdown(claims: &serde_json::Value, head: &str) -> String {
+    let mut out = format!(
+        "{head} Mean (largest |.|) of E/E0 - scheme over the settings; MT Mori-Tanaka, SC self-consistent.\n\n\
+         | Ar | density < {}: - MT, settings | - SC | density >= {}: - MT, settings below MT | - SC | - differential | verdict |\n\
+         |---|---|---|---|---|---|---|\n",
+        CLAIM_DENSITIES.0, CLAIM_DENSITIES.1
+    );
+    let Some(by_ar) = claims.as_object() else { return out };
+    let mut ars: Vec<(&String, &serde_json::Value)> = by_ar.iter().collect();
+    ars.sort_by(|a, b| {
+        let f = |s: &str| s.parse::<f64>().unwrap_or(f64::NAN);
+        f(b.0).total_cmp(&f(a.0))
+    });
+    let get = |v: &serde_json::Value, k: &str| v.get(k).and_then(|x| x.as_f64()).unwrap_or(f64::NAN);
+    let count = |v: &serde_json::Value, k: &str| v.get(k).and_then(|x| x.as_u64()).unwrap_or(0);
+    let cell = |v: &serde_json::Value| -> String {
+        if v.is_null() {
+            return "-".into();
+        }
+        format!("{:+.3} ({:.3})", get(v, "mean"), get(v, "largest_abs"))
+    };
+    for (ar, c) in ars {
+        let (low, high) = (&c["low_density"], &c["high_density"]);
+        let (mt_low, sc_low, mt_high) = (&low["mori_tanaka"], &low["self_consistent"], &high["mori_tanaka"]);
+        let near =
+            !mt_low.is_null() && get(mt_low, "largest_abs") <= NEAR && get(sc_low, "largest_abs") <= NEAR;
+        let below = !mt_high.is_null() && count(mt_high, "below") == count(mt_high, "settings");
+        let verdict = match (near, below) {
+            (true, true) => "**met**",
+            (false, false) => "**not met**",
+            _ => "**partly met**",
+        };
+        out.push_str(&format!(
+            "| {ar} | {}, {} | {} | {}, {} of {} | {} | {} | {verdict} |\n",
+            cell(mt_low),
+            count(mt_low, "settings"),
+            cell(sc_low),
+            cell(mt_high),
+            count(mt_high, "below"),
+            count(mt_high, "settings"),
+            cell(&high["self_consistent"]),
+            cell(&high["differential"]),
+        ));
+    }
+    out
 }
 
 #[cfg(test)]

@@ -5,6 +5,7 @@
 //! in the git-ignored cache.
 
 use serde::{de::DeserializeOwned, Deserialize, Serialize};
+use std::collections::BTreeMap;
 use std::path::{Path, PathBuf};
 use std::sync::atomic::{AtomicUsize, Ordering};
 
@@ -164,6 +165,79 @@ impl<T: Serialize + DeserializeOwned> Records<T> {
             run: (self.compact)(run),
         };
         write_record(&path, &record)
+    }
+}
+
+/// What computed a set of records: the results revisions and git commits named in them,
+/// each with its count of runs, for the heading of a table drawn from them.
+#[derive(Debug, Clone, Default, PartialEq, Eq, Serialize, Deserialize)]
+pub struct RecordsProvenance {
+    /// Runs per results revision.
+    pub revisions: BTreeMap<u32, usize>,
+    /// Runs per git commit (`code_version.git_commit`).
+    pub commits: BTreeMap<String, usize>,
+    /// Runs asked for that have no record.
+    pub missing: usize,
+}
+
+impl RecordsProvenance {
+    /// One line for a table's heading: `results revision 5; 305 records computed by commit
+    /// 212b939cf582` (several revisions or commits are listed with their counts).
+    pub fn line(&self) -> String {
+        let list = |m: Vec<(String, usize)>| -> String {
+            if m.len() == 1 {
+                return m[0].0.clone();
+            }
+            m.iter().map(|(k, n)| format!("{k} ({n})")).collect::<Vec<_>>().join(", ")
+        };
+        let runs: usize = self.commits.values().sum();
+        let revisions = list(self.revisions.iter().map(|(r, n)| (r.to_string(), *n)).collect());
+        let commits = list(self.commits.iter().map(|(c, n)| (c.clone(), *n)).collect());
+        let plural =
+            |n: usize, one: &str, many: &str| if n == 1 { one.to_string() } else { many.to_string() };
+        let mut line = format!(
+            "{} {revisions}; {runs} {} computed by {} {commits}",
+            plural(self.revisions.len(), "results revision", "results revisions"),
+            plural(runs, "record", "records"),
+            plural(self.commits.len(), "commit", "commits"),
+        );
+        if self.missing > 0 {
+            line.push_str(&format!("; {} runs without a record", self.missing));
+        }
+        line
+    }
+}
+
+/// The header of a record without its run.
+#[derive(Deserialize)]
+struct RecordHead {
+    results_revision: u32,
+    code_version: CodeVersion,
+}
+
+impl<T> Records<T> {
+    /// The provenance of the records of `ids` (this revision's record, else an accepted
+    /// older one, as [`Records::read`] finds them).
+    pub fn provenance<'a>(&self, ids: impl IntoIterator<Item = &'a str>) -> RecordsProvenance {
+        let mut out = RecordsProvenance::default();
+        for id in ids {
+            let head = std::iter::once(&self.dir).chain(self.accepted.iter().map(|(_, d)| d)).find_map(|d| {
+                let path = d.join(format!("{id}.json"));
+                let text = std::fs::read_to_string(&path).ok()?;
+                let json = (OLDEST_RECORD_VERSION..=RECORD_VERSION)
+                    .rev()
+                    .find_map(|v| dem_core::files::unseal(&path, &text, RECORD_FORMAT, v).ok())?;
+                serde_json::from_str::<RecordHead>(json).ok()
+            });
+            match head {
+                Some(h) => {
+                    *out.revisions.entry(h.results_revision).or_default() += 1;
+                    *out.commits.entry(h.code_version.git_commit).or_default() += 1;
+                }
+                None => out.missing += 1,
+            }
+        }
+        out
     }
 }
 

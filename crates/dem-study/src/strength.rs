@@ -138,6 +138,8 @@ pub(crate) struct Collected {
     older: Option<String>,
     /// The committed records' folder of these runs, relative to the records root.
     pub(crate) records_dir: Option<String>,
+    /// What computed the records of these runs (scales with records).
+    pub(crate) provenance: Option<crate::records::RecordsProvenance>,
 }
 
 /// Runs the study (read from `source`, named in errors) at the chosen scale; runs live in `<out>/<runs>-<scale>-<fingerprint>/`, the
@@ -159,7 +161,7 @@ pub fn run(
     if !opts.summarises() {
         return shard_outcome(&here.failed, total);
     }
-    summarise(study, opts, &here.runs, here.older.as_deref(), dir)?;
+    summarise(study, opts, &here, dir)?;
     if let Some(reference) = study.reference_scale.as_deref().filter(|r| *r != opts.scale) {
         opts.observer.note(format!("== reference scale '{reference}'"));
         let ref_opts = StudyOptions { scale: reference.to_string(), seeds: opts.seeds, ..opts.clone() };
@@ -312,10 +314,11 @@ pub(crate) fn collect(
         _ => None,
     };
     let failed: Vec<String> = results.iter().filter(|r| r.1.is_err()).map(|r| r.0.clone()).collect();
+    let provenance = records.as_ref().map(|r| r.provenance(results.iter().map(|x| x.0.as_str())));
     let runs: Vec<StrengthRun> = results.into_iter().filter_map(|r| r.1.ok()).collect();
     let records_dir =
         records.as_ref().map(|r| r.dir.strip_prefix(&opts.records).unwrap_or(&r.dir).display().to_string());
-    Ok(Collected { runs, failed, older, records_dir })
+    Ok(Collected { runs, failed, older, records_dir, provenance })
 }
 
 /// Writes the study's outputs; `older` says which runs came from an older results
@@ -323,15 +326,19 @@ pub(crate) fn collect(
 fn summarise(
     study: &StrengthStudy,
     opts: &StudyOptions,
-    runs: &[StrengthRun],
-    older: Option<&str>,
+    here: &Collected,
     dir: &Path,
 ) -> Result<(), crate::StudyError> {
+    let (runs, older) = (&here.runs[..], here.older.as_deref());
     crate::growth::animate_named(&study.name, opts, runs, dir)?;
     match study.plot.as_str() {
-        "curves" => return crate::curves::write(study, opts, runs, dir),
-        "crack_maps" => return crate::failure::crack_maps(study, opts, runs, dir),
-        "mode_map" => return crate::failure::mode_map(study, opts, runs, dir),
+        "curves" => return crate::curves::write_recorded(study, opts, runs, here.provenance.as_ref(), dir),
+        "crack_maps" => {
+            return crate::failure::crack_maps_recorded(study, opts, runs, here.provenance.as_ref(), dir)
+        }
+        "mode_map" => {
+            return crate::failure::mode_map_recorded(study, opts, runs, here.provenance.as_ref(), dir)
+        }
         _ => {}
     }
     let value = |r: &StrengthRun| -> Option<f64> {
@@ -410,9 +417,18 @@ fn summarise(
         "material": opts_material(study, opts),
         "intact_MPa": {"mean": i_mean, "sd": i_sd, "seeds": intact.len()}, "rows": rows,
         "trends": trends, "initiation_over_strength_trends": ratio_trends,
-        "older_records": older,
+        "older_records": older, "records": here.provenance,
     });
     crate::provenance::write_summary(dir, summary)?;
+    let table = crate::trend_table::markdown(
+        study.plot == "crack_initiation",
+        (i_mean, i_sd, intact.len()),
+        &trends,
+        ratio_trends.as_ref(),
+        runs.len(),
+        here.provenance.as_ref(),
+    );
+    write_text(&dir.join("trends.md"), &table)?;
     write_text(&dir.join(format!("{}.csv", study.name)), &csv)?;
     let fig = Figure {
         title: match older {

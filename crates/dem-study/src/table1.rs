@@ -37,6 +37,10 @@ pub struct Table1Scale {
     /// Left out of the fingerprints: it says where runs are kept, not what they compute.
     #[serde(default, skip_serializing)]
     pub records: bool,
+    /// The material sets this scale runs unless `--sets` names others (absent: all). Left
+    /// out of the fingerprints: it picks runs, it does not change them.
+    #[serde(default, skip_serializing)]
+    pub sets: Option<Vec<String>>,
 }
 
 /// Loading speeds.
@@ -118,6 +122,14 @@ impl Table1Study {
             let f = s.resolution;
             p.check(f.is_finite() && f > 0.0, &format!("scales.{name}.resolution"), f, "> 0");
             p.check(!s.seeds.is_empty(), &format!("scales.{name}.seeds"), "[]", "at least one seed");
+            for set in s.sets.iter().flatten() {
+                p.check(
+                    self.materials.iter().any(|m| &m.name == set),
+                    &format!("scales.{name}.sets"),
+                    set,
+                    "names of the file's material sets",
+                );
+            }
         }
         p.check(!self.materials.is_empty(), "materials", "[]", "at least one material set");
         for (k, m) in self.materials.iter().enumerate() {
@@ -331,20 +343,13 @@ pub fn run(study: &Table1Study, opts: &StudyOptions, dir: &Path) -> Result<(), c
     let results =
         run_jobs_recorded(&dir.join(format!("cache-{}-{fp}", opts.scale)), jobs, opts, records.as_ref())?;
     let failed: Vec<String> = results.iter().filter(|r| r.1.is_err()).map(|r| r.0.clone()).collect();
+    let provenance = records.as_ref().map(|r| r.provenance(results.iter().map(|x| x.0.as_str())));
     let runs: Vec<Table1Run> = results.into_iter().filter_map(|r| r.1.ok()).collect();
     if !opts.summarises() {
         return crate::runner::shard_outcome(&failed, failed.len() + runs.len());
     }
     let keys = ["E_GPa", "nu", "UCS_MPa", "bending_MPa", "KIC_MPa_sqrt_m", "KIC_sharp_MPa_sqrt_m"];
     let mut sets = serde_json::Map::new();
-    let mut table = String::from("| property | paper DEM |");
-    for m in &study.materials {
-        table.push_str(&format!(" {} |", m.name));
-    }
-    table.push_str("\n|---|---|");
-    table.push_str(&"---|".repeat(study.materials.len()));
-    table.push('\n');
-    let mut cells: BTreeMap<(&str, String), String> = BTreeMap::new();
     for m in &study.materials {
         let mut props = serde_json::Map::new();
         for key in keys {
@@ -358,7 +363,6 @@ pub fn run(study: &Table1Study, opts: &StudyOptions, dir: &Path) -> Result<(), c
             }
             let (mean, sd) = mean_sd(&v);
             props.insert(key.into(), serde_json::json!({"mean": mean, "sd": sd, "seeds": v.len()}));
-            cells.insert((key, m.name.clone()), format!("{mean:.3} +- {sd:.3}"));
         }
         // Failure modes of the intact UCS specimens: counts per mode.
         let mut modes: BTreeMap<&str, usize> = BTreeMap::new();
@@ -368,34 +372,15 @@ pub fn run(study: &Table1Study, opts: &StudyOptions, dir: &Path) -> Result<(), c
             }
         }
         if !modes.is_empty() {
-            let cell: Vec<String> = modes.iter().map(|(k, n)| format!("{k} {n}")).collect();
-            cells.insert(("ucs_failure_mode", m.name.clone()), cell.join(", "));
             props.insert("ucs_failure_modes".into(), serde_json::json!(modes));
         }
         sets.insert(m.name.clone(), serde_json::Value::Object(props));
     }
-    for key in keys {
-        table.push_str(&format!(
-            "| {key} | {} |",
-            // The paper's single K_IC stands beside both of our notches.
-            study.paper.get(key.replace("_sharp", "").as_str()).map(|v| v.to_string()).unwrap_or_default()
-        ));
-        for m in &study.materials {
-            table.push_str(&format!(" {} |", cells.get(&(key, m.name.clone())).cloned().unwrap_or_default()));
-        }
-        table.push('\n');
-    }
-    table.push_str("| ucs_failure_mode | brittle fracture |");
-    for m in &study.materials {
-        table.push_str(&format!(
-            " {} |",
-            cells.get(&("ucs_failure_mode", m.name.clone())).cloned().unwrap_or_default()
-        ));
-    }
-    table.push('\n');
+    let table = crate::table1_table::markdown(study, &runs, provenance.as_ref());
+    write_text(&dir.join("table1-seeds.md"), &crate::table1_table::by_seed(study, &runs))?;
     let summary = serde_json::json!({
         "study": study.name, "scale": opts.scale, "resolution": scale.resolution, "seeds": seeds,
-        "material_sets": sets, "paper": study.paper,
+        "material_sets": sets, "paper": study.paper, "records": provenance,
     });
     crate::provenance::write_summary(dir, summary)?;
     write_text(&dir.join("table1.md"), &table)?;
@@ -460,7 +445,7 @@ mod tests {
             panic!("table1.json is a Table 1 study")
         };
         study.materials.retain(|m| m.name == "table2");
-        let tiny = Table1Scale { resolution: 8.0, seeds: vec![1], records: true };
+        let tiny = Table1Scale { resolution: 8.0, seeds: vec![1], records: true, sets: None };
         study.scales = BTreeMap::from([("tiny".to_string(), tiny.clone())]);
         let root = std::env::temp_dir().join(format!("table1-records-{}", std::process::id()));
         let _ = std::fs::remove_dir_all(&root);
@@ -482,7 +467,7 @@ mod tests {
         assert_eq!(recorded, 1, "one record per run");
         run(&study, &StudyOptions { merge: true, ..opts }, &root.join("second")).unwrap();
         let table = |d: &str| std::fs::read_to_string(root.join(d).join("table1.md")).unwrap();
-        assert!(table("first").contains("UCS_MPa"), "{}", table("first"));
+        assert!(table("first").contains("| UCS (MPa) |"), "{}", table("first"));
         assert_eq!(table("first"), table("second"));
         std::fs::remove_dir_all(&root).ok();
     }

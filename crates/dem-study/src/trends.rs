@@ -78,6 +78,38 @@ pub fn student_t_975(df: usize) -> f64 {
     }
 }
 
+/// The 5 % two-sided critical value of a correlation over `n` points (t test on rho);
+/// infinite below three points.
+pub fn critical_rho(n: usize) -> f64 {
+    if n < 3 {
+        return f64::INFINITY;
+    }
+    let t = student_t_975(n - 2);
+    t / ((n - 2) as f64 + t * t).sqrt()
+}
+
+/// The two-sided exact sign test: the probability, with a fair coin, of an outcome of `n`
+/// tosses at least as far from `n / 2` as `k` heads (1 for `n = 0`).
+pub fn sign_test_p(k: usize, n: usize) -> f64 {
+    if n == 0 {
+        return 1.0;
+    }
+    let far = k.max(n - k);
+    // ln C(n, j) 2^-n summed over j >= far, by the recurrence C(n, j + 1) = C(n, j) (n - j) / (j + 1).
+    let mut ln_c: f64 = 0.0;
+    let mut tail = 0.0;
+    for j in 0..=n {
+        if j >= far {
+            tail += (ln_c - n as f64 * std::f64::consts::LN_2).exp();
+        }
+        if j < n {
+            ln_c += ((n - j) as f64).ln() - ((j + 1) as f64).ln();
+        }
+    }
+    let p = if 2 * far == n { 1.0 } else { 2.0 * tail };
+    p.min(1.0)
+}
+
 /// The fit of normalised values `y = value / value0` over the pore content:
 /// `y = exp(-b p)` by least squares on `ln y` (through the intact point), beside the straight
 /// line `y = 1 - c p` by least squares on `y`.
@@ -280,6 +312,24 @@ mod tests {
         let rho = spearman(&x, &[1.0, 4.0, 2.0, 3.0, 5.0]).unwrap();
         assert!((rho - (1.0 - 6.0 * 6.0 / 120.0)).abs() < 1e-12, "{rho}");
         assert_eq!(spearman(&x, &[1.0; 5]), None);
+    }
+
+    #[test]
+    fn the_sign_test_matches_the_binomial_by_hand() {
+        // 9 of 10: 2 (C(10,9) + C(10,10)) / 1024 = 22 / 1024.
+        assert!((sign_test_p(9, 10) - 22.0 / 1024.0).abs() < 1e-12);
+        assert!((sign_test_p(1, 10) - 22.0 / 1024.0).abs() < 1e-12, "symmetric");
+        assert_eq!(sign_test_p(5, 10), 1.0);
+        assert_eq!(sign_test_p(0, 0), 1.0);
+        // 158 of 200 is far beyond any usual level; 105 of 200 is not.
+        assert!(sign_test_p(158, 200) < 1e-10 && sign_test_p(105, 200) > 0.4);
+    }
+
+    #[test]
+    fn the_critical_rho_of_twenty_settings_is_the_tabulated_one() {
+        // Tables of the t test on a correlation: 0.444 for n = 20 at 5 % two-sided.
+        assert!((critical_rho(20) - 0.444).abs() < 2e-3, "{}", critical_rho(20));
+        assert_eq!(critical_rho(2), f64::INFINITY);
     }
 
     #[test]

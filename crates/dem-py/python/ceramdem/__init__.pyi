@@ -107,7 +107,8 @@ class Material:
         ...
     @staticmethod
     def calibrated() -> Material:
-        """The project's calibrated set (`studies/materials/calibrated.json`), with its genesis
+        """The project's calibrated set, `calibrated-f2` under its old name `calibrated`
+        (`studies/materials/calibrated-f2.json`), with its genesis
         material (Table 2).
         """
         ...
@@ -125,8 +126,8 @@ class Material:
         ...
     @staticmethod
     def shipped(name: str) -> Material:
-        """A shipped set by name: `table2`, `calibrated`, `calibrated-f2`, `calibrated-f4`,
-        `calibrated-shear`.
+        """A shipped set by name: `table2`, `calibrated-f2`, `calibrated-f4`, `calibrated-shear`,
+        or `calibrated`, the old name of `calibrated-f2`.
         """
         ...
     @staticmethod
