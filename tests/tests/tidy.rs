@@ -347,3 +347,47 @@ fn the_citation_names_the_workspace_version() {
         "CITATION.cff does not name version {version}"
     );
 }
+
+/// The minimum Rust version is stated once, as `rust-version` of the workspace manifest
+/// (no older toolchain can be installed here to check it by building); every doc that names
+/// a minimum quotes that value, and every crate inherits it.
+#[test]
+fn the_docs_quote_the_one_rust_version() {
+    let manifest = std::fs::read_to_string(root().join("Cargo.toml")).unwrap();
+    let msrv = manifest
+        .split("[workspace.package]")
+        .nth(1)
+        .and_then(|t| t.lines().find_map(|l| l.strip_prefix("rust-version = ")))
+        .expect("a workspace rust-version")
+        .trim()
+        .trim_matches('"')
+        .to_string();
+    let mut docs = vec![root().join("README.md")];
+    docs.extend(
+        std::fs::read_dir(root().join("docs"))
+            .unwrap()
+            .map(|e| e.unwrap().path())
+            .filter(|p| p.extension().is_some_and(|e| e == "md")),
+    );
+    let mut quoted = 0;
+    for doc in docs {
+        let text = std::fs::read_to_string(&doc).unwrap().replace('\n', " ");
+        for (at, _) in text.match_indices("Rust toolchain (") {
+            let stated = text[at + "Rust toolchain (".len()..].split_whitespace().next().unwrap_or("");
+            assert_eq!(stated, msrv, "{} states Rust {stated}, the manifest {msrv}", doc.display());
+            quoted += 1;
+        }
+    }
+    assert!(quoted > 0, "the README states the minimum Rust version");
+    let crates = root().join("crates");
+    for entry in std::fs::read_dir(&crates).unwrap() {
+        let manifest = entry.unwrap().path().join("Cargo.toml");
+        if let Ok(text) = std::fs::read_to_string(&manifest) {
+            assert!(
+                text.contains("rust-version.workspace = true"),
+                "{} does not inherit the workspace rust-version",
+                manifest.display()
+            );
+        }
+    }
+}

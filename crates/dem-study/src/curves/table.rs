@@ -9,7 +9,7 @@
 //! smaller Ar changes the curve more when the seed pairs favour it in both the slope and the
 //! peak strain by the sign test at 5 %.
 
-use crate::curves::{ClaimVerdict, CrackStageCount, CLAIMS};
+use super::{ClaimVerdict, CrackStageCount, CLAIMS};
 use crate::records::RecordsProvenance;
 use crate::stats::mean_sd;
 use crate::strength_run::StrengthRun;

@@ -3,6 +3,8 @@
 //! test on the 3.6 x 0.75 mm beam (bending strength) and a SENB test on the same beam with the
 //! 0.375 mm notch (K_IC). Mean and s.d. over seeds beside the paper's DEM column.
 
+pub mod table;
+
 use crate::fingerprint::{fingerprint, fingerprint_at};
 use crate::recipe::SpecimenRecipe;
 use crate::records::Records;
@@ -376,8 +378,8 @@ pub fn run(study: &Table1Study, opts: &StudyOptions, dir: &Path) -> Result<(), c
         }
         sets.insert(m.name.clone(), serde_json::Value::Object(props));
     }
-    let table = crate::table1_table::markdown(study, &runs, provenance.as_ref());
-    write_text(&dir.join("table1-seeds.md"), &crate::table1_table::by_seed(study, &runs))?;
+    let table = table::markdown(study, &runs, provenance.as_ref());
+    write_text(&dir.join("table1-seeds.md"), &table::by_seed(study, &runs))?;
     let summary = serde_json::json!({
         "study": study.name, "scale": opts.scale, "resolution": scale.resolution, "seeds": seeds,
         "material_sets": sets, "paper": study.paper, "records": provenance,

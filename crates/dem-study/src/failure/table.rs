@@ -4,7 +4,7 @@
 //! `docs/validation.md` shows them as generated blocks ([`crate::docs`]). Counts only: no
 //! verdict is computed here; the docs give it beside the table.
 
-use crate::failure::{ModeRow, TABLE5_BOUNDARIES};
+use super::{ModeRow, TABLE5_BOUNDARIES};
 use crate::records::RecordsProvenance;
 use crate::stats::mean_sd;
 use crate::trends::spearman;

@@ -3,6 +3,8 @@
 //! the stages of every curve ([`dem_tests::stages`]), and each claim as a rank correlation
 //! with the pore content and a verdict, all from the runs (records) of the strength study.
 
+pub mod table;
+
 use crate::pores::PoreRunKey;
 use crate::run_file::write_text;
 use crate::strength_run::{StrengthRun, StrengthStudy};
@@ -306,7 +308,7 @@ pub fn write_recorded(
         ));
     }
     write_text(&dir.join(format!("{}_stages.csv", study.name)), &csv)?;
-    let table = crate::curve_table::markdown(&claims, &crack_stages, &staged, provenance);
+    let table = table::markdown(&claims, &crack_stages, &staged, provenance);
     write_text(&dir.join("claims.md"), &table)?;
     let summary = CurvesSummary {
         study: study.name.clone(),

@@ -2,6 +2,8 @@
 //! crack list is analysed by `dem_tests::modes` (rules in `docs/modes.md`); Figs 5 and 7 draw
 //! the crack maps and rose diagrams annotated with the mode, Fig 8 maps the modes over 1/Ar and p.
 
+pub mod table;
+
 use crate::records::RecordsProvenance;
 use crate::run_file::write_text;
 use crate::stats::mean_sd;
@@ -258,8 +260,8 @@ fn write_outputs(
     provenance: Option<&RecordsProvenance>,
     dir: &Path,
 ) -> Result<(), crate::StudyError> {
-    write_text(&dir.join("modes-settings.md"), &crate::mode_table::by_setting(rows, provenance))?;
-    write_text(&dir.join("modes-ranges.md"), &crate::mode_table::by_range(rows, provenance))?;
+    write_text(&dir.join("modes-settings.md"), &table::by_setting(rows, provenance))?;
+    write_text(&dir.join("modes-ranges.md"), &table::by_range(rows, provenance))?;
     let mut csv = String::from(CSV_HEADER);
     rows.iter().for_each(|r| csv.push_str(&csv_line(r)));
     write_text(&dir.join(format!("{}.csv", study.name)), &csv)?;
@@ -289,7 +291,7 @@ pub fn crack_maps(
 }
 
 /// As [`crack_maps`], with the provenance of the runs' records for the headings of the
-/// mode tables ([`crate::mode_table`]).
+/// mode tables ([`table`]).
 pub fn crack_maps_recorded(
     study: &StrengthStudy,
     opts: &StudyOptions,
@@ -487,7 +489,7 @@ pub fn mode_map(
 }
 
 /// As [`mode_map`], with the provenance of the runs' records for the headings of the mode
-/// tables ([`crate::mode_table`]).
+/// tables ([`table`]).
 pub fn mode_map_recorded(
     study: &StrengthStudy,
     opts: &StudyOptions,

@@ -7,9 +7,9 @@
 //! within 5 % of the paper, nu within 0.02; K_IC is reported, not a target (its verdict cell
 //! says so).
 
+use super::{Table1Run, Table1Study};
 use crate::records::RecordsProvenance;
 use crate::stats::mean_sd;
-use crate::table1::{Table1Run, Table1Study};
 use std::collections::BTreeMap;
 
 /// A property of the table: its key in a run's values, its name with unit, decimals and
