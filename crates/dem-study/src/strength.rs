@@ -323,6 +323,27 @@ pub(crate) fn collect(
 
 /// Writes the study's outputs; `older` says which runs came from an older results
 /// revision's records (`--accept-revision`), for the title and the summary.
+/// `cost.md`: what the runs cost when they were computed, from their own wall times (one
+/// core each: a job runs on its share of the cores) and step counts.
+fn cost_markdown(runs: &[StrengthRun], provenance: Option<&crate::records::RecordsProvenance>) -> String {
+    let secs: Vec<f64> = runs.iter().map(|r| r.seconds).collect();
+    let steps: Vec<u64> = runs.iter().map(|r| r.steps).collect();
+    let q = |x| crate::stats::quantile(&secs, x);
+    format!(
+        "{} runs; {}.\n\n| runs | wall time, summed (h) | per run: median (s) | 10 % under (s) | 10 % over (s) | steps |\n\
+         |---|---|---|---|---|---|\n| {} | {:.1} | {:.0} | {:.0} | {:.0} | {}-{} |\n",
+        runs.len(),
+        provenance.map_or("not from committed records".into(), |p| p.line()),
+        runs.len(),
+        secs.iter().sum::<f64>() / 3600.0,
+        q(0.5),
+        q(0.1),
+        q(0.9),
+        steps.iter().min().copied().unwrap_or(0),
+        steps.iter().max().copied().unwrap_or(0),
+    )
+}
+
 fn summarise(
     study: &StrengthStudy,
     opts: &StudyOptions,
@@ -330,6 +351,7 @@ fn summarise(
     dir: &Path,
 ) -> Result<(), crate::StudyError> {
     let (runs, older) = (&here.runs[..], here.older.as_deref());
+    write_text(&dir.join("cost.md"), &cost_markdown(runs, here.provenance.as_ref()))?;
     crate::growth::animate_named(&study.name, opts, runs, dir)?;
     match study.plot.as_str() {
         "curves" => return crate::curves::write_recorded(study, opts, runs, here.provenance.as_ref(), dir),

@@ -232,7 +232,7 @@ pub fn write(
     write_recorded(study, opts, runs, None, dir)
 }
 
-/// As [`write`], with the provenance of the runs' records for the heading of `claims.md`.
+/// As [`write()`], with the provenance of the runs' records for the heading of `claims.md`.
 pub fn write_recorded(
     study: &StrengthStudy,
     opts: &StudyOptions,
