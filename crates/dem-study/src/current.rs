@@ -75,8 +75,10 @@ fn modal(counts: &serde_json::Value) -> String {
     }
 }
 
-/// What the page needs of one study: its folder of outputs, or why it has none.
-pub type Source<'a> = &'a dyn Fn(&str, &str) -> Result<std::path::PathBuf, crate::StudyError>;
+/// What the page needs of one study: the folder it wrote its outputs to, and whether it
+/// drew every run from the records (the error says what is missing; the outputs it wrote
+/// from the runs it has may still be there).
+pub type Source<'a> = &'a dyn Fn(&str, &str) -> (std::path::PathBuf, Result<(), crate::StudyError>);
 
 fn read(dir: &Path, file: &str) -> String {
     std::fs::read_to_string(dir.join(file)).unwrap_or_default()
@@ -90,6 +92,10 @@ fn summary(dir: &Path) -> serde_json::Value {
 /// from the records if need be). A study that cannot be drawn from the records gives a row
 /// that says so.
 pub fn render(source: Source<'_>) -> String {
+    let whole = |study: &str, scale: &str| {
+        let (dir, done) = source(study, scale);
+        done.map(|()| dir)
+    };
     let mut rows: Vec<[String; 4]> = Vec::new();
     let mut add = |item: &str, scale: &str, ours: String, verdict: String| {
         rows.push([item.to_string(), scale.to_string(), ours, verdict]);
@@ -103,29 +109,28 @@ pub fn render(source: Source<'_>) -> String {
             None => format!("not drawn from the records: {}", e.chars().take(120).collect::<String>()),
         }
     };
-    match source("table1", "paper") {
-        Ok(dir) => {
-            for row in table_rows(&read(&dir, "table1.md")) {
-                if let [name, paper, cells @ ..] = row.as_slice() {
-                    if let Some(cell) = cells.first() {
-                        let (ours, verdict) = cell.split_once(": ").unwrap_or((cell, ""));
-                        add(
-                            &format!("Table 1: {name} (paper {paper})"),
-                            "paper",
-                            ours.into(),
-                            verdict.into(),
-                        );
-                    }
-                }
+    // Table 1 row by row, also while some of its runs are not recorded yet.
+    let (dir, done) = source("table1", "paper");
+    for row in table_rows(&read(&dir, "table1.md")) {
+        if let [name, paper, cells @ ..] = row.as_slice() {
+            if let Some(cell) = cells.first() {
+                let (ours, verdict) = match cell.split_once(": ") {
+                    Some(split) => split,
+                    None if cell == "-" => ("-", "not in the records yet"),
+                    None => (cell.as_str(), "reported"),
+                };
+                add(&format!("Table 1: {name} (paper {paper})"), "paper", ours.into(), verdict.into());
             }
         }
-        Err(e) => add("Table 1", "paper", missing(e), "-".into()),
+    }
+    if let Err(e) = done {
+        add("Table 1", "paper", missing(e), "-".into());
     }
     for (study, item) in [
         ("fig11", "Fig 11: UCS against p (falls, nonlinear, smaller Ar weaker)"),
         ("fig12", "Fig 12: crack initiation against p (same claims)"),
     ] {
-        match source(study, "full") {
+        match whole(study, "full") {
             Ok(dir) => {
                 let md = read(&dir, "trends.md");
                 let b: Vec<String> = table_rows(&md)
@@ -148,7 +153,7 @@ pub fn render(source: Source<'_>) -> String {
             Err(e) => add(item, "full", missing(e), "-".into()),
         }
     }
-    match source("fig9", "full") {
+    match whole("fig9", "full") {
         Ok(dir) => {
             let md = read(&dir, "claims.md");
             add(
@@ -161,7 +166,7 @@ pub fn render(source: Source<'_>) -> String {
         Err(e) => add("Figs 9, 10", "full", missing(e), "-".into()),
     }
     for scale in ["paper", "full"] {
-        match source("fig13", scale) {
+        match whole("fig13", scale) {
             Ok(dir) => {
                 let md = read(&dir, "claims.md");
                 let e0 = summary(&dir)["E0_GPa"]["mean"].as_f64().unwrap_or(f64::NAN);
@@ -176,7 +181,7 @@ pub fn render(source: Source<'_>) -> String {
         }
     }
     // Modes: the commonest letter of each reading against the paper's.
-    match source("fig7", "full") {
+    match whole("fig7", "full") {
         Ok(dir) => {
             let s = summary(&dir);
             let points = s["points"].as_array().cloned().unwrap_or_default();
@@ -212,7 +217,7 @@ pub fn render(source: Source<'_>) -> String {
         }
         Err(e) => add("Fig 7", "full", missing(e), "-".into()),
     }
-    match source("fig5", "full") {
+    match whole("fig5", "full") {
         Ok(dir) => {
             let s = summary(&dir);
             let ranges = &s["paper_ranges"]["0.5"];
@@ -236,7 +241,7 @@ pub fn render(source: Source<'_>) -> String {
         }
         Err(e) => add("Table 5", "full", missing(e), "-".into()),
     }
-    match source("modes-sensitivity", "full") {
+    match whole("modes-sensitivity", "full") {
         Ok(dir) => {
             let s = summary(&dir);
             let sel = &s["selection"];
@@ -249,7 +254,7 @@ pub fn render(source: Source<'_>) -> String {
         }
         Err(e) => add("What moves the mode", "full", missing(e), "-".into()),
     }
-    match source("envelope", "full") {
+    match whole("envelope", "full") {
         Ok(dir) => {
             let s = &summary(&dir)["summary"];
             let mc = &s["mohr_coulomb"];

@@ -223,7 +223,11 @@ pub fn run(root: &Path, check: bool, observer: &ObserverHandle) -> Result<Vec<St
     }
     for s in current {
         observer.note(format!("== the current-numbers page ({})", s.file));
-        let source = |study: &str, scale: &str| draw(study, scale, &dir_of(study, scale), observer);
+        let source = |study: &str, scale: &str| {
+            let out = dir_of(study, scale);
+            let done = draw(study, scale, &out, observer).map(|_| ());
+            (out.join(study), done)
+        };
         fresh.insert(s, crate::current::render(&source));
     }
     let _ = std::fs::remove_dir_all(&out);
