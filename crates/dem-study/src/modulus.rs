@@ -276,7 +276,7 @@ fn summarise(
     let head = format!(
         "{} runs; {}. E0 = {:.1} +- {:.1} GPa ({} seeds).",
         runs.len(),
-        provenance.map_or("not from committed records".into(), |p| p.line()),
+        crate::records::RecordsProvenance::line_of(provenance),
         e0m / 1e9,
         e0sd / 1e9,
         e0s.len()

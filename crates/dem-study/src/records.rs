@@ -181,6 +181,11 @@ pub struct RecordsProvenance {
 }
 
 impl RecordsProvenance {
+    /// [`RecordsProvenance::line`] of `p`, or that the runs came from no committed records.
+    pub fn line_of(p: Option<&RecordsProvenance>) -> String {
+        p.map_or("not from committed records".into(), RecordsProvenance::line)
+    }
+
     /// One line for a table's heading: `results revision 5; 305 records computed by commit
     /// 212b939cf582` (several revisions or commits are listed with their counts).
     pub fn line(&self) -> String {

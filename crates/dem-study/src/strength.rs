@@ -333,7 +333,7 @@ fn cost_markdown(runs: &[StrengthRun], provenance: Option<&crate::records::Recor
         "{} runs; {}.\n\n| runs | wall time, summed (h) | per run: median (s) | 10 % under (s) | 10 % over (s) | steps |\n\
          |---|---|---|---|---|---|\n| {} | {:.1} | {:.0} | {:.0} | {:.0} | {}-{} |\n",
         runs.len(),
-        provenance.map_or("not from committed records".into(), |p| p.line()),
+        crate::records::RecordsProvenance::line_of(provenance),
         runs.len(),
         secs.iter().sum::<f64>() / 3600.0,
         q(0.5),

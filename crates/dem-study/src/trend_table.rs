@@ -84,7 +84,7 @@ pub fn markdown(
     let mut out = String::new();
     out.push_str(&format!(
         "{runs} runs; {}. Intact {name} {:.0} +- {:.0} MPa ({} seeds).\n\n",
-        provenance.map_or("not from committed records".into(), |p| p.line()),
+        RecordsProvenance::line_of(provenance),
         intact.0,
         intact.1,
         intact.2

@@ -44,7 +44,7 @@ pub fn markdown(
         "{} runs; {}. Low p: p < {LOW_P}, high p: p > {HIGH_P}; mean +- s.d. over runs, rho over the \
          setting means (critical value {:.3}).\n\n",
         staged.len(),
-        provenance.map_or("not from committed records".into(), |p| p.line()),
+        RecordsProvenance::line_of(provenance),
         claims.first().map_or(f64::NAN, |c| c.critical_rho),
     );
     out.push_str("| claim | measure | intact |");

@@ -15,7 +15,7 @@ fn heading(rows: &[ModeRow], provenance: Option<&RecordsProvenance>) -> String {
         "{} runs; {}. Modes: A brittle fracture, B tensile-shear mix, C axial splitting, - undetermined; \
          rule: the macrocrack rule, bands: the band reading (`docs/modes.md`).\n\n",
         rows.len(),
-        provenance.map_or("not from committed records".into(), |p| p.line())
+        RecordsProvenance::line_of(provenance)
     )
 }
 

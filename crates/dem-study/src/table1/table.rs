@@ -86,7 +86,7 @@ pub fn markdown(study: &Table1Study, runs: &[Table1Run], provenance: Option<&Rec
         "{} runs; {}. Mean +- s.d. over the seeds (departure from the paper): verdict; tolerances 5 % \
          (nu 0.02), K_IC reported.\n\n| property | paper DEM |",
         runs.len(),
-        provenance.map_or("not from committed records".into(), |p| p.line())
+        RecordsProvenance::line_of(provenance)
     );
     let sets: Vec<&str> = study.materials.iter().map(|m| m.name.as_str()).collect();
     for s in &sets {
