@@ -7,7 +7,7 @@
 use std::path::Path;
 
 /// The studies the page reads, with their scales.
-pub const SOURCES: [(&str, &str); 10] = [
+pub const SOURCES: [(&str, &str); 11] = [
     ("table1", "paper"),
     ("fig11", "full"),
     ("fig12", "full"),
@@ -16,6 +16,7 @@ pub const SOURCES: [(&str, &str); 10] = [
     ("fig13", "full"),
     ("fig7", "full"),
     ("fig5", "full"),
+    ("fig8", "full"),
     ("envelope", "full"),
     ("modes-sensitivity", "full"),
 ];
@@ -88,6 +89,13 @@ fn summary(dir: &Path) -> serde_json::Value {
     serde_json::from_str(&read(dir, "summary.json")).unwrap_or(serde_json::Value::Null)
 }
 
+/// How many runs a study's error says have no record: it reads "N runs failed: ..." or
+/// "N of M runs failed: ..." when runs are missing.
+fn runs_missing(error: &str) -> Option<usize> {
+    let (head, _) = error.split_once(" runs failed")?;
+    head.split_whitespace().next()?.parse().ok()
+}
+
 /// The page; `source(study, scale)` gives the folder a study wrote at a scale (rendering it
 /// from the records if need be). A study that cannot be drawn from the records gives a row
 /// that says so.
@@ -103,8 +111,7 @@ pub fn render(source: Source<'_>) -> String {
     // A study the records cannot draw (runs missing): say so, with the command that computes it.
     let missing = |e: crate::StudyError| {
         let e = e.to_string();
-        let runs = e.split(" runs failed").next().and_then(|n| n.trim().parse::<usize>().ok());
-        match runs {
+        match runs_missing(&e) {
             Some(n) => format!("{n} runs not in the committed records yet"),
             None => format!("not drawn from the records: {}", e.chars().take(120).collect::<String>()),
         }
@@ -241,6 +248,32 @@ pub fn render(source: Source<'_>) -> String {
         }
         Err(e) => add("Table 5", "full", missing(e), "-".into()),
     }
+    const FIG8: &str = "Fig 8: mode map over 1/Ar and p (A at low p, C at high p, critical p falling as pores flatten, region D)";
+    match whole("fig8", "full") {
+        Ok(dir) => {
+            let md = read(&dir, "fig8-claims.md");
+            let of = |reading: &str| {
+                let rows: Vec<&str> = md.lines().filter(|l| l.contains(&format!("| {reading} |"))).collect();
+                verdict_counts(&format!("| claim |\n|---|\n{}", rows.join("\n")))
+            };
+            let ars = summary(&dir)["points"]
+                .as_array()
+                .map(|p| {
+                    let ar = p.iter().filter(|x| x["paper_count"].as_u64() > Some(0));
+                    ar.filter_map(|x| x["aspect_ratio"].as_f64().map(f64::to_bits))
+                        .collect::<std::collections::BTreeSet<_>>()
+                        .len()
+                })
+                .unwrap_or(0);
+            add(
+                FIG8,
+                "full",
+                format!("{ars} aspect ratios, 5 claims per reading"),
+                format!("rule {}; bands {}", of("rule"), of("bands")),
+            );
+        }
+        Err(e) => add(FIG8, "full", missing(e), "-".into()),
+    }
     match whole("modes-sensitivity", "full") {
         Ok(dir) => {
             let s = summary(&dir);
@@ -282,6 +315,13 @@ pub fn render(source: Source<'_>) -> String {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn missing_runs_are_counted_from_either_error_form() {
+        assert_eq!(runs_missing("200 of 505 runs failed: [\"s1\"]"), Some(200));
+        assert_eq!(runs_missing("3 runs failed: [\"a\"]"), Some(3));
+        assert_eq!(runs_missing("study fig8 has no scale 'x'"), None);
+    }
 
     #[test]
     fn tables_and_verdicts_are_read_back() {

@@ -515,7 +515,8 @@ mod tests {
         let (mut study, path) = fig8();
         assert_eq!(study.material, None);
         // Absent, it is not serialised: the fingerprints of existing caches stay as they were.
-        assert!(!serde_json::to_string(&study).unwrap().contains("material"));
+        // (A scale's own material, as fig8's `full` has, is another field.)
+        assert!(serde_json::to_value(&study).unwrap().get("material").is_none());
         study.material = Some("calibrated".into());
         assert!(study.validate(&path).is_ok());
         study.material = Some("studies/materials/nothing-here.json".into());

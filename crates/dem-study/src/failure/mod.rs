@@ -2,6 +2,7 @@
 //! crack list is analysed by `dem_tests::modes` (rules in `docs/modes.md`); Figs 5 and 7 draw
 //! the crack maps and rose diagrams annotated with the mode, Fig 8 maps the modes over 1/Ar and p.
 
+pub mod fig8;
 pub mod table;
 
 use crate::records::RecordsProvenance;
@@ -478,7 +479,9 @@ fn critical(seq: &[(f64, FailureMode)], to: FailureMode) -> Option<f64> {
 }
 
 /// Fig 8: the mode of every run over (1/Ar, p), the seeds side by side, with the critical
-/// pore contents of the A-B and B-C transitions (mean +- s.d. over the seeds that reach them).
+/// pore contents of the A-B and B-C transitions (mean +- s.d. over the seeds that reach them):
+/// `<name>.png` by the macrocrack rule, `<name>-bands.png` by the band reading, and the
+/// paper's claims with their verdicts in `fig8-claims.md` ([`fig8`]).
 pub fn mode_map(
     study: &StrengthStudy,
     opts: &StudyOptions,
@@ -499,6 +502,30 @@ pub fn mode_map_recorded(
 ) -> Result<(), crate::StudyError> {
     let all = analysed(runs)?;
     let rows: Vec<ModeRow> = all.iter().map(|(r, a)| row(r, a)).collect();
+    let mut boundaries = Vec::new();
+    for reading in fig8::Reading::BOTH {
+        let name = match reading {
+            fig8::Reading::Rule => study.name.clone(),
+            fig8::Reading::Bands => format!("{}-bands", study.name),
+        };
+        if reading == fig8::Reading::Bands && rows.iter().all(|r| r.band_mode.is_none()) {
+            continue; // records without their cracks: no band reading to draw
+        }
+        let fig = mode_map_figure(study, opts, &rows, reading, &mut boundaries);
+        opts.observer.figure(plot::write(&fig, &dir.join(name)));
+    }
+    write_text(&dir.join("fig8-claims.md"), &fig8::claims_markdown(&rows, provenance))?;
+    write_outputs(study, opts, &rows, serde_json::json!({ "boundaries": boundaries }), provenance, dir)
+}
+
+/// One reading's map; its critical pore contents go to `boundaries` (the summary's).
+fn mode_map_figure(
+    study: &StrengthStudy,
+    opts: &StudyOptions,
+    rows: &[ModeRow],
+    reading: fig8::Reading,
+    boundaries: &mut Vec<serde_json::Value>,
+) -> Figure {
     let seeds: Vec<u64> =
         rows.iter().map(|r| r.seed).collect::<std::collections::BTreeSet<_>>().into_iter().collect();
     let offset = |seed: u64| {
@@ -512,19 +539,16 @@ pub fn mode_map_recorded(
         (FailureMode::Undetermined, 5),
     ];
     let mut points: BTreeMap<FailureMode, Vec<(f64, f64, f64)>> = BTreeMap::new();
-    let mut boundaries = Vec::new();
     let (mut ab, mut bc) = (Vec::new(), Vec::new());
     let mut pmax: f64 = 0.01;
     for &ar in &study.aspect_ratios {
         let x = 1.0 / ar;
         let mut per_seed: BTreeMap<u64, Vec<(f64, FailureMode)>> = BTreeMap::new();
-        for (r, a) in &all {
-            let (k, mode) = (&r.key, a.failure.mode);
-            if k.count == 0 || k.aspect_ratio == ar {
-                per_seed.entry(k.seed).or_default().push((k.p + 0.0, mode));
-                points.entry(mode).or_default().push((x + offset(k.seed), k.p, 0.0));
-                pmax = pmax.max(k.p);
-            }
+        for r in rows.iter().filter(|r| r.paper_count == 0 || r.aspect_ratio == ar) {
+            let mode = reading.mode(r);
+            per_seed.entry(r.seed).or_default().push((r.p, mode));
+            points.entry(mode).or_default().push((x + offset(r.seed), r.p, 0.0));
+            pmax = pmax.max(r.p);
         }
         let mut crit = |to: FailureMode, out: &mut Vec<(f64, f64, f64)>, name: &str| {
             let v: Vec<f64> = per_seed.values().filter_map(|s| critical(s, to)).collect();
@@ -532,8 +556,12 @@ pub fn mode_map_recorded(
                 let (m, sd) = mean_sd(&v);
                 out.push((x, m, sd));
             }
-            boundaries.push(serde_json::json!({"aspect_ratio": ar, "inverse_aspect_ratio": x,
-                "transition": name, "p_critical": v, "seeds_reaching": v.len(), "seeds": per_seed.len()}));
+            let mut b = serde_json::json!({"aspect_ratio": ar, "inverse_aspect_ratio": x,
+                "transition": name, "p_critical": v, "seeds_reaching": v.len(), "seeds": per_seed.len()});
+            if reading == fig8::Reading::Bands {
+                b["reading"] = "bands".into();
+            }
+            boundaries.push(b);
         };
         crit(FailureMode::TensileShearMix, &mut ab, "A-B");
         crit(FailureMode::AxialSplitting, &mut bc, "B-C");
@@ -561,17 +589,19 @@ pub fn mode_map_recorded(
         series.push(Series { label: label.into(), points: pts, kind: Kind::Points, colour });
     }
     let xmax = study.aspect_ratios.iter().map(|a| 1.0 / a).fold(1.0, f64::max);
-    let fig = Figure {
-        title: format!("{} ({} scale, {} seed(s))", study.title, opts.scale, seeds.len()),
+    let by = match reading {
+        fig8::Reading::Rule => "",
+        fig8::Reading::Bands => ", band reading",
+    };
+    Figure {
+        title: format!("{} ({} scale, {} seed(s){by})", study.title, opts.scale, seeds.len()),
         x_label: "1 / Ar".into(),
         y_label: "pore content p".into(),
         x_range: (0.5, xmax + 0.5),
         // Room below p = 0 for the intact markers: 5 % of the range (0.003 for fig8's grid).
         y_range: (-0.05 * pmax, pmax * 1.15),
         series,
-    };
-    opts.observer.figure(plot::write(&fig, &dir.join(&study.name)));
-    write_outputs(study, opts, &rows, serde_json::json!({ "boundaries": boundaries }), provenance, dir)
+    }
 }
 
 #[cfg(test)]
