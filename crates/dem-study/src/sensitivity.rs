@@ -821,7 +821,8 @@ fn yes_no(v: Option<bool>) -> &'static str {
     }
 }
 
-/// The table in Markdown: one row per level, the settings' band-reading and rule counts.
+/// The table in Markdown: one row per level, the settings' band-reading and rule counts;
+/// under it the runs and CPU hours of all levels together.
 pub fn markdown(study: &SensitivityStudy, levels: &[LevelSummary]) -> String {
     let mut s = String::from("| level | runs | intact UCS (MPa) | intact E (GPa) |");
     for set in &study.settings {
@@ -861,6 +862,12 @@ pub fn markdown(study: &SensitivityStudy, levels: &[LevelSummary]) -> String {
             l.cpu_hours
         );
     }
+    let runs: usize = levels.iter().map(|l| l.runs_found).sum();
+    let expected: usize = levels.iter().map(|l| l.runs_expected).sum();
+    let cpu: f64 = levels.iter().map(|l| l.cpu_hours).sum();
+    s += &format!(
+        "\nAll levels: {runs} of {expected} runs, {cpu:.1} CPU hours (the runs' own wall times, each on one core).\n"
+    );
     s
 }
 

@@ -542,6 +542,10 @@ fn mode_map_figure(
     let (mut ab, mut bc) = (Vec::new(), Vec::new());
     let mut pmax: f64 = 0.01;
     for &ar in &study.aspect_ratios {
+        // An aspect ratio without pore runs (not computed yet) has no column.
+        if !rows.iter().any(|r| r.paper_count > 0 && r.aspect_ratio == ar) {
+            continue;
+        }
         let x = 1.0 / ar;
         let mut per_seed: BTreeMap<u64, Vec<(f64, FailureMode)>> = BTreeMap::new();
         for r in rows.iter().filter(|r| r.paper_count == 0 || r.aspect_ratio == ar) {
@@ -598,8 +602,9 @@ fn mode_map_figure(
         x_label: "1 / Ar".into(),
         y_label: "pore content p".into(),
         x_range: (0.5, xmax + 0.5),
-        // Room below p = 0 for the intact markers: 5 % of the range (0.003 for fig8's grid).
-        y_range: (-0.05 * pmax, pmax * 1.15),
+        // Room below p = 0 for the intact markers (5 % of the range, 0.003 for fig8's grid)
+        // and above the highest p for the legend.
+        y_range: (-0.05 * pmax, pmax * 1.4),
         series,
     }
 }
