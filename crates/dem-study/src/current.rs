@@ -278,10 +278,30 @@ pub fn render(source: Source<'_>) -> String {
         Ok(dir) => {
             let s = summary(&dir);
             let sel = &s["selection"];
+            // Confirmation levels (seeds not used to choose) with all their runs, as scored.
+            let confirmed: Vec<String> = s["levels"]
+                .as_array()
+                .into_iter()
+                .flatten()
+                .filter(|l| l["role"] == "confirmation" && l["runs_found"] == l["runs_expected"])
+                .map(|l| {
+                    format!(
+                        "; {} scores {} / {} of {} (bands / rule)",
+                        l["name"].as_str().unwrap_or("-"),
+                        l["score_bands"],
+                        l["score_rule"],
+                        l["settings"].as_array().map_or(0, Vec::len)
+                    )
+                })
+                .collect();
             add(
                 "What moves the mode (sensitivity study)",
                 "full",
-                format!("configuration: {}", sel["chosen"].as_str().unwrap_or("undecided")),
+                format!(
+                    "configuration: {}{}",
+                    sel["chosen"].as_str().unwrap_or("undecided"),
+                    confirmed.concat()
+                ),
                 sel["reason"].as_str().unwrap_or("-").to_string(),
             );
         }
