@@ -187,10 +187,28 @@ pub struct MapMeasures {
     pub high: Vec<(f64, Option<FailureMode>)>,
     /// (Ar, commonest mode at [`REGION_D`]); aspect ratios without runs there are left out.
     pub region_d: Vec<(f64, Option<FailureMode>)>,
-    /// (Ar, mean, s.d., seeds reaching, seeds) of the A-B critical p.
-    pub ab: Vec<(f64, f64, f64, usize, usize)>,
+    /// The A-B critical p per aspect ratio.
+    pub ab: Vec<Transition>,
     /// The same for B-C.
-    pub bc: Vec<(f64, f64, f64, usize, usize)>,
+    pub bc: Vec<Transition>,
+}
+
+/// One transition's critical pore contents at one aspect ratio.
+#[derive(Debug, Clone, Default)]
+pub struct Transition {
+    /// Aspect ratio.
+    pub aspect_ratio: f64,
+    /// The critical p of each seed that reaches the transition (seed order).
+    pub p_critical: Vec<f64>,
+    /// Seeds with runs at this aspect ratio.
+    pub seeds: usize,
+}
+
+impl Transition {
+    /// Mean and s.d. over the seeds that reach it; `None` if none does.
+    pub fn mean_sd(&self) -> Option<(f64, f64)> {
+        (!self.p_critical.is_empty()).then(|| mean_sd(&self.p_critical))
+    }
 }
 
 /// The measures of `reading` on `rows` (the intact runs join every aspect ratio's sequence).
@@ -225,11 +243,8 @@ pub fn measures(rows: &[ModeRow], reading: Reading) -> MapMeasures {
         }
         for (to, out) in [(FailureMode::TensileShearMix, &mut m.ab), (FailureMode::AxialSplitting, &mut m.bc)]
         {
-            let v: Vec<f64> = per_seed.values().filter_map(|s| critical(s, to)).collect();
-            if !v.is_empty() {
-                let (mean, sd) = mean_sd(&v);
-                out.push((ar, mean, sd, v.len(), per_seed.len()));
-            }
+            let p_critical = per_seed.values().filter_map(|s| critical(s, to)).collect();
+            out.push(Transition { aspect_ratio: ar, p_critical, seeds: per_seed.len() });
         }
     }
     m
@@ -249,9 +264,17 @@ fn ar_name(ar: f64) -> String {
     }
 }
 
-fn critical_cells(v: &[(f64, f64, f64, usize, usize)]) -> String {
+fn critical_cells(v: &[Transition]) -> String {
     v.iter()
-        .map(|(ar, m, sd, k, n)| format!("{}: {m:.4} +- {sd:.4} ({k}/{n})", ar_name(*ar)))
+        .filter_map(|t| {
+            let (m, sd) = t.mean_sd()?;
+            Some(format!(
+                "{}: {m:.4} +- {sd:.4} ({}/{})",
+                ar_name(t.aspect_ratio),
+                t.p_critical.len(),
+                t.seeds
+            ))
+        })
         .collect::<Vec<_>>()
         .join(", ")
 }
@@ -272,10 +295,12 @@ pub fn claims_markdown(rows: &[ModeRow], provenance: Option<&RecordsProvenance>)
     );
     for reading in Reading::BOTH {
         let m = measures(rows, reading);
-        let inv =
-            |v: &[(f64, f64, f64, usize, usize)]| v.iter().map(|x| (1.0 / x.0, x.1)).collect::<Vec<_>>();
-        let (rho_ab, v_ab) = falls(&inv(&m.ab));
-        let (rho_bc, v_bc) = falls(&inv(&m.bc));
+        let inv = |v: &[Transition]| {
+            v.iter().filter_map(|t| t.mean_sd().map(|(m, _)| (1.0 / t.aspect_ratio, m))).collect::<Vec<_>>()
+        };
+        let (ab, bc) = (inv(&m.ab), inv(&m.bc));
+        let (rho_ab, v_ab) = falls(&ab);
+        let (rho_bc, v_bc) = falls(&bc);
         let rho = |r: Option<f64>, n: usize| {
             r.map_or("rho -".into(), |r| {
                 format!("rho {r:+.2} over 1/Ar (5 % critical -{:.2})", critical_rho(n))
@@ -295,12 +320,12 @@ pub fn claims_markdown(rows: &[ModeRow], provenance: Option<&RecordsProvenance>)
             ),
             (
                 "the A-B critical p falls as pores flatten (1/Ar up)".into(),
-                format!("{}; {}", critical_cells(&m.ab), rho(rho_ab, m.ab.len())),
+                format!("{}; {}", critical_cells(&m.ab), rho(rho_ab, ab.len())),
                 v_ab,
             ),
             (
                 "the B-C critical p falls as pores flatten".into(),
-                format!("{}; {}", critical_cells(&m.bc), rho(rho_bc, m.bc.len())),
+                format!("{}; {}", critical_cells(&m.bc), rho(rho_bc, bc.len())),
                 v_bc,
             ),
             (

@@ -7,7 +7,6 @@ pub mod table;
 
 use crate::records::RecordsProvenance;
 use crate::run_file::write_text;
-use crate::stats::mean_sd;
 use crate::strength_run::{RecordedFailure, StrengthRun, StrengthStudy};
 use crate::StudyOptions;
 use dem_plot::crackmap::{CrackMap, RoseDiagram};
@@ -246,11 +245,7 @@ fn counts_in_paper_ranges(rows: &[ModeRow]) -> serde_json::Value {
 
 /// The mode name of a region letter.
 fn letter_label(letter: &str) -> &'static str {
-    [FailureMode::BrittleFracture, FailureMode::TensileShearMix, FailureMode::AxialSplitting]
-        .into_iter()
-        .find(|m| m.letter() == letter)
-        .unwrap_or(FailureMode::Undetermined)
-        .label()
+    fig8::from_letter(letter).label()
 }
 
 fn write_outputs(
@@ -541,34 +536,29 @@ fn mode_map_figure(
     let mut points: BTreeMap<FailureMode, Vec<(f64, f64, f64)>> = BTreeMap::new();
     let (mut ab, mut bc) = (Vec::new(), Vec::new());
     let mut pmax: f64 = 0.01;
+    let measured = fig8::measures(rows, reading);
     for &ar in &study.aspect_ratios {
         // An aspect ratio without pore runs (not computed yet) has no column.
         if !rows.iter().any(|r| r.paper_count > 0 && r.aspect_ratio == ar) {
             continue;
         }
         let x = 1.0 / ar;
-        let mut per_seed: BTreeMap<u64, Vec<(f64, FailureMode)>> = BTreeMap::new();
         for r in rows.iter().filter(|r| r.paper_count == 0 || r.aspect_ratio == ar) {
-            let mode = reading.mode(r);
-            per_seed.entry(r.seed).or_default().push((r.p, mode));
-            points.entry(mode).or_default().push((x + offset(r.seed), r.p, 0.0));
+            points.entry(reading.mode(r)).or_default().push((x + offset(r.seed), r.p, 0.0));
             pmax = pmax.max(r.p);
         }
-        let mut crit = |to: FailureMode, out: &mut Vec<(f64, f64, f64)>, name: &str| {
-            let v: Vec<f64> = per_seed.values().filter_map(|s| critical(s, to)).collect();
-            if !v.is_empty() {
-                let (m, sd) = mean_sd(&v);
+        for (name, of, out) in [("A-B", &measured.ab, &mut ab), ("B-C", &measured.bc, &mut bc)] {
+            let Some(t) = of.iter().find(|t| t.aspect_ratio == ar) else { continue };
+            if let Some((m, sd)) = t.mean_sd() {
                 out.push((x, m, sd));
             }
             let mut b = serde_json::json!({"aspect_ratio": ar, "inverse_aspect_ratio": x,
-                "transition": name, "p_critical": v, "seeds_reaching": v.len(), "seeds": per_seed.len()});
+                "transition": name, "p_critical": t.p_critical, "seeds_reaching": t.p_critical.len(), "seeds": t.seeds});
             if reading == fig8::Reading::Bands {
                 b["reading"] = "bands".into();
             }
             boundaries.push(b);
-        };
-        crit(FailureMode::TensileShearMix, &mut ab, "A-B");
-        crit(FailureMode::AxialSplitting, &mut bc, "B-C");
+        }
     }
     let mut series = Vec::new();
     for (mode, colour) in modes {
