@@ -481,6 +481,27 @@ impl LevelSummary {
     fn complete(&self) -> bool {
         self.runs_found == self.runs_expected
     }
+
+    /// The most settings this level can score once its missing runs are in: a setting counts
+    /// if the paper's letter would be modal with every one of its missing runs read so. Every
+    /// setting of a level runs the level's seeds, so each expects `runs_expected / settings`.
+    pub fn reachable_score(&self, reading: Reading) -> usize {
+        let Some(per) = self.runs_expected.checked_div(self.settings.len()) else {
+            return 0;
+        };
+        self.settings
+            .iter()
+            .filter(|s| {
+                let mut counts = match reading {
+                    Reading::Bands => s.bands,
+                    Reading::Rule => s.rule,
+                };
+                let paper = letter_index(&s.paper_mode);
+                counts[paper] += per.saturating_sub(s.runs);
+                modal(&counts) == Some(LETTERS[paper])
+            })
+            .count()
+    }
 }
 
 /// What the selection rule gives.
@@ -516,12 +537,25 @@ pub fn select(
             base.runs_expected
         ));
     }
-    let pending: Vec<&str> = levels
+    let b = base.score(rule.reading);
+    // A level with runs missing holds the choice open only while its missing runs could still
+    // lift it to the margin: below that it cannot be chosen, and whatever it scores it ranks
+    // under every level that can (the ranking sorts by score first).
+    let (pending, settled): (Vec<&LevelSummary>, Vec<&LevelSummary>) = levels
         .iter()
         .filter(|l| l.role == LevelRole::Sensitivity && !l.complete())
-        .map(|l| l.name.as_str())
-        .chain(unread.iter().copied())
-        .collect();
+        .partition(|l| l.reachable_score(rule.reading) >= b + rule.margin);
+    let pending: Vec<&str> = pending.iter().map(|l| l.name.as_str()).chain(unread.iter().copied()).collect();
+    let settled = match settled.as_slice() {
+        [] => String::new(),
+        some => format!(
+            "; levels with runs missing can reach at most: {}",
+            some.iter()
+                .map(|l| format!("{} {} of {settings}", l.name, l.reachable_score(rule.reading)))
+                .collect::<Vec<_>>()
+                .join(", ")
+        ),
+    };
     let mut candidates: Vec<&LevelSummary> = levels
         .iter()
         .filter(|l| l.role == LevelRole::Sensitivity && l.name != baseline && l.complete())
@@ -536,7 +570,6 @@ pub fn select(
         .iter()
         .map(|l| (l.name.clone(), l.score(rule.reading), l.spearman(rule.reading)))
         .collect();
-    let b = base.score(rule.reading);
     if b == settings {
         return Selection {
             chosen: Some(baseline.into()),
@@ -567,7 +600,7 @@ pub fn select(
         _ => Selection {
             chosen: Some(baseline.into()),
             reason: format!(
-                "no candidate within {:.0} % of Table 1 scores {} or more (the baseline scores {b} of {settings})",
+                "no candidate within {:.0} % of Table 1 scores {} or more (the baseline scores {b} of {settings}){settled}",
                 rule.choice_tolerance * 100.0,
                 b + rule.margin
             ),
@@ -979,7 +1012,17 @@ fn mode_figure(study: &SensitivityStudy, levels: &[LevelSummary], reading: Readi
 mod tests {
     use super::*;
 
+    /// A level of 7 settings of 5 runs each whose first `score` settings read the paper's A
+    /// in all their runs and the others B; the missing runs (35 - `found`) are the last
+    /// settings'.
     fn level(name: &str, score: usize, rho: f64, dep: f64, found: usize) -> LevelSummary {
+        let mut missing = 35 - found;
+        let mut runs = [5; 7];
+        for r in runs.iter_mut().rev() {
+            let take = missing.min(5);
+            *r -= take;
+            missing -= take;
+        }
         LevelSummary {
             name: name.into(),
             factor: "f".into(),
@@ -995,9 +1038,9 @@ mod tests {
                     name: format!("s{i}"),
                     paper_mode: "A".into(),
                     p: 0.0,
-                    runs: 5,
+                    runs: runs[i],
                     rule: [0; 4],
-                    bands: [0; 4],
+                    bands: if i < score { [runs[i], 0, 0, 0] } else { [0, runs[i], 0, 0] },
                     modal_rule: None,
                     modal_bands: None,
                     ucs_mpa: (0.0, 0.0),
@@ -1065,6 +1108,28 @@ mod tests {
         assert_eq!(s.chosen, None, "{}", s.reason);
         let s = select(&[base.clone(), level("x", 3, 0.2, 0.01, 35)], &["y"], "today", 7, &rule());
         assert_eq!(s.chosen, None, "{}", s.reason);
+        // A level with runs missing that can no longer reach the margin does not hold the
+        // choice: 4 settings right and 2 wrong in full, the last one's 5 runs missing, can
+        // reach 5 of 7, one short of the baseline's 4 + 2.
+        let base4 = level("today", 4, 0.1, 0.01, 35);
+        let x = level("x", 4, 0.2, 0.01, 30);
+        assert_eq!(x.reachable_score(Reading::Bands), 5);
+        let s = select(&[base4.clone(), x], &[], "today", 7, &rule());
+        assert_eq!(s.chosen.as_deref(), Some("today"), "{}", s.reason);
+        assert!(s.reason.ends_with("can reach at most: x 5 of 7"), "{}", s.reason);
+        // One more right setting and it could still reach 6: the choice stays open.
+        let x = level("x", 5, 0.2, 0.01, 30);
+        assert_eq!(x.reachable_score(Reading::Bands), 6);
+        let s = select(&[base4.clone(), x], &[], "today", 7, &rule());
+        assert_eq!(s.chosen, None, "{}", s.reason);
+        // A setting with two of its five runs missing: read A, B, B so far it can still
+        // become A (3 against 2); read B, B, B it cannot (2 against 3).
+        let mut y = level("y", 7, 0.2, 0.01, 33);
+        y.settings[6].bands = [1, 2, 0, 0];
+        y.settings[6].runs = 3;
+        assert_eq!(y.reachable_score(Reading::Bands), 7);
+        y.settings[6].bands = [0, 3, 0, 0];
+        assert_eq!(y.reachable_score(Reading::Bands), 6);
         // A baseline that reproduces everything stays, whatever else is pending.
         let s = select(
             &[level("today", 7, 0.1, 0.01, 35), level("x", 6, 0.2, 0.01, 20)],
