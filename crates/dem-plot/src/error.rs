@@ -12,6 +12,16 @@ pub enum PlotError {
     /// The drawing backend or the file failed.
     #[error("{0}")]
     Draw(String),
+    /// What the caller asked to draw is inconsistent: the field, its value and what it may be.
+    #[error("{field} = {value}: {allowed}")]
+    Input {
+        /// The field.
+        field: &'static str,
+        /// Its value.
+        value: String,
+        /// What it may be.
+        allowed: String,
+    },
 }
 
 impl From<String> for PlotError {

@@ -27,6 +27,7 @@ mod json_path;
 pub mod lab;
 pub mod lab_plus;
 pub mod material;
+pub mod mode_shift;
 pub mod modulus;
 pub mod options;
 pub mod pores;

@@ -5,12 +5,13 @@
 //! the configuration the scale should use.
 
 use crate::failure::{mode_row, ModeRow};
+use crate::mode_shift::{mode_shift, ModeShift};
 use crate::run_file::write_text;
 use crate::spec::{Problems, StudyKind};
 use crate::stats::mean_sd;
 use crate::strength_run::{StrengthRun, StrengthStudy};
 use crate::StudyOptions;
-use dem_plot::plot::{self, Figure, Kind, Series};
+use dem_plot as plot;
 use rayon::prelude::*;
 use serde::{Deserialize, Serialize};
 use std::collections::BTreeMap;
@@ -854,16 +855,40 @@ fn yes_no(v: Option<bool>) -> &'static str {
     }
 }
 
-/// The table in Markdown: one row per level, the settings' band-reading and rule counts;
-/// under it the runs and CPU hours of all levels together.
+/// The shift of a level's mode from the baseline's by `reading`, over the settings both have
+/// ([`crate::mode_shift`]); `None` for the baseline itself or without shared settings.
+pub fn shift_from_baseline(
+    study: &SensitivityStudy,
+    levels: &[LevelSummary],
+    level: &LevelSummary,
+    reading: Reading,
+) -> Option<ModeShift> {
+    let base = levels.iter().find(|l| l.name == study.baseline).filter(|b| b.name != level.name)?;
+    let counts = |x: &SettingSummary| match reading {
+        Reading::Bands => x.bands,
+        Reading::Rule => x.rule,
+    };
+    let pairs: Vec<_> = level
+        .settings
+        .iter()
+        .filter_map(|x| base.settings.iter().find(|y| y.name == x.name).map(|y| (counts(x), counts(y))))
+        .collect();
+    mode_shift(&pairs)
+}
+
+/// The table in Markdown: one row per level, the settings' band-reading and rule counts and
+/// the shift from the baseline; under it the runs and CPU hours of all levels together.
 pub fn markdown(study: &SensitivityStudy, levels: &[LevelSummary]) -> String {
     let mut s = String::from("| level | runs | intact UCS (MPa) | intact E (GPa) |");
     for set in &study.settings {
         s += &format!(" {} ({}) |", set.name, set.paper_mode);
     }
-    s += " score bands / rule | shear length | rho bands / rule | Fig 7 order bands / rule | CPU h |\n|---|---|---|---|";
+    s += &format!(
+        " score bands / rule | shift from {} bands / rule (p) | shear length | rho bands / rule | Fig 7 order bands / rule | CPU h |\n|---|---|---|---|",
+        study.baseline
+    );
     s += &"---|".repeat(study.settings.len());
-    s += "---|---|---|---|---|\n";
+    s += "---|---|---|---|---|---|\n";
     for l in levels {
         let ms = |v: Option<(f64, f64)>| v.map_or("-".into(), |(m, sd)| format!("{m:.0} +- {sd:.0}"));
         s += &format!(
@@ -882,11 +907,17 @@ pub fn markdown(study: &SensitivityStudy, levels: &[LevelSummary]) -> String {
                 None => s += " |",
             }
         }
+        let shift = |r: Reading| {
+            shift_from_baseline(study, levels, l, r)
+                .map_or("-".into(), |m| format!("{:.2} ({:.3})", m.shift, m.p_value))
+        };
         s += &format!(
-            " {} / {} of {} | {} | {} / {} | {} / {} | {:.1} |\n",
+            " {} / {} of {} | {} / {} | {} | {} / {} | {} / {} | {:.1} |\n",
             l.score_bands,
             l.score_rule,
             l.settings.len(),
+            shift(Reading::Bands),
+            shift(Reading::Rule),
             l.shear_length_share.map_or("-".into(), |v| format!("{v:.2}")),
             opt(l.spearman_bands, 2),
             opt(l.spearman_rule, 2),
@@ -904,6 +935,16 @@ pub fn markdown(study: &SensitivityStudy, levels: &[LevelSummary]) -> String {
     s
 }
 
+/// A text field of a CSV line, quoted (RFC 4180) when it holds a comma, a quote or a line
+/// break: level values such as "2 (trial, not re-fitted)" do.
+fn csv_text(s: &str) -> String {
+    if s.contains([',', '"', '\n']) {
+        format!("\"{}\"", s.replace('"', "\"\""))
+    } else {
+        s.to_string()
+    }
+}
+
 fn write_outputs(
     study: &SensitivityStudy,
     levels: &[LevelSummary],
@@ -915,11 +956,11 @@ fn write_outputs(
         for s in &l.settings {
             csv += &format!(
                 "{},{},{},{:?},{},{},{:.5},{},{},{},{},{},{},{},{},{},{},{},{:.1},{:.1},{},{}\n",
-                l.name,
-                l.factor,
-                l.value,
+                csv_text(&l.name),
+                csv_text(&l.factor),
+                csv_text(&l.value),
                 l.role,
-                s.name,
+                csv_text(&s.name),
                 s.paper_mode,
                 s.p,
                 s.runs,
@@ -942,69 +983,57 @@ fn write_outputs(
     }
     write_text(&dir.join("settings.csv"), &csv)?;
     write_text(&dir.join("table.md"), &markdown(study, levels))?;
+    let shifts: BTreeMap<&str, serde_json::Value> = levels
+        .iter()
+        .map(|l| {
+            let of = |r| shift_from_baseline(study, levels, l, r);
+            (l.name.as_str(), serde_json::json!({ "bands": of(Reading::Bands), "rule": of(Reading::Rule) }))
+        })
+        .collect();
     let summary = serde_json::json!({ "study": study.name, "levels": levels, "selection": selection,
-        "selection_rule": study.selection });
+        "selection_rule": study.selection, "shift_from_baseline": shifts });
     write_text(
         &dir.join("summary.json"),
         &serde_json::to_string_pretty(&summary).map_err(|e| e.to_string())?,
     )?;
     for (reading, tag) in [(Reading::Bands, "bands"), (Reading::Rule, "rule")] {
-        let fig = mode_figure(study, levels, reading);
-        plot::write(&fig, &dir.join(format!("{}-{tag}", study.name)))?;
+        plot::write_render(&mode_grid(study, levels, reading), &dir.join(format!("{}-{tag}", study.name)))?;
     }
     Ok(())
 }
 
-/// The mean mode index (A 0, B 1, C 2) of each setting, one series of marks per level with
-/// all its settings, the paper's as crosses.
-fn mode_figure(study: &SensitivityStudy, levels: &[LevelSummary], reading: Reading) -> Figure {
-    let n = study.settings.len();
-    let paper = Series {
-        label: "paper".into(),
-        points: study
-            .settings
-            .iter()
-            .enumerate()
-            .map(|(i, s)| ((i + 1) as f64, letter_index(&s.paper_mode) as f64, 0.0))
-            .collect(),
-        kind: Kind::Crosses,
-        colour: 5,
-    };
-    let mut series = vec![paper];
-    for (k, l) in levels.iter().filter(|l| l.settings.len() == n && l.runs_found > 0).enumerate() {
-        let points = l
-            .settings
-            .iter()
-            .enumerate()
-            .filter_map(|(i, s)| {
-                let c = match reading {
-                    Reading::Bands => s.bands,
-                    Reading::Rule => s.rule,
+/// Every level with runs against the settings: per cell the runs per letter of `reading`,
+/// framed where the commonest letter is the paper's (the cells its score counts).
+fn mode_grid(study: &SensitivityStudy, levels: &[LevelSummary], reading: Reading) -> plot::ModeGrid {
+    let shown: Vec<&LevelSummary> = levels.iter().filter(|l| l.runs_found > 0).collect();
+    let mut cells = Vec::new();
+    for l in &shown {
+        for set in &study.settings {
+            cells.push(l.settings.iter().find(|x| x.name == set.name).map(|x| {
+                let counts = match reading {
+                    Reading::Bands => x.bands,
+                    Reading::Rule => x.rule,
                 };
-                let read = c[0] + c[1] + c[2];
-                (read > 0).then(|| ((i + 1) as f64, (c[1] + 2 * c[2]) as f64 / read as f64, 0.0))
-            })
-            .collect();
-        // Marks, not lines: the settings are categories (Table 5's line, then Fig 7's pair).
-        series.push(Series { label: l.name.clone(), points, kind: Kind::OpenMarks, colour: k % 5 });
+                plot::ModeCell { counts, framed: modal(&counts) == Some(x.paper_mode.as_str()) }
+            }));
+        }
     }
-    let names: Vec<String> =
-        study.settings.iter().enumerate().map(|(i, s)| format!("{} {}", i + 1, s.name)).collect();
-    Figure {
-        title: format!(
-            "{}: mean mode, {} (A 0, B 1, C 2)",
-            study.title,
-            match reading {
-                Reading::Bands => "band reading",
-                Reading::Rule => "macrocrack rule",
-            }
+    let name = match reading {
+        Reading::Bands => "band reading",
+        Reading::Rule => "macrocrack rule",
+    };
+    plot::ModeGrid {
+        title: format!("{}: runs per mode, {name}", study.title),
+        rows: shown
+            .iter()
+            .map(|l| format!("{}: {} of {} ({}/{} runs)", l.name, l.score(reading), l.settings.len(), l.runs_found, l.runs_expected))
+            .collect(),
+        columns: study.settings.iter().map(|s| format!("{}\npaper {}", s.name, s.paper_mode)).collect(),
+        cells,
+        footer: format!(
+            "Rows: the levels of {}.json with their score (settings framed) and runs; a row's seeds are its level's.",
+            study.name
         ),
-        x_label: format!("setting: {}", names.join(", ")),
-        y_label: "mean mode index".into(),
-        x_range: (0.5, n as f64 + 0.5),
-        // Room above 2 for the legend.
-        y_range: (-0.1, 2.8),
-        series,
     }
 }
 
@@ -1068,6 +1097,13 @@ mod tests {
             candidate_tolerance: 0.10,
             choice_tolerance: 0.05,
         }
+    }
+
+    #[test]
+    fn csv_text_quotes_fields_with_commas_and_doubles_their_quotes() {
+        assert_eq!(csv_text("friction-0.7"), "friction-0.7");
+        assert_eq!(csv_text("2 (trial, not re-fitted)"), "\"2 (trial, not re-fitted)\"");
+        assert_eq!(csv_text("say \"x\""), "\"say \"\"x\"\"\"");
     }
 
     #[test]
