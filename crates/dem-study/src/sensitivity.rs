@@ -5,7 +5,7 @@
 //! the configuration the scale should use.
 
 use crate::failure::{mode_row, ModeRow};
-use crate::mode_shift::{mode_shift, ModeShift};
+use crate::mode_shift::{mode_shift, ModeShift, SeedRun};
 use crate::run_file::write_text;
 use crate::spec::{Problems, StudyKind};
 use crate::stats::mean_sd;
@@ -483,9 +483,11 @@ impl LevelSummary {
         self.runs_found == self.runs_expected
     }
 
-    /// The most settings this level can score once its missing runs are in: a setting counts
-    /// if the paper's letter would be modal with every one of its missing runs read so. Every
-    /// setting of a level runs the level's seeds, so each expects `runs_expected / settings`.
+    /// At least the most settings this level can score once its missing runs are in: a
+    /// setting counts if the paper's letter would be modal with every one of its missing runs
+    /// read so. Each setting is taken to miss up to `runs_expected / settings` runs, its share
+    /// of the level's runs; a level that also runs intact specimens outside its settings
+    /// expects more than that per setting, which only loosens the bound.
     pub fn reachable_score(&self, reading: Reading) -> usize {
         let Some(per) = self.runs_expected.checked_div(self.settings.len()) else {
             return 0;
@@ -499,7 +501,7 @@ impl LevelSummary {
                 };
                 let paper = letter_index(&s.paper_mode);
                 counts[paper] += per.saturating_sub(s.runs);
-                modal(&counts) == Some(LETTERS[paper])
+                modal(&counts) == Some(s.paper_mode.as_str())
             })
             .count()
     }
@@ -757,6 +759,7 @@ pub fn run(
     let chosen: Vec<&Level> =
         study.levels.iter().filter(|l| opts.levels.as_ref().is_none_or(|n| n.contains(&l.name))).collect();
     let mut summaries = Vec::new();
+    let mut seed_runs = BTreeMap::new();
     let mut failed = Vec::new();
     for level in chosen {
         opts.observer.note(format!("== level {} ({} = {})", level.name, level.factor, level.value));
@@ -805,6 +808,7 @@ pub fn run(
             Ok(pool) => pool.install(|| runs.into_par_iter().map(read_one).collect::<Result<Vec<_>, _>>())?,
             Err(_) => runs.into_iter().map(read_one).collect::<Result<Vec<_>, _>>()?,
         };
+        seed_runs.insert(level.name.clone(), level_runs(study, level, &read));
         summaries.push(summarise_level(
             study,
             level,
@@ -823,7 +827,7 @@ pub fn run(
         .map(|l| l.name.as_str())
         .collect();
     let selection = select(&summaries, &unread, &study.baseline, study.settings.len(), &study.selection);
-    write_outputs(study, &summaries, &selection, dir)?;
+    write_outputs(study, &summaries, &seed_runs, &selection, dir)?;
     opts.observer.note(format!(
         "selection: {} ({})",
         selection.chosen.as_deref().unwrap_or("undecided"),
@@ -855,30 +859,73 @@ fn yes_no(v: Option<bool>) -> &'static str {
     }
 }
 
-/// The shift of a level's mode from the baseline's by `reading`, over the settings both have
-/// ([`crate::mode_shift`]); `None` for the baseline itself or without shared settings.
-pub fn shift_from_baseline(
+/// A level's runs per setting as the shift test needs them: setting name, then each run's
+/// seed and mode index by the band reading and by the rule.
+pub type LevelRuns = Vec<(String, Vec<SeedRun>, Vec<SeedRun>)>;
+
+/// Each level's shift from the baseline's mode by each reading (band reading, rule), over
+/// the settings both have ([`crate::mode_shift`]: paired when the level has the baseline's
+/// seeds, whole seeds exchanged when it has other seeds); `None` for the baseline itself,
+/// without shared settings or for partly shared seeds.
+pub fn shifts_from_baseline(
     study: &SensitivityStudy,
-    levels: &[LevelSummary],
-    level: &LevelSummary,
-    reading: Reading,
-) -> Option<ModeShift> {
-    let base = levels.iter().find(|l| l.name == study.baseline).filter(|b| b.name != level.name)?;
-    let counts = |x: &SettingSummary| match reading {
-        Reading::Bands => x.bands,
-        Reading::Rule => x.rule,
-    };
-    let pairs: Vec<_> = level
-        .settings
-        .iter()
-        .filter_map(|x| base.settings.iter().find(|y| y.name == x.name).map(|y| (counts(x), counts(y))))
-        .collect();
-    mode_shift(&pairs)
+    runs: &BTreeMap<String, LevelRuns>,
+) -> BTreeMap<String, (Option<ModeShift>, Option<ModeShift>)> {
+    let base = runs.get(&study.baseline);
+    runs.iter()
+        .map(|(name, mine)| {
+            let of = |bands: bool| {
+                let base = base.filter(|_| *name != study.baseline)?;
+                let pick =
+                    |x: &(String, Vec<SeedRun>, Vec<SeedRun>)| if bands { x.1.clone() } else { x.2.clone() };
+                let pairs: Vec<_> = mine
+                    .iter()
+                    .filter_map(|x| base.iter().find(|y| y.0 == x.0).map(|y| (pick(x), pick(y))))
+                    .collect();
+                mode_shift(&pairs)
+            };
+            (name.clone(), (of(true), of(false)))
+        })
+        .collect()
 }
 
-/// The table in Markdown: one row per level, the settings' band-reading and rule counts and
-/// the shift from the baseline; under it the runs and CPU hours of all levels together.
+/// The runs of `level` per setting of the study, for [`shifts_from_baseline`].
+fn level_runs(
+    study: &SensitivityStudy,
+    level: &Level,
+    read: &[(StrengthRun, ModeRow, Option<f64>, Option<f64>)],
+) -> LevelRuns {
+    let index = |letter: &str| match letter_index(letter) {
+        k @ 0..=2 => Some(k as u8),
+        _ => None,
+    };
+    study
+        .settings_of(level)
+        .iter()
+        .map(|s| {
+            let mine: Vec<_> = read.iter().filter(|x| matches(s, &x.0)).collect();
+            (
+                s.name.clone(),
+                mine.iter().map(|x| (x.0.key.seed, index(x.1.band_mode.as_deref().unwrap_or("-")))).collect(),
+                mine.iter().map(|x| (x.0.key.seed, index(&x.1.mode))).collect(),
+            )
+        })
+        .collect()
+}
+
+/// The table in Markdown: one row per level, the settings' band-reading and rule counts;
+/// under it the runs and CPU hours of all levels together. The shift column shows `-`: see
+/// [`markdown_with_shifts`].
 pub fn markdown(study: &SensitivityStudy, levels: &[LevelSummary]) -> String {
+    markdown_with_shifts(study, levels, &BTreeMap::new())
+}
+
+/// [`markdown`] with each level's shift from the baseline (from [`shifts_from_baseline`]).
+pub fn markdown_with_shifts(
+    study: &SensitivityStudy,
+    levels: &[LevelSummary],
+    shifts: &BTreeMap<String, (Option<ModeShift>, Option<ModeShift>)>,
+) -> String {
     let mut s = String::from("| level | runs | intact UCS (MPa) | intact E (GPa) |");
     for set in &study.settings {
         s += &format!(" {} ({}) |", set.name, set.paper_mode);
@@ -908,8 +955,8 @@ pub fn markdown(study: &SensitivityStudy, levels: &[LevelSummary]) -> String {
             }
         }
         let shift = |r: Reading| {
-            shift_from_baseline(study, levels, l, r)
-                .map_or("-".into(), |m| format!("{:.2} ({:.3})", m.shift, m.p_value))
+            let m = shifts.get(&l.name).and_then(|x| if r == Reading::Bands { x.0 } else { x.1 });
+            m.map_or("-".into(), |m| format!("{:.2} ({:.3})", m.shift, m.p_value))
         };
         s += &format!(
             " {} / {} of {} | {} / {} | {} | {} / {} | {} / {} | {:.1} |\n",
@@ -948,9 +995,11 @@ fn csv_text(s: &str) -> String {
 fn write_outputs(
     study: &SensitivityStudy,
     levels: &[LevelSummary],
+    runs: &BTreeMap<String, LevelRuns>,
     selection: &Selection,
     dir: &Path,
 ) -> Result<(), crate::StudyError> {
+    let shifts = shifts_from_baseline(study, runs);
     let mut csv = String::from("level,factor,value,role,setting,paper_mode,p,runs,bands_A,bands_B,bands_C,bands_none,rule_A,rule_B,rule_C,rule_none,modal_bands,modal_rule,ucs_MPa,ucs_sd_MPa,band_axial_fraction,rule_axial_fraction\n");
     for l in levels {
         for s in &l.settings {
@@ -982,16 +1031,11 @@ fn write_outputs(
         }
     }
     write_text(&dir.join("settings.csv"), &csv)?;
-    write_text(&dir.join("table.md"), &markdown(study, levels))?;
-    let shifts: BTreeMap<&str, serde_json::Value> = levels
-        .iter()
-        .map(|l| {
-            let of = |r| shift_from_baseline(study, levels, l, r);
-            (l.name.as_str(), serde_json::json!({ "bands": of(Reading::Bands), "rule": of(Reading::Rule) }))
-        })
-        .collect();
+    write_text(&dir.join("table.md"), &markdown_with_shifts(study, levels, &shifts))?;
+    let shift_json: BTreeMap<&str, serde_json::Value> =
+        shifts.iter().map(|(k, v)| (k.as_str(), serde_json::json!({ "bands": v.0, "rule": v.1 }))).collect();
     let summary = serde_json::json!({ "study": study.name, "levels": levels, "selection": selection,
-        "selection_rule": study.selection, "shift_from_baseline": shifts });
+        "selection_rule": study.selection, "shift_from_baseline": shift_json });
     write_text(
         &dir.join("summary.json"),
         &serde_json::to_string_pretty(&summary).map_err(|e| e.to_string())?,
@@ -1165,6 +1209,10 @@ mod tests {
         y.settings[6].runs = 3;
         assert_eq!(y.reachable_score(Reading::Bands), 7);
         y.settings[6].bands = [0, 3, 0, 0];
+        assert_eq!(y.reachable_score(Reading::Bands), 6);
+        // One run missing after A 1, B 2, C 1: at best A 2, B 2, a tie, which does not count.
+        y.settings[6].bands = [1, 2, 1, 0];
+        y.settings[6].runs = 4;
         assert_eq!(y.reachable_score(Reading::Bands), 6);
         // A baseline that reproduces everything stays, whatever else is pending.
         let s = select(
