@@ -420,6 +420,16 @@ pub struct SettingSummary {
     pub rule_axial_fraction: Option<f64>,
 }
 
+impl SettingSummary {
+    /// Runs per letter A, B, C, - by `reading`.
+    fn counts(&self, reading: Reading) -> ModeCounts {
+        match reading {
+            Reading::Bands => self.bands,
+            Reading::Rule => self.rule,
+        }
+    }
+}
+
 /// One level's line of the table.
 #[derive(Debug, Clone, Serialize)]
 pub struct LevelSummary {
@@ -495,10 +505,7 @@ impl LevelSummary {
         self.settings
             .iter()
             .filter(|s| {
-                let mut counts = match reading {
-                    Reading::Bands => s.bands,
-                    Reading::Rule => s.rule,
-                };
+                let mut counts = s.counts(reading);
                 let paper = letter_index(&s.paper_mode);
                 counts[paper] += per.saturating_sub(s.runs);
                 modal(&counts) == Some(s.paper_mode.as_str())
@@ -874,17 +881,19 @@ pub fn shifts_from_baseline(
     let base = runs.get(&study.baseline);
     runs.iter()
         .map(|(name, mine)| {
-            let of = |bands: bool| {
+            let of = |reading: Reading| {
                 let base = base.filter(|_| *name != study.baseline)?;
-                let pick =
-                    |x: &(String, Vec<SeedRun>, Vec<SeedRun>)| if bands { x.1.clone() } else { x.2.clone() };
+                let pick = |x: &(String, Vec<SeedRun>, Vec<SeedRun>)| match reading {
+                    Reading::Bands => x.1.clone(),
+                    Reading::Rule => x.2.clone(),
+                };
                 let pairs: Vec<_> = mine
                     .iter()
                     .filter_map(|x| base.iter().find(|y| y.0 == x.0).map(|y| (pick(x), pick(y))))
                     .collect();
                 mode_shift(&pairs)
             };
-            (name.clone(), (of(true), of(false)))
+            (name.clone(), (of(Reading::Bands), of(Reading::Rule)))
         })
         .collect()
 }
@@ -1054,10 +1063,7 @@ fn mode_grid(study: &SensitivityStudy, levels: &[LevelSummary], reading: Reading
     for l in &shown {
         for set in &study.settings {
             cells.push(l.settings.iter().find(|x| x.name == set.name).map(|x| {
-                let counts = match reading {
-                    Reading::Bands => x.bands,
-                    Reading::Rule => x.rule,
-                };
+                let counts = x.counts(reading);
                 plot::ModeCell { counts, framed: modal(&counts) == Some(x.paper_mode.as_str()) }
             }));
         }
